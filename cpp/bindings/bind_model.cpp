@@ -1,0 +1,153 @@
+// Model, Link, Inertia, JointType and the DH conversion.
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "convert.hpp"
+#include "directik/dh.hpp"
+#include "directik/model.hpp"
+
+namespace directik::bindings {
+
+namespace {
+
+Eigen::VectorXd limits_or(const py::object& obj, long n, double fill, const char* what) {
+  if (obj.is_none()) return Eigen::VectorXd::Constant(n, fill);
+  DoubleArray a = DoubleArray::ensure(obj);
+  if (!a) throw InvalidArgument(std::string(what) + ": expected a float array of shape (" + std::to_string(n) + ",)");
+  check_shape(what, a, {static_cast<py::ssize_t>(n)});
+  Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+  for (long i = 0; i < n; ++i) {
+    if (std::isnan(v[i])) {
+      throw InvalidArgument(std::string(what) + ": expected a number or +-inf, got nan at index " + std::to_string(i));
+    }
+  }
+  return v;
+}
+
+Transform transform_or_identity(const py::object& obj, const char* what) {
+  if (obj.is_none()) return Transform::identity();
+  return to_transform(DoubleArray::ensure(obj), what);
+}
+
+}  // namespace
+
+void bind_model(py::module_& m) {
+  py::enum_<JointType>(m, "JointType", "Joint motion about/along the link's local z axis.")
+      .value("Revolute", JointType::Revolute, "rotation about z by q (rad)")
+      .value("Prismatic", JointType::Prismatic, "translation along z by q (m)");
+
+  py::enum_<DHConvention>(m, "DHConvention", "Denavit-Hartenberg convention of a table.")
+      .value("Modified", DHConvention::Modified, "Craig's proximal DH: row i = a_{i-1}, alpha_{i-1}, d_i, offset_i")
+      .value("Standard", DHConvention::Standard, "distal DH: row i = a_i, alpha_i, d_i, offset_i");
+
+  py::class_<Link>(m, "Link", "One link: a fixed rigid transform followed by one joint motion about/along local z.")
+      .def(py::init([](const DoubleArray& fixed, JointType type, std::string joint_name) {
+             return Link{to_transform(fixed, "Link.fixed"), type, std::move(joint_name)};
+           }),
+           py::arg("fixed"), py::arg("type") = JointType::Revolute, py::arg("joint_name") = "",
+           "Parameters\n----------\nfixed : (4, 4) array\n    Rigid transform from the previous link frame.\n"
+           "type : JointType\n    Joint motion after the fixed transform.\njoint_name : str\n    Optional name.")
+      .def_property_readonly("fixed", [](const Link& l) { return to_array(l.fixed); }, "(4, 4) fixed transform.")
+      .def_readonly("type", &Link::type, "Joint type.")
+      .def_readonly("joint_name", &Link::joint_name, "Joint name.");
+
+  py::class_<Inertia>(m, "Inertia", "Rigid-body inertia of one link in its own frame.")
+      .def(py::init([](double mass, const DoubleArray& com, const DoubleArray& inertia_com) {
+             check_shape("Inertia.com", com, {3});
+             check_shape("Inertia.inertia_com", inertia_com, {3, 3});
+             Inertia I;
+             I.mass = mass;
+             I.com = Eigen::Map<const Vector3>(com.data());
+             I.inertia_com = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(inertia_com.data());
+             return I;
+           }),
+           py::arg("mass"), py::arg("com"), py::arg("inertia_com"),
+           "Parameters\n----------\nmass : float\n    kg.\ncom : (3,) array\n    Centre of mass in the link frame (m).\n"
+           "inertia_com : (3, 3) array\n    Inertia about the COM, link-frame axes (kg m^2).")
+      .def_readonly("mass", &Inertia::mass)
+      .def_property_readonly("com", [](const Inertia& I) { return Eigen::Vector3d(I.com); })
+      .def_property_readonly("inertia_com", [](const Inertia& I) { return Eigen::Matrix3d(I.inertia_com); });
+
+  py::class_<DHRow>(m, "DHRow", "One Denavit-Hartenberg row (meaning depends on the DHConvention).")
+      .def(py::init<double, double, double, double, JointType>(), py::arg("a"), py::arg("alpha"), py::arg("d"),
+           py::arg("theta_offset"), py::arg("type") = JointType::Revolute)
+      .def_readonly("a", &DHRow::a)
+      .def_readonly("alpha", &DHRow::alpha)
+      .def_readonly("d", &DHRow::d)
+      .def_readonly("theta_offset", &DHRow::theta_offset)
+      .def_readonly("type", &DHRow::type);
+
+  m.def(
+      "links_from_dh",
+      [](const std::vector<DHRow>& rows, DHConvention convention) {
+        Transform tail;
+        std::vector<Link> links = links_from_dh(rows, convention, tail);
+        return py::make_tuple(links, to_array(tail));
+      },
+      py::arg("rows"), py::arg("convention"),
+      "Convert DH rows to model links.\n\nReturns\n-------\n(links, tail) : (list[Link], (4, 4) array)\n"
+      "    tail is the transform that must precede the tool (identity for modified DH).");
+
+  py::class_<Model, std::shared_ptr<Model>>(
+      m, "Model",
+      "Immutable serial-chain robot model (shareable across threads).\n\n"
+      "Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.")
+      .def(py::init([](std::vector<Link> links, const py::object& lower, const py::object& upper,
+                       const py::object& base, const py::object& tool, const py::object& gravity,
+                       std::optional<std::vector<Inertia>> inertias, std::string name) {
+             const long n = static_cast<long>(links.size());
+             Vector3 g(0.0, 0.0, -9.81);
+             if (!gravity.is_none()) {
+               DoubleArray ga = DoubleArray::ensure(gravity);
+               g = to_vector(ga, 3, "gravity");
+             }
+             return std::make_shared<Model>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
+                                            limits_or(upper, n, INFINITY, "upper limits"),
+                                            transform_or_identity(base, "base transform"),
+                                            transform_or_identity(tool, "tool transform"), g, std::move(inertias),
+                                            std::move(name));
+           }),
+           py::arg("links"), py::arg("lower") = py::none(), py::arg("upper") = py::none(),
+           py::arg("base") = py::none(), py::arg("tool") = py::none(), py::arg("gravity") = py::none(),
+           py::arg("inertias") = py::none(), py::arg("name") = "robot",
+           "Parameters\n----------\nlinks : list[Link]\n    The chain, at least one link.\n"
+           "lower, upper : (n,) arrays or None\n    Joint limits (rad or m); None or +-inf means unlimited.\n"
+           "base, tool : (4, 4) arrays or None\n    world_T_frame0 and frame_n_T_flange.\n"
+           "gravity : (3,) array or None\n    m/s^2 in the world frame, default (0, 0, -9.81).\n"
+           "inertias : list[Inertia] or None\n    One per link, in the link frames.\nname : str\n\n"
+           "Raises\n------\nInvalidArgumentError\n    Empty chain, size mismatch, NaN, lower > upper, non-rigid transform.")
+      .def_property_readonly("dof", &Model::dof, "Number of joints n.")
+      .def_property_readonly("name", &Model::name, "Display name.")
+      .def_property_readonly("lower", [](const Model& mo) { return Eigen::VectorXd(mo.lower()); },
+                             "(n,) lower joint limits (-inf for unlimited).")
+      .def_property_readonly("upper", [](const Model& mo) { return Eigen::VectorXd(mo.upper()); },
+                             "(n,) upper joint limits (+inf for unlimited).")
+      .def_property_readonly("base", [](const Model& mo) { return to_array(mo.base()); }, "(4, 4) world_T_frame0.")
+      .def_property_readonly("tool", [](const Model& mo) { return to_array(mo.tool()); }, "(4, 4) frame_n_T_flange.")
+      .def_property_readonly("gravity", [](const Model& mo) { return Eigen::Vector3d(mo.gravity()); },
+                             "(3,) gravity in the world frame (m/s^2).")
+      .def_property_readonly("links", &Model::links, "The links of the chain.")
+      .def_property_readonly("joint_types", [](const Model& mo) {
+        std::vector<JointType> t;
+        for (const Link& l : mo.links()) t.push_back(l.type);
+        return t;
+      }, "Joint type per joint.")
+      .def_property_readonly("joint_names", [](const Model& mo) {
+        std::vector<std::string> t;
+        for (const Link& l : mo.links()) t.push_back(l.joint_name);
+        return t;
+      }, "Joint name per joint.")
+      .def_property_readonly("has_inertias", &Model::has_inertias, "True when link inertias are present.")
+      .def_property_readonly("inertias", [](const Model& mo) -> py::object {
+        if (!mo.has_inertias()) return py::none();
+        return py::cast(mo.inertias());
+      }, "Link inertias (list[Inertia]) or None.")
+      .def("mid_configuration", &Model::mid_configuration,
+           "Mid-point of the joint limits (0 for unlimited joints): the default IK seed.")
+      .def("within_limits", [](const Model& mo, const DoubleArray& q, double tol) {
+        return mo.within_limits(to_vector(q, mo.dof(), "q"), tol);
+      }, py::arg("q"), py::arg("tol") = 0.0, "True when lower - tol <= q <= upper + tol.");
+}
+
+}  // namespace directik::bindings

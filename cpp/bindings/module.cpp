@@ -1,0 +1,16 @@
+// The directik._core extension module: registers exceptions, then each area's bindings.
+
+#include <pybind11/pybind11.h>
+
+#include "bindings.hpp"
+#include "directik/error.hpp"
+
+namespace py = pybind11;
+
+PYBIND11_MODULE(_core, m) {
+  m.doc() = "directik compiled core: model, kinematics, direct-search IK, dynamics and rate-level solutions.";
+  py::register_exception<directik::InvalidArgument>(m, "InvalidArgumentError", PyExc_ValueError);
+  py::register_exception<directik::MissingData>(m, "MissingDataError", PyExc_RuntimeError);
+  directik::bindings::bind_model(m);
+  directik::bindings::bind_kinematics(m);
+}

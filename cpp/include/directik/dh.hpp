@@ -1,0 +1,40 @@
+#pragma once
+/// @file dh.hpp
+/// Denavit–Hartenberg loaders into the one Model form.
+
+#include <vector>
+
+#include "directik/model.hpp"
+
+namespace directik {
+
+/// One DH row. For Craig's modified DH (`Convention::Modified`), row i holds
+/// a_{i-1}, alpha_{i-1}, d_i, theta_offset_i and A_i = RotX(alpha) TransX(a) RotZ(theta) TransZ(d).
+/// For standard (distal) DH (`Convention::Standard`), row i holds a_i, alpha_i, d_i,
+/// theta_offset_i and A_i = RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
+/// Revolute: theta = q + theta_offset; prismatic: d_i = q + d.
+struct DHRow {
+  double a = 0.0;
+  double alpha = 0.0;
+  double d = 0.0;
+  double theta_offset = 0.0;
+  JointType type = JointType::Revolute;
+};
+
+/// Which DH convention the rows follow.
+enum class DHConvention { Modified, Standard };
+
+/// Converts DH rows into model links. For the standard convention the trailing
+/// TransX(a_n) RotX(alpha_n) of the last row cannot live in a link and is returned in
+/// `tail` (to be pre-multiplied onto the tool); for the modified convention tail is identity.
+/// @throws InvalidArgument on an empty table or non-finite values.
+std::vector<Link> links_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Transform& tail);
+
+/// Builds a model from a DH table (see DHRow). Limits as in Model; tool is frame_n_T_flange
+/// in the given convention's frame n.
+Model model_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
+                    Eigen::VectorXd upper, Transform base = Transform::identity(),
+                    Transform tool = Transform::identity(), Vector3 gravity = Vector3(0.0, 0.0, -9.81),
+                    std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+
+}  // namespace directik

@@ -1,0 +1,31 @@
+#pragma once
+/// @file error.hpp
+/// Project exceptions and the argument checks used at API entry points.
+
+#include <stdexcept>
+#include <string>
+
+namespace directik {
+
+/// Thrown for bad input (wrong size, non-finite values, invalid transforms, bad limits).
+/// Messages name the expected and the actual value ("expected 6, got 5").
+class InvalidArgument : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Thrown where an operation needs data the model does not have (e.g. dynamics
+/// without link inertias).
+class MissingData : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
+namespace detail {
+/// Throws InvalidArgument("<what>: expected <expected>, got <actual>") when they differ.
+void check_size(const char* what, long expected, long actual);
+/// Throws InvalidArgument when any of the n values at data is NaN or infinite.
+void check_finite(const char* what, const double* data, long n);
+}  // namespace detail
+
+}  // namespace directik

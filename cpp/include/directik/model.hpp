@@ -1,0 +1,87 @@
+#pragma once
+/// @file model.hpp
+/// The one robot representation: a serial chain of links, each a fixed rigid transform
+/// followed by one joint motion about/along its local z axis. Loaders (modified DH,
+/// standard DH, URDF, model files) all produce this form; nothing downstream knows
+/// which was used.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "directik/transform.hpp"
+
+namespace directik {
+
+/// Joint motion type. Revolute: rotation about local z by q (rad). Prismatic:
+/// translation along local z by q (m).
+enum class JointType { Revolute, Prismatic };
+
+/// One link of the chain: frame i = frame (i-1) * fixed * Motion(q_i).
+struct Link {
+  Transform fixed;                         ///< rigid transform from frame i-1 (after joint i-1)
+  JointType type = JointType::Revolute;    ///< motion of joint i about/along local z
+  std::string joint_name;                  ///< optional name (URDF joint name, "q1", ...)
+};
+
+/// Rigid-body inertia of one link, expressed in that link's frame (frame i, after joint i).
+struct Inertia {
+  double mass = 0.0;                              ///< kg
+  Vector3 com = Vector3::Zero();                  ///< centre of mass in frame i (m)
+  Matrix3 inertia_com = Matrix3::Zero();          ///< 3x3 inertia about the COM, axes of frame i (kg m^2)
+};
+
+/// Immutable robot model, shareable across threads.
+///
+/// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(q_i)) * tool.
+/// Joint limits: lower <= q <= upper; a continuous joint has lower = -inf, upper = +inf.
+class Model {
+ public:
+  /// Builds and validates a model.
+  /// @param links    the chain, at least one link
+  /// @param lower    lower joint limits, size n (-inf allowed for continuous joints)
+  /// @param upper    upper joint limits, size n (+inf allowed)
+  /// @param base     world_T_frame0
+  /// @param tool     frame_n_T_flange
+  /// @param gravity  gravity acceleration in the world frame (m/s^2)
+  /// @param inertias optional link inertias, size n when given
+  /// @param name     display name
+  /// @throws InvalidArgument on an empty chain, size mismatch, NaN, lower > upper,
+  ///         a non-rigid transform, negative mass or a non-symmetric / negative inertia.
+  Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper,
+        Transform base = Transform::identity(), Transform tool = Transform::identity(),
+        Vector3 gravity = Vector3(0.0, 0.0, -9.81),
+        std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+
+  /// Number of joints n.
+  int dof() const { return static_cast<int>(links_.size()); }
+  const std::vector<Link>& links() const { return links_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  const Transform& base() const { return base_; }
+  const Transform& tool() const { return tool_; }
+  const Vector3& gravity() const { return gravity_; }
+  bool has_inertias() const { return inertias_.has_value(); }
+  /// Link inertias; throws MissingData when the model has none.
+  const std::vector<Inertia>& inertias() const;
+  const std::string& name() const { return name_; }
+  /// True when joint i has no finite limits (it may wrap).
+  bool is_continuous(int i) const;
+  /// Mid-point of the limits (0 for a continuous joint) — the default IK seed.
+  Eigen::VectorXd mid_configuration() const;
+  /// Throws InvalidArgument if q has the wrong size or is not finite.
+  void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what = "q") const;
+  /// True when every q_i lies in [lower_i - tol, upper_i + tol].
+  bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol = 0.0) const;
+
+ private:
+  std::vector<Link> links_;
+  Eigen::VectorXd lower_, upper_;
+  Transform base_, tool_;
+  Vector3 gravity_;
+  std::optional<std::vector<Inertia>> inertias_;
+  std::string name_;
+};
+
+}  // namespace directik

@@ -1,0 +1,96 @@
+#include "directik/kinematics.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace directik {
+
+Transform forward_kinematics(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const auto& links = model.links();
+  Transform T = model.base();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    T = T * links[i].fixed;
+    apply_joint_motion(T, links[i].type, q[static_cast<Eigen::Index>(i)]);
+  }
+  return T * model.tool();
+}
+
+void link_frames(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) {
+  const auto& links = model.links();
+  frames[0] = model.base();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    frames[i + 1] = frames[i] * links[i].fixed;
+    apply_joint_motion(frames[i + 1], links[i].type, q[static_cast<Eigen::Index>(i)]);
+  }
+  frames[links.size() + 1] = frames[links.size()] * model.tool();
+}
+
+void jacobian(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) {
+  const auto& links = model.links();
+  // First pass stores joint origins in the top rows and axes in the bottom rows; once the
+  // flange origin is known the top rows become z x (p_e - p_i). No scratch storage needed.
+  Transform T = model.base();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    T = T * links[i].fixed;
+    apply_joint_motion(T, links[i].type, q[static_cast<Eigen::Index>(i)]);
+    J.block<3, 1>(0, static_cast<Eigen::Index>(i)) = T.p;
+    J.block<3, 1>(3, static_cast<Eigen::Index>(i)) = T.R.col(2);
+  }
+  const Vector3 p_e = T.R * model.tool().p + T.p;
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    const Vector3 z = J.block<3, 1>(3, c);
+    if (links[i].type == JointType::Revolute) {
+      const Vector3 r = p_e - J.block<3, 1>(0, c);
+      J.block<3, 1>(0, c) = z.cross(r);
+    } else {
+      J.block<3, 1>(0, c) = z;
+      J.block<3, 1>(3, c).setZero();
+    }
+  }
+}
+
+Vector6 jdot_qd(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& qd) {
+  // Velocity/acceleration recursion along the chain at qdd = 0: omega, alpha are the
+  // angular velocity/acceleration of the current body, v, a the classical linear velocity
+  // and acceleration of the current frame origin, all in the world frame.
+  const auto& links = model.links();
+  Transform T = model.base();
+  Vector3 omega = Vector3::Zero(), alpha = Vector3::Zero(), v = Vector3::Zero(), a = Vector3::Zero();
+  auto move_origin = [&](const Vector3& r) {
+    const Vector3 wr = omega.cross(r);
+    a += alpha.cross(r) + omega.cross(wr);
+    v += wr;
+  };
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const Vector3 r = T.R * links[i].fixed.p;
+    move_origin(r);
+    T = T * links[i].fixed;
+    const double qi = q[static_cast<Eigen::Index>(i)], qdi = qd[static_cast<Eigen::Index>(i)];
+    apply_joint_motion(T, links[i].type, qi);
+    const Vector3 z = T.R.col(2);
+    if (links[i].type == JointType::Revolute) {
+      alpha += omega.cross(z) * qdi;
+      omega += z * qdi;
+    } else {
+      a += 2.0 * omega.cross(z) * qdi;
+      v += z * qdi;
+    }
+  }
+  move_origin(T.R * model.tool().p);
+  Vector6 out;
+  out << a, alpha;
+  return out;
+}
+
+double rotation_angle_between(const Matrix3& Ra, const Matrix3& Rb) {
+  // angle = atan2(|axis part|, cos part) of R = Ra^T Rb: accurate near 0 and near pi.
+  const Matrix3 R = Ra.transpose() * Rb;
+  const Vector3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double s = 0.5 * w.norm();
+  const double c = 0.5 * (R.trace() - 1.0);
+  return std::atan2(s, c);
+}
+
+}  // namespace directik

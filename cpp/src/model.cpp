@@ -1,0 +1,115 @@
+#include "directik/model.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "directik/error.hpp"
+
+namespace directik {
+
+namespace {
+
+void check_rigid(const Transform& T, const char* what) {
+  Matrix4 M = T.matrix();
+  Transform::from_matrix(M, what);  // throws on a non-rigid transform
+}
+
+void check_inertia(const Inertia& I, int i) {
+  const std::string what = "inertia of link " + std::to_string(i + 1);
+  detail::check_finite(what.c_str(), &I.mass, 1);
+  detail::check_finite(what.c_str(), I.com.data(), 3);
+  detail::check_finite(what.c_str(), I.inertia_com.data(), 9);
+  if (I.mass < 0.0) {
+    throw InvalidArgument(what + ": expected mass >= 0, got " + std::to_string(I.mass));
+  }
+  const double asym = (I.inertia_com - I.inertia_com.transpose()).cwiseAbs().maxCoeff();
+  if (asym > 1e-9 * (1.0 + I.inertia_com.cwiseAbs().maxCoeff())) {
+    throw InvalidArgument(what + ": expected a symmetric 3x3 inertia, got asymmetry " + std::to_string(asym));
+  }
+  const double min_diag = I.inertia_com.diagonal().minCoeff();
+  if (min_diag < -1e-12) {
+    throw InvalidArgument(what + ": expected non-negative principal moments, got diagonal entry " +
+                          std::to_string(min_diag));
+  }
+}
+
+}  // namespace
+
+Model::Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
+             Transform tool, Vector3 gravity, std::optional<std::vector<Inertia>> inertias, std::string name)
+    : links_(std::move(links)),
+      lower_(std::move(lower)),
+      upper_(std::move(upper)),
+      base_(base),
+      tool_(tool),
+      gravity_(gravity),
+      inertias_(std::move(inertias)),
+      name_(std::move(name)) {
+  const long n = static_cast<long>(links_.size());
+  if (n == 0) {
+    throw InvalidArgument("chain: expected at least 1 joint, got 0");
+  }
+  detail::check_size("lower limits", n, lower_.size());
+  detail::check_size("upper limits", n, upper_.size());
+  for (long i = 0; i < n; ++i) {
+    if (std::isnan(lower_[i]) || std::isnan(upper_[i]) || lower_[i] == std::numeric_limits<double>::infinity() ||
+        upper_[i] == -std::numeric_limits<double>::infinity()) {
+      std::ostringstream msg;
+      msg << "joint " << i + 1 << " limits: expected lower in [-inf, finite] and upper in [finite, +inf], got ["
+          << lower_[i] << ", " << upper_[i] << "]";
+      throw InvalidArgument(msg.str());
+    }
+    if (lower_[i] > upper_[i]) {
+      std::ostringstream msg;
+      msg << "joint " << i + 1 << " limits: expected lower <= upper, got lower = " << lower_[i]
+          << " > upper = " << upper_[i];
+      throw InvalidArgument(msg.str());
+    }
+    check_rigid(links_[i].fixed, ("fixed transform of link " + std::to_string(i + 1)).c_str());
+    if (links_[i].joint_name.empty()) {
+      links_[i].joint_name = "q" + std::to_string(i + 1);
+    }
+  }
+  check_rigid(base_, "base transform");
+  check_rigid(tool_, "tool transform");
+  detail::check_finite("gravity", gravity_.data(), 3);
+  if (inertias_) {
+    detail::check_size("inertias", n, static_cast<long>(inertias_->size()));
+    for (long i = 0; i < n; ++i) {
+      check_inertia((*inertias_)[i], static_cast<int>(i));
+    }
+  }
+}
+
+const std::vector<Inertia>& Model::inertias() const {
+  if (!inertias_) {
+    throw MissingData("model '" + name_ + "' has no link inertias; dynamics needs mass, com and inertia per link");
+  }
+  return *inertias_;
+}
+
+bool Model::is_continuous(int i) const { return !std::isfinite(lower_[i]) && !std::isfinite(upper_[i]); }
+
+Eigen::VectorXd Model::mid_configuration() const {
+  Eigen::VectorXd q(dof());
+  for (int i = 0; i < dof(); ++i) {
+    const bool lo = std::isfinite(lower_[i]), hi = std::isfinite(upper_[i]);
+    q[i] = (lo && hi) ? 0.5 * (lower_[i] + upper_[i]) : lo ? lower_[i] : hi ? upper_[i] : 0.0;
+  }
+  return q;
+}
+
+void Model::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what) const {
+  detail::check_size(what, dof(), q.size());
+  detail::check_finite(what, q.data(), q.size());
+}
+
+bool Model::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol) const {
+  for (int i = 0; i < dof(); ++i) {
+    if (q[i] < lower_[i] - tol || q[i] > upper_[i] + tol) return false;
+  }
+  return true;
+}
+
+}  // namespace directik
