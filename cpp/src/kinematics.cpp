@@ -74,6 +74,7 @@ Vector6 jdot_qd(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
       alpha += omega.cross(z) * qdi;
       omega += z * qdi;
     } else {
+      move_origin(z * qi);  // the child origin sits q_i along z from the parent point tracked so far
       a += 2.0 * omega.cross(z) * qdi;
       v += z * qdi;
     }

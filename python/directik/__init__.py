@@ -1,0 +1,42 @@
+"""directik: inverse kinematics for any serial robot by direct search, with the classical
+analytic rate-level solutions beside it.
+
+A `Robot` (one model representation, loaded from modified/standard DH, a URDF chain or
+a model file) gives forward kinematics, the geometric Jacobian and J̇·q̇. See README.md
+for the conventions (metres, radians, Craig's modified DH, poses as 4x4 arrays).
+
+Thread safety: a Robot is immutable and may be shared by threads.
+"""
+
+from importlib.metadata import PackageNotFoundError, version as _version
+
+from ._core import (
+    DHConvention,
+    DHRow,
+    Inertia,
+    InvalidArgumentError,
+    JointType,
+    Link,
+    MissingDataError,
+    Model,
+)
+from .robot import Robot
+from . import robots
+
+try:
+    __version__ = _version("directik")
+except PackageNotFoundError:  # running from a source tree
+    __version__ = "0+unknown"
+
+__all__ = [
+    "DHConvention",
+    "DHRow",
+    "Inertia",
+    "InvalidArgumentError",
+    "JointType",
+    "Link",
+    "MissingDataError",
+    "Model",
+    "Robot",
+    "robots",
+]

@@ -1,0 +1,187 @@
+"""`Robot`: the model class users hold, with its loaders.
+
+All loaders produce the one representation of `directik._core.Model` (a chain of links,
+each a fixed transform followed by a joint motion about/along local z); nothing
+downstream knows which loader was used.
+"""
+
+from __future__ import annotations
+
+import os
+from typing import Iterable, Optional, Sequence, Union
+
+import numpy as np
+
+from ._core import DHConvention, DHRow, InvalidArgumentError, JointType, Model, links_from_dh
+
+PathOrStr = Union[str, "os.PathLike[str]"]
+
+
+def _joint_type(value: object, where: str) -> JointType:
+    if isinstance(value, JointType):
+        return value
+    if isinstance(value, str) and value.upper() in ("R", "REVOLUTE"):
+        return JointType.Revolute
+    if isinstance(value, str) and value.upper() in ("P", "PRISMATIC"):
+        return JointType.Prismatic
+    raise InvalidArgumentError(f"{where}: expected joint type 'R' or 'P', got {value!r}")
+
+
+def _dh_rows(rows: Iterable[Sequence[object]]) -> list[DHRow]:
+    out = []
+    for i, row in enumerate(rows):
+        where = f"DH row {i + 1}"
+        if isinstance(row, DHRow):
+            out.append(row)
+            continue
+        if len(row) not in (4, 5):
+            raise InvalidArgumentError(
+                f"{where}: expected (a, alpha, d, theta_offset[, 'R'|'P']), got {len(row)} entries"
+            )
+        try:
+            a, alpha, d, offset = (float(v) for v in row[:4])
+        except (TypeError, ValueError) as exc:
+            raise InvalidArgumentError(f"{where}: expected numbers, got {tuple(row[:4])!r}") from exc
+        kind = _joint_type(row[4], where) if len(row) == 5 else JointType.Revolute
+        out.append(DHRow(a, alpha, d, offset, kind))
+    if not out:
+        raise InvalidArgumentError("DH table: expected at least 1 row, got 0")
+    return out
+
+
+class Robot(Model):
+    """A serial robot: kinematic chain, joint limits, base/tool transforms, gravity and
+    optional link inertias. Immutable; share it freely between threads.
+
+    Construct it with a loader: `from_modified_dh`, `from_standard_dh`, `from_urdf`,
+    `from_file`, or `directik.robots.load(name)` for a bundled model.
+    """
+
+    def __repr__(self) -> str:
+        kinds = "".join("R" if t == JointType.Revolute else "P" for t in self.joint_types)
+        return f"Robot(name={self.name!r}, dof={self.dof}, joints={kinds!r})"
+
+    @classmethod
+    def _from_dh(cls, rows, convention, lower, upper, base, tool, name, gravity, inertias):
+        links, tail = links_from_dh(_dh_rows(rows), convention)
+        tool_m = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
+        if tool_m.shape != (4, 4):
+            raise InvalidArgumentError(f"tool transform: expected shape (4, 4), got {tool_m.shape}")
+        return cls(
+            links,
+            lower,
+            upper,
+            base=base,
+            tool=tail @ tool_m,
+            gravity=gravity,
+            inertias=inertias,
+            name=name or "robot",
+        )
+
+    @classmethod
+    def from_modified_dh(
+        cls,
+        rows: Iterable[Sequence[object]],
+        lower: Optional[Sequence[float]] = None,
+        upper: Optional[Sequence[float]] = None,
+        base: Optional[np.ndarray] = None,
+        tool: Optional[np.ndarray] = None,
+        name: Optional[str] = None,
+        *,
+        gravity: Optional[Sequence[float]] = None,
+        inertias: Optional[list] = None,
+    ) -> "Robot":
+        """Robot from Craig's modified DH table.
+
+        Parameters
+        ----------
+        rows : sequence of (a, alpha, d, theta_offset, "R"|"P")
+            Row i holds a_{i-1}, alpha_{i-1}, d_i, theta_offset_i;
+            A_i = RotX(alpha) TransX(a) RotZ(theta) TransZ(d). Revolute: theta = q + offset;
+            prismatic: d_i = q + d.
+        lower, upper : (n,) arrays, optional
+            Joint limits (rad / m). None (or +-inf) means unlimited (continuous).
+        base, tool : (4, 4) arrays, optional
+            world_T_frame0 and frame_n_T_flange.
+        name : str, optional
+        gravity : (3,) array, optional
+            World-frame gravity, default (0, 0, -9.81).
+        inertias : list[Inertia], optional
+            Link inertias in Craig's frames i.
+
+        Raises
+        ------
+        InvalidArgumentError
+            Malformed rows, limits or transforms.
+        """
+        return cls._from_dh(rows, DHConvention.Modified, lower, upper, base, tool, name, gravity, inertias)
+
+    @classmethod
+    def from_standard_dh(
+        cls,
+        rows: Iterable[Sequence[object]],
+        lower: Optional[Sequence[float]] = None,
+        upper: Optional[Sequence[float]] = None,
+        base: Optional[np.ndarray] = None,
+        tool: Optional[np.ndarray] = None,
+        name: Optional[str] = None,
+        *,
+        gravity: Optional[Sequence[float]] = None,
+    ) -> "Robot":
+        """Robot from a standard (distal) DH table.
+
+        Parameters
+        ----------
+        rows : sequence of (a, alpha, d, theta_offset, "R"|"P")
+            Row i holds a_i, alpha_i, d_i, theta_offset_i;
+            A_i = RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
+        lower, upper, base, tool, name, gravity
+            As in `from_modified_dh`; tool is relative to the distal frame n.
+
+        Raises
+        ------
+        InvalidArgumentError
+            Malformed rows, limits or transforms.
+        """
+        return cls._from_dh(rows, DHConvention.Standard, lower, upper, base, tool, name, gravity, None)
+
+    @classmethod
+    def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: str, tip_link: str) -> "Robot":
+        """Robot from the serial chain of a URDF between two links.
+
+        Fixed joints are folded into the neighbouring transforms (and their links'
+        inertials merged into the moving body); revolute, continuous and prismatic joints
+        with arbitrary axes are supported; limits and inertials are read.
+
+        Parameters
+        ----------
+        path_or_xml : str or PathLike
+            A file path, or the URDF XML text itself.
+        base_link, tip_link : str
+            The chain runs from base_link (world frame) to tip_link (flange).
+
+        Raises
+        ------
+        InvalidArgumentError
+            Malformed XML, a missing link, no chain between the links, or an
+            unsupported joint type (floating, planar).
+        """
+        from .urdf import chain_from_urdf
+
+        return cls(**chain_from_urdf(path_or_xml, base_link, tip_link))
+
+    @classmethod
+    def from_file(cls, path: PathOrStr) -> "Robot":
+        """Robot from a directik model file (JSON; schema in README "Model-file format").
+
+        Raises
+        ------
+        InvalidArgumentError
+            Unreadable file, malformed JSON or a schema violation (the message names the key).
+        """
+        from .model_file import read_model_file
+
+        convention, spec = read_model_file(path)
+        if convention == "standard":
+            return cls.from_standard_dh(**spec)
+        return cls.from_modified_dh(**spec)

@@ -1,0 +1,6 @@
+find_package(doctest REQUIRED)
+file(GLOB DIRECTIK_CPP_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+add_executable(directik_tests main.cpp ${DIRECTIK_CPP_TESTS})
+target_link_libraries(directik_tests PRIVATE directik::directik doctest::doctest)
+target_compile_definitions(directik_tests PRIVATE DIRECTIK_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data")
+add_test(NAME directik_tests COMMAND directik_tests)
