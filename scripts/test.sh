@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# The whole test suite on a fresh machine: installs what it needs (Debian + PyPI packages),
+# builds and runs the C++ tests (ctest), installs the C++ package into a temporary prefix
+# and builds/runs the consumer project against it, installs the Python package, runs the
+# Python tests (pytest) and the benchmark suite in short mode.
+#
+#   bash scripts/test.sh            # everything
+#   DIRECTIK_SKIP_PEERS=1 bash scripts/test.sh   # without installing the benchmark peers
+set -euo pipefail
+cd "$(dirname "$0")/.."
+JOBS="${DIRECTIK_JOBS:-2}"
+PY="${PYTHON:-python3}"
+step() { printf '\n=== %s ===\n' "$*"; }
+
+step "system packages"
+APT_PACKAGES="libeigen3-dev doctest-dev cmake ninja-build g++"
+[ -n "${DIRECTIK_SKIP_PEERS:-}" ] || APT_PACKAGES="$APT_PACKAGES liborocos-kdl-dev"
+missing=""
+for p in $APT_PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
+if [ -n "$missing" ]; then
+  SUDO=""; [ "$(id -u)" = 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
+fi
+
+step "python packages"
+PIP_PACKAGES="scikit-build-core>=0.10 pybind11>=2.11 numpy pytest pytest-benchmark hypothesis matplotlib"
+[ -n "${DIRECTIK_SKIP_PEERS:-}" ] || PIP_PACKAGES="$PIP_PACKAGES pin roboticstoolbox-python"
+# shellcheck disable=SC2086
+"$PY" -m pip install -q --disable-pip-version-check $PIP_PACKAGES
+
+step "C++ library and unit tests (ctest)"
+PYBIND11_DIR="$("$PY" -c 'import pybind11; print(pybind11.get_cmake_dir())')"
+cmake -S . -B build/test -G Ninja -DDIRECTIK_BUILD_TESTS=ON -Dpybind11_DIR="$PYBIND11_DIR" >/dev/null
+cmake --build build/test -j "$JOBS"
+ctest --test-dir build/test --output-on-failure
+
+step "C++ package install + consumer project (find_package(directik))"
+PREFIX="$(mktemp -d)"
+trap 'rm -rf "$PREFIX"' EXIT
+cmake --install build/test --prefix "$PREFIX/install" >/dev/null
+cmake -S tests/packaging -B "$PREFIX/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$PREFIX/install" >/dev/null
+cmake --build "$PREFIX/consumer" -j "$JOBS"
+"$PREFIX/consumer/consumer"
+
+step "Python package (pip install .)"
+"$PY" -m pip install -q --disable-pip-version-check --no-build-isolation .
+
+step "Python tests (pytest)"
+# Run from outside the source tree so the installed package (not python/) is imported.
+rc=0
+(cd tests && "$PY" -m pytest -c ../pyproject.toml --rootdir .. python) || rc=$?
+if [ "$rc" = 5 ]; then echo "pytest collected no tests: that is a failure here" >&2; exit 1; fi
+[ "$rc" = 0 ] || exit "$rc"
+
+step "benchmarks (short mode: few rounds, fewer targets)"
+rc=0
+(cd benchmarks && "$PY" -m pytest -c ../pyproject.toml --rootdir .. -p no:cacheprovider . \
+   --benchmark-min-rounds=3 --benchmark-max-time=0.02 --benchmark-warmup=off --benchmark-columns=median,ops,rounds -o testpaths=) || rc=$?
+if [ "$rc" = 5 ]; then echo "no benchmarks collected: that is a failure here" >&2; exit 1; fi
+[ "$rc" = 0 ] || exit "$rc"
+echo
+echo "all tests passed"
