@@ -11,6 +11,9 @@ PYBIND11_MODULE(_core, m) {
   m.doc() = "directik compiled core: model, kinematics, direct-search IK, dynamics and rate-level solutions.";
   py::register_exception<directik::InvalidArgument>(m, "InvalidArgumentError", PyExc_ValueError);
   py::register_exception<directik::MissingData>(m, "MissingDataError", PyExc_RuntimeError);
+  py::register_exception<directik::bindings::SingularJacobianError>(m, "SingularJacobianError", PyExc_ArithmeticError);
   directik::bindings::bind_model(m);
   directik::bindings::bind_kinematics(m);
+  directik::bindings::bind_dynamics(m);
+  directik::bindings::bind_rates(m);
 }

@@ -19,9 +19,11 @@ from ._core import (
     Link,
     MissingDataError,
     Model,
+    SingularJacobianError,
 )
 from .robot import Robot
 from . import robots
+from . import rates
 
 try:
     __version__ = _version("directik")
@@ -38,5 +40,7 @@ __all__ = [
     "MissingDataError",
     "Model",
     "Robot",
+    "SingularJacobianError",
+    "rates",
     "robots",
 ]

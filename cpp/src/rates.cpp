@@ -1,0 +1,194 @@
+#include "directik/rates.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include "directik/error.hpp"
+
+namespace directik {
+
+void RateWorkspace::resize(int n) {
+  if (dyn.n == n && J.cols() == n && task6.A.cols() == n) return;
+  dyn.resize(n);
+  J.setZero(6, n);
+  h.setZero(n);
+  y.setZero(n);
+  for (Task* t : {&task3, &task6}) {
+    const int m = t == &task3 ? 3 : 6;
+    t->A.setZero(m, n);
+    t->At.setZero(n, m);
+    t->svd = Eigen::JacobiSVD<Eigen::MatrixXd>(m, n, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    t->b.setZero(m);
+    t->coeff.setZero(std::min(m, n));
+  }
+}
+
+namespace {
+
+void check_workspace(const Model& model, const RateWorkspace& ws) {
+  if (ws.dyn.n != model.dof() || ws.J.cols() != model.dof()) {
+    throw InvalidArgument("rate workspace: expected " + std::to_string(model.dof()) + " joints, got " +
+                          std::to_string(ws.dyn.n));
+  }
+}
+
+void check_joint_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
+  detail::check_size(what, model.dof(), static_cast<long>(v.size()));
+  detail::check_finite(what, v.data(), static_cast<long>(v.size()));
+}
+
+int check_task(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) {
+  if (x.size() != 3 && x.size() != 6) {
+    throw InvalidArgument(std::string(what) + ": expected 3 (position) or 6 (position and orientation) entries, got " +
+                          std::to_string(x.size()));
+  }
+  detail::check_finite(what, x.data(), static_cast<long>(x.size()));
+  return static_cast<int>(x.size());
+}
+
+void check_damping(double damping) {
+  if (!(damping >= 0.0) || !std::isfinite(damping)) {
+    throw InvalidArgument("damping: expected a finite value >= 0, got " + std::to_string(damping));
+  }
+}
+
+RateWorkspace::Task& task_for(RateWorkspace& ws, int m) { return m == 3 ? ws.task3 : ws.task6; }
+
+// y = A⁺ b (undamped, full rank) or Aᵀ(AAᵀ + λ²I)⁻¹ b (damped), from the SVD of t.A.
+RateInfo solve_task(RateWorkspace::Task& t, double damping, Eigen::Ref<Eigen::VectorXd> y) {
+  RateInfo info;
+  const int m = static_cast<int>(t.A.rows());
+  info.task_dim = m;
+  t.svd.compute(t.A);
+  const auto& s = t.svd.singularValues();
+  const int k = static_cast<int>(s.size());
+  info.sigma_max = k > 0 ? s[0] : 0.0;
+  info.sigma_min = k < m ? 0.0 : s[k - 1];
+  const double tol = kRankTolerance * info.sigma_max;
+  info.rank = 0;
+  for (int i = 0; i < k; ++i) {
+    if (s[i] > tol && s[i] > 0.0) ++info.rank;
+  }
+  if (damping == 0.0 && info.rank < m) {
+    info.status = RateStatus::Singular;
+    y.setConstant(std::numeric_limits<double>::quiet_NaN());
+    return info;
+  }
+  t.coeff.noalias() = t.svd.matrixU().transpose() * t.b;
+  const double lambda2 = damping * damping;
+  for (int i = 0; i < k; ++i) {
+    const double sigma = s[i];
+    t.coeff[i] *= damping == 0.0 ? 1.0 / sigma : sigma / (sigma * sigma + lambda2);
+  }
+  y.noalias() = t.svd.matrixV() * t.coeff;
+  return info;
+}
+
+void fill_nan(Eigen::Ref<Eigen::VectorXd> v) { v.setConstant(std::numeric_limits<double>::quiet_NaN()); }
+
+// Factorises M(q) into ws.dyn.llt; throws when M is not positive definite.
+void factorize_or_throw(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  detail::crba(model, ws.dyn, q, ws.dyn.M);
+  ws.dyn.llt.compute(ws.dyn.M);
+  if (ws.dyn.llt.info() != Eigen::Success) {
+    throw InvalidArgument("mass matrix: expected positive definite M(q), got a non-positive pivot (a joint moves no inertia)");
+  }
+}
+
+}  // namespace
+
+RateInfo min_joint_speed(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& xd, double damping, Eigen::Ref<Eigen::VectorXd> qd) {
+  check_workspace(model, ws);
+  check_joint_vector(model, q, "q");
+  const int m = check_task(xd, "xd");
+  check_damping(damping);
+  detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
+  jacobian(model, q, ws.J);
+  RateWorkspace::Task& t = task_for(ws, m);
+  t.A = ws.J.topRows(m);
+  t.b = xd;
+  return solve_task(t, damping, qd);
+}
+
+RateInfo min_kinetic_energy(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                            const Eigen::Ref<const Eigen::VectorXd>& xd, double damping,
+                            Eigen::Ref<Eigen::VectorXd> qd) {
+  check_workspace(model, ws);
+  detail::check_dynamics(model, ws.dyn);
+  check_joint_vector(model, q, "q");
+  const int m = check_task(xd, "xd");
+  check_damping(damping);
+  detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
+  jacobian(model, q, ws.J);
+  factorize_or_throw(model, ws, q);
+  // With M = LLᵀ and y = Lᵀq̇ the criterion is yᵀy and the constraint (J L⁻ᵀ) y = ẋ.
+  RateWorkspace::Task& t = task_for(ws, m);
+  t.At = ws.J.topRows(m).transpose();
+  ws.dyn.llt.matrixL().solveInPlace(t.At);
+  t.A = t.At.transpose();
+  t.b = xd;
+  const RateInfo info = solve_task(t, damping, ws.y);
+  if (info.status != RateStatus::Ok) {
+    fill_nan(qd);
+    return info;
+  }
+  ws.dyn.llt.matrixU().solveInPlace(ws.y);
+  qd = ws.y;
+  return info;
+}
+
+RateInfo min_joint_acceleration(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                                const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                const Eigen::Ref<const Eigen::VectorXd>& xdd, double damping,
+                                Eigen::Ref<Eigen::VectorXd> qdd) {
+  check_workspace(model, ws);
+  check_joint_vector(model, q, "q");
+  check_joint_vector(model, qd, "qd");
+  const int m = check_task(xdd, "xdd");
+  check_damping(damping);
+  detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
+  jacobian(model, q, ws.J);
+  const Vector6 jdqd = jdot_qd(model, q, qd);
+  RateWorkspace::Task& t = task_for(ws, m);
+  t.A = ws.J.topRows(m);
+  t.b = xdd - jdqd.head(m);
+  return solve_task(t, damping, qdd);
+}
+
+RateInfo min_joint_torque(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                          const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& xdd,
+                          double damping, Eigen::Ref<Eigen::VectorXd> tau, Eigen::Ref<Eigen::VectorXd> qdd) {
+  check_workspace(model, ws);
+  detail::check_dynamics(model, ws.dyn);
+  check_joint_vector(model, q, "q");
+  check_joint_vector(model, qd, "qd");
+  const int m = check_task(xdd, "xdd");
+  check_damping(damping);
+  detail::check_size("tau", model.dof(), static_cast<long>(tau.size()));
+  detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
+  jacobian(model, q, ws.J);
+  const Vector6 jdqd = jdot_qd(model, q, qd);
+  factorize_or_throw(model, ws, q);
+  detail::rnea(model, ws.dyn, q, qd.data(), nullptr, true, ws.h);  // h = c + g
+  // A = J M⁻¹ (M symmetric, so Aᵀ = M⁻¹Jᵀ); b = ẍ − J̇q̇ + A (c + g): the corrected eq. 3.46.
+  RateWorkspace::Task& t = task_for(ws, m);
+  t.At = ws.J.topRows(m).transpose();
+  ws.dyn.llt.solveInPlace(t.At);
+  t.A = t.At.transpose();
+  t.b = xdd - jdqd.head(m);
+  t.b.noalias() += t.A * ws.h;
+  const RateInfo info = solve_task(t, damping, tau);
+  if (info.status != RateStatus::Ok) {
+    fill_nan(qdd);
+    return info;
+  }
+  ws.y = tau - ws.h;
+  ws.dyn.llt.solveInPlace(ws.y);
+  qdd = ws.y;
+  return info;
+}
+
+}  // namespace directik
