@@ -35,6 +35,14 @@ cmake -S . -B build/test -G Ninja -DDIRECTIK_BUILD_TESTS=ON -Dpybind11_DIR="$PYB
 cmake --build build/test -j "$JOBS"
 ctest --test-dir build/test --output-on-failure
 
+step "C++ tests under AddressSanitizer + UndefinedBehaviorSanitizer, with EIGEN_RUNTIME_NO_MALLOC"
+cmake -S . -B build/hardened -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DDIRECTIK_BUILD_TESTS=ON \
+  -DDIRECTIK_NO_MALLOC_CHECKS=ON -DDIRECTIK_INSTALL=OFF \
+  -DCMAKE_CXX_FLAGS="-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer" \
+  -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >/dev/null
+cmake --build build/hardened -j "$JOBS"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir build/hardened --output-on-failure
+
 step "C++ package install + consumer project (find_package(directik))"
 PREFIX="$(mktemp -d)"
 trap 'rm -rf "$PREFIX"' EXIT

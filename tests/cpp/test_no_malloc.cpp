@@ -1,0 +1,44 @@
+// Proves hot paths allocate nothing. Meaningful in the build configured with
+// -DDIRECTIK_NO_MALLOC_CHECKS=ON (EIGEN_RUNTIME_NO_MALLOC), where Eigen asserts on any heap
+// allocation while allocation is switched off; scripts/test.sh runs that build.
+
+#include <doctest/doctest.h>
+
+#include "directik/dh.hpp"
+#include "directik/kinematics.hpp"
+
+using namespace directik;
+
+#ifdef EIGEN_RUNTIME_NO_MALLOC
+
+namespace {
+Model panda_like() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0},     {0, -h, 0, 0},          {0, h, 0.316, 0},
+                             {0.0825, h, 0, 0},    {-0.0825, -h, 0.384, 0}, {0, h, 0, 0},
+                             {0.088, h, 0, 0}};
+  return model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(7, -3), Eigen::VectorXd::Constant(7, 3));
+}
+}  // namespace
+
+TEST_CASE("forward kinematics, link frames, Jacobian and Jdot*qd allocate nothing") {
+  const Model m = panda_like();
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, -1.0, 1.0), qd = Eigen::VectorXd::Constant(7, 0.5);
+  Matrix6Xd J(6, 7);
+  std::vector<Transform> frames(9);
+  Eigen::internal::set_is_malloc_allowed(false);
+  const Transform T = forward_kinematics(m, q);
+  link_frames(m, q, frames.data());
+  jacobian(m, q, J);
+  const Vector6 a = jdot_qd(m, q, qd);
+  Eigen::internal::set_is_malloc_allowed(true);
+  CHECK(T.p.allFinite());
+  CHECK(J.allFinite());
+  CHECK(a.allFinite());
+}
+
+#else
+
+TEST_CASE("no-malloc checks need -DDIRECTIK_NO_MALLOC_CHECKS=ON" * doctest::skip()) {}
+
+#endif
