@@ -8,6 +8,7 @@
 namespace directik::bindings {
 void bind_model(pybind11::module_& m);
 void bind_kinematics(pybind11::module_& m);
+void bind_search(pybind11::module_& m);
 void bind_dynamics(pybind11::module_& m);
 void bind_rates(pybind11::module_& m);
 

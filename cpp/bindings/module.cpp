@@ -14,6 +14,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<directik::bindings::SingularJacobianError>(m, "SingularJacobianError", PyExc_ArithmeticError);
   directik::bindings::bind_model(m);
   directik::bindings::bind_kinematics(m);
+  directik::bindings::bind_search(m);
   directik::bindings::bind_dynamics(m);
   directik::bindings::bind_rates(m);
 }

@@ -24,6 +24,7 @@ from ._core import (
 from .robot import Robot
 from . import robots
 from . import rates
+from .solver import Decision, ErrorFunction, JointScaling, Pattern, SolveResult, Solver, SolverOptions, Status, solve
 
 try:
     __version__ = _version("directik")
@@ -33,14 +34,23 @@ except PackageNotFoundError:  # running from a source tree
 __all__ = [
     "DHConvention",
     "DHRow",
+    "Decision",
+    "ErrorFunction",
     "Inertia",
     "InvalidArgumentError",
+    "JointScaling",
     "JointType",
     "Link",
     "MissingDataError",
     "Model",
+    "Pattern",
     "Robot",
     "SingularJacobianError",
+    "SolveResult",
+    "Solver",
+    "SolverOptions",
+    "Status",
     "rates",
     "robots",
+    "solve",
 ]

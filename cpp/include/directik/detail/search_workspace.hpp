@@ -1,0 +1,66 @@
+#pragma once
+/// @file detail/search_workspace.hpp
+/// Buffers of one solver (one per thread), allocated once; the search loop allocates nothing.
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "directik/error_function.hpp"
+#include "directik/model.hpp"
+
+namespace directik::detail {
+
+/// What the search minimises: the target pose and the error function with its scale c.
+struct Objective {
+  Transform target;
+  ErrorFunction function = ErrorFunction::Squared;
+  double c = 0.2;  ///< orientation scale (m per rad)
+
+  /// Squared-form weight of sum_ij (r_ij - r_ijD)^2.
+  double weight() const { return 0.5 * c * c; }
+};
+
+/// One evaluated point: the driving error and its two squared parts.
+struct PointError {
+  double error = 0.0;
+  double position_sq = 0.0;  ///< |p - p_D|^2 (m^2)
+  double rotation_sq = 0.0;  ///< sum_ij (r_ij - r_ijD)^2
+};
+
+/// Work buffers for the search on one model.
+struct SearchWorkspace {
+  explicit SearchWorkspace(const Model& model)
+      : n(model.dof()),
+        before(static_cast<std::size_t>(n)),
+        after(static_cast<std::size_t>(n)),
+        stack(static_cast<std::size_t>(n)),
+        terms(static_cast<std::size_t>(n)),
+        continuous(static_cast<std::size_t>(n)),
+        trial(n),
+        best(n),
+        base(n),
+        previous(n),
+        direction(n),
+        step(n),
+        scale(n),
+        line(n) {
+    for (int i = 0; i < n; ++i) continuous[static_cast<std::size_t>(i)] = model.is_continuous(i) ? 1 : 0;
+  }
+
+  int n;
+  std::vector<Transform> before;         ///< before[i]: world pose just before joint i's motion
+  std::vector<Transform> after;          ///< after[i]: chain after joint i's motion, tool included
+  std::vector<Transform> stack;          ///< tree explorations: before[i] along the current branch
+  std::vector<JointErrorTerms> terms;    ///< per-joint closed-form terms
+  std::vector<char> continuous;          ///< joint i wraps (no finite limits)
+  Eigen::VectorXd trial, best, base, previous, direction, step, scale, line;
+  long evaluations = 0;    ///< error values computed (trial points)
+  long link_products = 0;  ///< rigid-transform compositions and closed-form term evaluations
+
+  void reset_counters() {
+    evaluations = 0;
+    link_products = 0;
+  }
+};
+
+}  // namespace directik::detail

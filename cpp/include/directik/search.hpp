@@ -1,0 +1,128 @@
+#pragma once
+/// @file search.hpp
+/// The direct-search IK solver (source §3.2): an exploration pattern (patterns.hpp), a
+/// decision rule, step control, termination and seeded random restarts. Decides only from
+/// error values of trial points: no Jacobian, no finite differences, no matrix inversion.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <random>
+
+#include "directik/detail/search_workspace.hpp"
+#include "directik/error_function.hpp"
+#include "directik/model.hpp"
+#include "directik/patterns.hpp"
+
+namespace directik {
+
+/// Decision rule choosing the next base point from the trials (source §3.2.3).
+enum class Decision {
+  SteepestDescent,  ///< evaluate every trial, move to the best
+  Opportunistic,    ///< move to the first trial that lowers the error
+  PatternMove,      ///< Hooke & Jeeves (1961): repeat a successful move while it pays
+};
+
+/// Per-joint scale factors of the step (pattern search).
+enum class JointScaling {
+  Uniform,   ///< the same step on every joint
+  LeverArm,  ///< revolute step ~ 1 / (distance from the joint axis to the flange), so every
+             ///< trial moves the flange about equally; prismatic steps in metres per radian of the mean lever
+};
+
+/// How a solve ended.
+enum class Status {
+  Converged,      ///< position and orientation error within the tolerance
+  LocalMinimum,   ///< impasse: no trial better at the step resolution, on every start tried
+  Stalled,        ///< progress too slow on every start tried (exact-coordinate search)
+  MaxEvaluations, ///< evaluation budget spent
+  MaxIterations,  ///< iteration budget spent
+  TimeLimit,      ///< wall-clock budget spent
+};
+
+/// Solver options. Defaults were chosen on the peer protocol (see README / benchmarks).
+struct SolverOptions {
+  Pattern pattern = Pattern::ExactCoordinate;   ///< exploration pattern
+  Decision decision = Decision::PatternMove;    ///< decision rule
+  ErrorFunction error = ErrorFunction::Squared; ///< error function (ExactCoordinate needs Squared)
+  /// c of eq. 3.47 (m per rad); <= 0 picks the automatic value auto_c_factor * characteristic
+  /// length (sum of link offsets and the tool offset).
+  double orientation_scale = 0.0;
+  double tolerance = 1e-6;         ///< success: position error <= tolerance (m) and orientation error <= tolerance (rad)
+  double initial_step = 0.25;      ///< first step h (rad; multiplied by the joint scale factor)
+  double contraction = 0.5;        ///< h <- contraction * h after an exploration without improvement (0 < . < 1)
+  double expansion = 1.0;          ///< h <- min(expansion * h, initial_step) after an improvement (>= 1; 1 = off)
+  JointScaling scaling = JointScaling::LeverArm;  ///< per-joint scale factors of the step
+  int max_scale_adaptations = 2;   ///< times the scale factors are recomputed at an impasse before giving up
+  double resolution = 1e-10;       ///< stop (LocalMinimum) when h falls below it (rad / m)
+  int stall_iterations = 8;        ///< exact-coordinate: window (iterations) of the progress test
+  double stall_factor = 0.5;       ///< exact-coordinate: restart when the error fell less than this factor in the window
+  long max_evaluations = 100000000;  ///< evaluation budget over all starts
+  long max_iterations = 100000000;   ///< iteration budget over all starts
+  double max_time = 0.02;          ///< wall-clock budget (s)
+  int restarts = 1000;             ///< random restarts allowed after the first start
+  std::uint64_t rng_seed = 0;      ///< seed of the restart generator (same seed -> same result)
+};
+
+/// Outcome of one solve.
+struct SolveResult {
+  Eigen::VectorXd q;           ///< best joint vector found (within limits; continuous joints in (-pi, pi])
+  bool success = false;        ///< status == Converged
+  Status status = Status::LocalMinimum;
+  double position_error = 0;   ///< |p - p_target| (m)
+  double orientation_error = 0;///< angle of R_target^T R (rad)
+  double error = 0;            ///< value of the error function that drove the search
+  long iterations = 0;         ///< base-point moves attempted (explorations or sweeps), all starts
+  long evaluations = 0;        ///< error values computed, all starts
+  long link_products = 0;      ///< rigid-transform compositions and closed-form term evaluations
+  int restarts = 0;            ///< random restarts used
+  double elapsed = 0;          ///< wall-clock seconds
+  Eigen::VectorXd step;        ///< per-joint step of the last exploration of the returned start (pattern search)
+};
+
+/// Direct-search IK solver for one model. Owns its workspace (allocated in the constructor);
+/// solve() allocates nothing except in the by-value overload's result. Not thread-safe:
+/// use one Solver per thread (the Model may be shared).
+class Solver {
+ public:
+  /// @throws InvalidArgument on invalid options (non-positive tolerance, contraction outside (0, 1),
+  ///         expansion < 1, a tree pattern above its joint count limit, ExactCoordinate without the
+  ///         squared error, negative budgets, ...).
+  Solver(std::shared_ptr<const Model> model, const SolverOptions& options = SolverOptions());
+
+  /// Solves for the flange pose target (world frame) from seed (size n, within limits).
+  /// @throws InvalidArgument on a wrong-size, non-finite or out-of-limits seed.
+  SolveResult solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed);
+  /// As above, from the mid-point of the limits.
+  SolveResult solve(const Transform& target);
+  /// Fills a preallocated result (result.q and result.step of size n): no allocation at all.
+  void solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result);
+
+  const SolverOptions& options() const { return options_; }
+  const Model& model() const { return *model_; }
+  /// The orientation scale c in use (m per rad), the automatic one resolved.
+  double orientation_scale() const { return c_; }
+  /// Value of the error function at q for target (the quantity the search minimises).
+  double error_at(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Automatic c: this factor times the model's characteristic length (chosen on the peer protocol).
+  static constexpr double auto_c_factor = 0.2;
+
+ private:
+  struct Attempt;
+  Status attempt_pattern(Attempt& a);
+  Status attempt_exact(Attempt& a);
+  void compute_scale(const Eigen::VectorXd& q);
+  Status budget_status(const Attempt& a) const;
+
+  std::shared_ptr<const Model> model_;
+  SolverOptions options_;
+  double c_ = 0.2;
+  double length_ = 1.0;
+  detail::SearchWorkspace ws_;
+  Eigen::VectorXd q_, best_q_, best_step_, mid_;
+  std::vector<double> history_;
+  std::mt19937_64 rng_;
+};
+
+}  // namespace directik

@@ -1,0 +1,128 @@
+#include "directik/error_function.hpp"
+
+#include <cmath>
+
+#include "directik/kinematics.hpp"
+
+namespace directik {
+
+namespace detail {
+double wrap_angle(double a) {
+  constexpr double two_pi = 2.0 * M_PI;
+  if (a > -M_PI && a <= M_PI) return a;
+  a = std::fmod(a + M_PI, two_pi);
+  if (a <= 0.0) a += two_pi;
+  return a - M_PI;
+}
+}  // namespace detail
+
+PoseError pose_error(const Transform& T, const Transform& target) {
+  return PoseError{(T.p - target.p).norm(), rotation_angle_between(target.R, T.R)};
+}
+
+Vector3 xyz_fixed_angles(const Matrix3& R) {
+  // Craig, "Introduction to Robotics", XYZ fixed angles (eq. 2.66 there).
+  const double cb = std::sqrt(R(0, 0) * R(0, 0) + R(1, 0) * R(1, 0));
+  const double beta = std::atan2(-R(2, 0), cb);
+  if (cb < 1e-9) {
+    const double gamma = beta > 0 ? std::atan2(R(0, 1), R(1, 1)) : -std::atan2(R(0, 1), R(1, 1));
+    return Vector3(gamma, beta, 0.0);
+  }
+  return Vector3(std::atan2(R(2, 1), R(2, 2)), beta, std::atan2(R(1, 0), R(0, 0)));
+}
+
+double xyz_orientation_error(const Matrix3& R, const Matrix3& R_target) {
+  const Vector3 t = xyz_fixed_angles(R), d = xyz_fixed_angles(R_target);
+  const bool degenerate = std::abs(std::abs(t[1]) - M_PI / 2) < 1e-9 || std::abs(std::abs(d[1]) - M_PI / 2) < 1e-9;
+  const double ey = detail::wrap_angle(t[1] - d[1]);
+  if (degenerate) {
+    // eq. 3.53: at the angle-set singularity only the sum of the X and Z angles is defined.
+    const double exz = detail::wrap_angle((t[0] + t[2]) - (d[0] + d[2]));
+    return std::sqrt(exz * exz + ey * ey);
+  }
+  const double ex = detail::wrap_angle(t[0] - d[0]), ez = detail::wrap_angle(t[2] - d[2]);
+  return std::sqrt(ex * ex + ey * ey + ez * ez);
+}
+
+double error_value(ErrorFunction f, double c, double position_sq, double rotation_sq, double xyz) {
+  switch (f) {
+    case ErrorFunction::Squared:
+      return position_sq + 0.5 * c * c * rotation_sq;
+    case ErrorFunction::SumRotationElements:
+      return std::sqrt(position_sq) + c * std::sqrt(rotation_sq);
+    case ErrorFunction::SumXYZAngles:
+      return std::sqrt(position_sq) + c * xyz;
+  }
+  return position_sq;
+}
+
+double error_value(ErrorFunction f, double c, const Transform& T, const Transform& target) {
+  const double position_sq = (T.p - target.p).squaredNorm();
+  const double rotation_sq = (T.R - target.R).squaredNorm();
+  const double xyz = f == ErrorFunction::SumXYZAngles ? xyz_orientation_error(T.R, target.R) : 0.0;
+  return error_value(f, c, position_sq, rotation_sq, xyz);
+}
+
+void JointErrorTerms::compute(const Transform& A, JointType joint_type, const Transform& S, const Transform& target) {
+  type = joint_type;
+  a0 = A.R.col(0);
+  a1 = A.R.col(1);
+  const Vector3 a2 = A.R.col(2);
+  const Vector3& u = S.p;
+  // D = R_D S.R^T, column k = sum_j R_D.col(j) * S.R(k, j).
+  d0.noalias() = target.R * S.R.row(0).transpose();
+  d1.noalias() = target.R * S.R.row(1).transpose();
+  Vector3 d2;
+  d2.noalias() = target.R * S.R.row(2).transpose();
+  if (type == JointType::Revolute) {
+    P = a0 * u.x() + a1 * u.y();
+    Q = a1 * u.x() - a0 * u.y();
+    w = A.p + a2 * u.z() - target.p;
+    rot_rest = (a2 - d2).squaredNorm();
+    pc = 2.0 * w.dot(P);
+    ps = 2.0 * w.dot(Q);
+    rc = -2.0 * (a0.dot(d0) + a1.dot(d1));
+    rs = 2.0 * (a0.dot(d1) - a1.dot(d0));
+  } else {
+    P = a2;
+    Q.setZero();
+    w = A.p + A.R * u - target.p;
+    rot_rest = (a0 - d0).squaredNorm() + (a1 - d1).squaredNorm() + (a2 - d2).squaredNorm();
+    pc = 2.0 * w.dot(a2);
+    ps = 0.0;
+    rc = rs = 0.0;
+  }
+}
+
+double JointErrorTerms::position_sq(double theta) const {
+  if (type == JointType::Prismatic) return (w + theta * P).squaredNorm();
+  const double c = std::cos(theta), s = std::sin(theta);
+  return (w + c * P + s * Q).squaredNorm();
+}
+
+double JointErrorTerms::rotation_sq(double theta) const {
+  if (type == JointType::Prismatic) return rot_rest;
+  const double c = std::cos(theta), s = std::sin(theta);
+  return (c * a0 + s * a1 - d0).squaredNorm() + (c * a1 - s * a0 - d1).squaredNorm() + rot_rest;
+}
+
+double JointErrorTerms::best_value(double weight, double current, double lower, double upper, bool continuous) const {
+  if (type == JointType::Prismatic) {
+    double d = -0.5 * pc;  // minimiser of |w|^2 + pc d + d^2
+    return d < lower ? lower : (d > upper ? upper : d);
+  }
+  const double kc = pc + weight * rc, ks = ps + weight * rs;
+  if (kc == 0.0 && ks == 0.0) return current;
+  const double best = std::atan2(-ks, -kc);
+  if (continuous) return best;
+  constexpr double two_pi = 2.0 * M_PI;
+  double t = lower + std::fmod(best - lower, two_pi);
+  if (t < lower) t += two_pi;
+  if (t <= upper) return t;
+  // The sinusoid has one minimum per turn, so on an arc without it the minimum is an end.
+  const double fl = kc * std::cos(lower) + ks * std::sin(lower);
+  const double fu = kc * std::cos(upper) + ks * std::sin(upper);
+  return fl <= fu ? lower : upper;
+}
+
+}  // namespace directik

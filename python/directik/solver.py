@@ -1,0 +1,104 @@
+"""Direct-search inverse kinematics: `solve` and the reusable `Solver`.
+
+The search itself lives in the compiled core (`directik._core.Solver`); this module only
+turns keyword options into `SolverOptions` (accepting enum members or their names as
+lowercase strings, e.g. ``pattern="exhaustive"``, ``decision="pattern_move"``) and rejects
+unknown options with `InvalidArgumentError`.
+
+Thread safety: a Robot may be shared; each thread needs its own `Solver`.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._core import Decision, ErrorFunction, InvalidArgumentError, JointScaling, Pattern, SolveResult, SolverOptions, Status
+
+__all__ = ["Decision", "ErrorFunction", "JointScaling", "Pattern", "SolveResult", "Solver", "SolverOptions", "Status", "solve"]
+
+_ENUMS = {"pattern": Pattern, "decision": Decision, "error": ErrorFunction, "scaling": JointScaling}
+OPTION_NAMES = tuple(
+    name for name in dir(SolverOptions) if not name.startswith("_") and not callable(getattr(SolverOptions, name))
+)
+
+
+def _enum_value(name: str, enum: Any, value: Any) -> Any:
+    if isinstance(value, enum):
+        return value
+    if isinstance(value, str):
+        key = value.replace("_", "").replace("-", "").lower()
+        for member_name, member in enum.__members__.items():
+            if member_name.lower() == key:
+                return member
+    choices = ", ".join(enum.__members__)
+    raise InvalidArgumentError(f"{name}: expected one of {choices} (or lowercase names), got {value!r}")
+
+
+def make_options(**options: Any) -> SolverOptions:
+    """`SolverOptions` from keyword arguments; raises InvalidArgumentError on an unknown name or
+    a value of the wrong kind. Value ranges are checked by the Solver constructor."""
+    out = SolverOptions()
+    for name, value in options.items():
+        if name not in OPTION_NAMES:
+            raise InvalidArgumentError(f"unknown option {name!r}; expected one of: {', '.join(sorted(OPTION_NAMES))}")
+        if name in _ENUMS:
+            value = _enum_value(name, _ENUMS[name], value)
+        try:
+            setattr(out, name, value)
+        except TypeError as exc:
+            raise InvalidArgumentError(f"{name}: expected a {type(getattr(out, name)).__name__}, got {value!r}") from exc
+    return out
+
+
+class Solver(_core.Solver):
+    """Direct-search IK solver for one robot, reusable for many targets without re-allocation.
+
+    Parameters
+    ----------
+    robot : Robot
+        The model (shared, not copied).
+    **options
+        Any `SolverOptions` field: pattern, decision, error, orientation_scale (c, m/rad; <= 0 =
+        automatic), tolerance (m and rad), initial_step, contraction, expansion, scaling,
+        max_scale_adaptations, resolution, stall_iterations, stall_factor, max_evaluations,
+        max_iterations, max_time (s), restarts, rng_seed.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Unknown option or invalid value.
+
+    Notes
+    -----
+    `solve(target, seed=None)` returns a `SolveResult`; seed None = mid-point of the limits.
+    The GIL is released while solving; use one Solver per thread.
+    """
+
+    def __init__(self, robot: _core.Model, **options: Any) -> None:
+        super().__init__(robot, make_options(**options))
+        self.robot = robot
+
+
+def solve(robot: _core.Model, target: np.ndarray, seed: Optional[np.ndarray] = None, **options: Any) -> SolveResult:
+    """Solve the inverse kinematics of `robot` for flange pose `target` by direct search.
+
+    Parameters
+    ----------
+    robot : Robot
+    target : (4, 4) array
+        Desired T_base_flange (a rigid transform).
+    seed : (n,) array, optional
+        Start within the limits; default the mid-point of the limits.
+    **options
+        As for `Solver` (pattern, decision, error, tolerance, max_time, restarts, rng_seed, ...).
+
+    Returns
+    -------
+    SolveResult
+        q, success, status, position_error (m), orientation_error (rad), iterations,
+        evaluations, link_products, restarts, elapsed (s).
+    """
+    return Solver(robot, **options).solve(target, seed)
