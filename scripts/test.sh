@@ -50,9 +50,15 @@ cmake --install build/test --prefix "$PREFIX/install" >/dev/null
 cmake -S tests/packaging -B "$PREFIX/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$PREFIX/install" >/dev/null
 cmake --build "$PREFIX/consumer" -j "$JOBS"
 "$PREFIX/consumer/consumer"
+cmake -S examples -B "$PREFIX/examples" -G Ninja -DCMAKE_PREFIX_PATH="$PREFIX/install" >/dev/null
+cmake --build "$PREFIX/examples" -j "$JOBS"
+for exe in "$PREFIX"/examples/[0-9][0-9]_*; do echo "--- $(basename "$exe")"; "$exe" >/dev/null; done
 
 step "Python package (pip install .)"
 "$PY" -m pip install -q --disable-pip-version-check --no-build-isolation .
+
+step "Python examples"
+for ex in examples/[0-9][0-9]_*.py; do echo "--- $ex"; "$PY" "$ex" >/dev/null; done
 
 step "Python tests (pytest)"
 # Run from outside the source tree so the installed package (not python/) is imported.

@@ -152,6 +152,11 @@ def chain_from_urdf(path_or_xml, base_link: str, tip_link: str) -> dict:
         if parent is None or child is None:
             raise InvalidArgumentError(f"URDF joint {j.get('name')!r}: expected <parent> and <child>, got neither or one")
         child_name = child.get("link")
+        for role, link_name in (("parent", parent.get("link")), ("child", child_name)):
+            if link_name not in links:
+                raise InvalidArgumentError(
+                    f"URDF joint {j.get('name')!r}: expected its {role} to name a <link>, got {link_name!r}"
+                )
         if child_name in joint_to_child:
             raise InvalidArgumentError(f"URDF: link {child_name!r} expected one parent joint, got two (not a tree)")
         joint_to_child[child_name] = j

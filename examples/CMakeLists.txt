@@ -1,0 +1,10 @@
+# The C++ examples, built against an installed directik (find_package), like any user project.
+cmake_minimum_required(VERSION 3.18)
+project(directik_examples LANGUAGES CXX)
+find_package(directik 0.1 REQUIRED CONFIG)
+file(GLOB examples CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/[0-9][0-9]_*.cpp)
+foreach(src IN LISTS examples)
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE directik::directik)
+endforeach()

@@ -1,0 +1,116 @@
+"""Property-based abuse of the public API (hypothesis, bounded examples): every call either
+returns a well-formed finite result or raises a documented exception — never crashes,
+hangs or returns garbage."""
+
+import json
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from hypothesis.extra import numpy as hnp
+
+import directik
+from conftest import DATA
+from directik import InvalidArgumentError
+
+SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+PUMA = directik.robots.load("puma560")
+DOCUMENTED = (InvalidArgumentError, TypeError)
+
+floats_any = st.floats(allow_nan=True, allow_infinity=True, width=64)
+_shapes = hnp.array_shapes(min_dims=0, max_dims=3, min_side=0, max_side=8)
+arrays_any = st.one_of(
+    hnp.arrays(np.float64, _shapes, elements=floats_any),
+    hnp.arrays(np.float32, _shapes, elements=st.floats(allow_nan=True, allow_infinity=True, width=32)),
+    hnp.arrays(np.int64, _shapes, elements=st.integers(-10, 10)),
+    st.just(np.array(["a"] * 6)),
+    st.lists(st.floats(allow_nan=True), max_size=8),
+)
+
+
+def _well_formed_pose(T):
+    return T.shape == (4, 4) and np.all(np.isfinite(T)) and np.allclose(T[:3, :3].T @ T[:3, :3], np.eye(3), atol=1e-9)
+
+
+@SETTINGS
+@given(q=arrays_any)
+def test_kinematics_on_arbitrary_arrays(q):
+    for call in (PUMA.fk, PUMA.jacobian, lambda x: PUMA.jdot_qd(x, x), PUMA.link_frames):
+        try:
+            out = call(q)
+        except DOCUMENTED:
+            continue
+        assert np.all(np.isfinite(out))
+        if call is PUMA.fk and np.ndim(q) == 1:
+            assert _well_formed_pose(out)
+
+
+@SETTINGS
+@given(q=hnp.arrays(np.float64, 6, elements=st.floats(-1e6, 1e6)))
+def test_huge_joint_values_stay_rigid(q):
+    assert _well_formed_pose(PUMA.fk(q))
+
+
+@SETTINGS
+@given(
+    rows=st.lists(
+        st.tuples(floats_any, floats_any, floats_any, floats_any, st.sampled_from(["R", "P", "x", 3])),
+        min_size=0, max_size=8,
+    ),
+    lower=st.none() | hnp.arrays(np.float64, st.integers(0, 8), elements=floats_any),
+    upper=st.none() | hnp.arrays(np.float64, st.integers(0, 8), elements=floats_any),
+)
+def test_dh_loader_on_arbitrary_tables(rows, lower, upper):
+    try:
+        robot = directik.Robot.from_modified_dh(rows, lower, upper)
+    except DOCUMENTED:
+        return
+    assert robot.dof == len(rows)
+    assert np.all(robot.lower <= robot.upper)
+    assert _well_formed_pose(robot.fk(np.zeros(robot.dof)))
+
+
+@SETTINGS
+@given(M=hnp.arrays(np.float64, st.sampled_from([(4, 4), (3, 4), (4,), (16,)]), elements=floats_any))
+def test_arbitrary_base_transform(M):
+    try:
+        robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], base=M)
+    except DOCUMENTED:
+        return
+    assert _well_formed_pose(robot.base)
+
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.floats(allow_nan=False) | st.text(max_size=5) | st.integers(),
+    lambda children: st.lists(children, max_size=4) | st.dictionaries(st.text(max_size=8), children, max_size=4),
+    max_leaves=20,
+)
+
+
+@SETTINGS
+@given(data=json_values, keep=st.sets(st.sampled_from(["dh", "joint_limits", "base_transform", "inertial", "gravity"])))
+def test_model_file_on_arbitrary_json(tmp_path_factory, data, keep):
+    base = json.loads((directik.robots.path("puma560")).read_text())
+    doc = {k: (data if k in keep else v) for k, v in base.items()}
+    p = tmp_path_factory.mktemp("m") / "robot.json"
+    p.write_text(json.dumps(doc))
+    try:
+        robot = directik.Robot.from_file(p)
+    except DOCUMENTED:
+        return
+    assert _well_formed_pose(robot.fk(robot.mid_configuration()))
+
+
+URDF = DATA / "urdf" / "panda.urdf"
+
+
+@SETTINGS
+@given(cut=st.integers(0, 20000), junk=st.text(max_size=20))
+def test_urdf_loader_on_truncated_and_corrupted_xml(cut, junk):
+    text = URDF.read_text()
+    broken = text[:cut] + junk + text[cut + len(junk):]
+    try:
+        robot = directik.Robot.from_urdf(broken, "panda_link0", "panda_link8")
+    except DOCUMENTED:
+        return
+    assert _well_formed_pose(robot.fk(robot.mid_configuration()))
