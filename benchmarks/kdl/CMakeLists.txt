@@ -1,0 +1,55 @@
+# Peer benchmark program for KDL (orocos_kdl): forward kinematics and the NR_JL / LMA
+# position IK solvers on the chains and targets written by benchmarks/peers.py.
+# Built on demand by benchmarks/peers.py; never part of the installed directik package.
+#
+#   cmake -S benchmarks/kdl -B build/kdl_bench -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build/kdl_bench
+#
+# When Pinocchio's CMake package is found (e.g. the PyPI `pin` wheel's cmeel prefix on
+# CMAKE_PREFIX_PATH) a second program, pin_fk_bench, times Pinocchio's C++
+# forwardKinematics on the same chains.
+cmake_minimum_required(VERSION 3.18)
+project(directik_peer_bench LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_package(orocos_kdl CONFIG QUIET)
+find_package(Eigen3 3.3 CONFIG QUIET)
+
+if(orocos_kdl_FOUND)
+  add_executable(kdl_bench kdl_bench.cpp bench_input.hpp)
+  target_include_directories(kdl_bench PRIVATE ${orocos_kdl_INCLUDE_DIRS} ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(kdl_bench PRIVATE ${orocos_kdl_LIBRARIES})
+  if(TARGET Eigen3::Eigen)
+    target_link_libraries(kdl_bench PRIVATE Eigen3::Eigen)
+  endif()
+else()
+  message(STATUS "kdl_bench: orocos_kdl CMake package (Debian liborocos-kdl-dev) not found, skipped")
+endif()
+
+option(PEER_BENCH_PINOCCHIO "Build pin_fk_bench when Pinocchio's headers are found" ON)
+set(PEER_BENCH_PIN_PREFIX "" CACHE PATH "Pinocchio prefix (e.g. the PyPI pin wheel's cmeel.prefix)")
+if(PEER_BENCH_PINOCCHIO)
+  # The pin wheel's pinocchioConfig.cmake requires urdfdom_headers, which the wheel does
+  # not ship, so find the headers directly instead.
+  find_path(PEER_BENCH_PIN_INCLUDE pinocchio/multibody.hpp HINTS ${PEER_BENCH_PIN_PREFIX}/include)
+  find_path(PEER_BENCH_BOOST_INCLUDE boost/version.hpp HINTS ${PEER_BENCH_PIN_PREFIX}/include)
+  if(PEER_BENCH_PIN_INCLUDE AND PEER_BENCH_BOOST_INCLUDE AND TARGET Eigen3::Eigen)
+    # Header-only use (no PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION): forwardKinematics is
+    # compiled here with the same flags as kdl_bench. The Boost.MPL limits are the ones
+    # Pinocchio's exported target sets.
+    add_executable(pin_fk_bench pin_fk_bench.cpp bench_input.hpp)
+    target_include_directories(pin_fk_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_include_directories(pin_fk_bench SYSTEM PRIVATE ${PEER_BENCH_PIN_INCLUDE} ${PEER_BENCH_BOOST_INCLUDE})
+    target_compile_definitions(pin_fk_bench PRIVATE BOOST_MPL_LIMIT_LIST_SIZE=30 BOOST_MPL_LIMIT_VECTOR_SIZE=30
+                               BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS BOOST_FUSION_INVOKE_MAX_ARITY=12)
+    target_link_libraries(pin_fk_bench PRIVATE Eigen3::Eigen)
+    message(STATUS "pin_fk_bench: Pinocchio headers in ${PEER_BENCH_PIN_INCLUDE}")
+  else()
+    message(STATUS "pin_fk_bench: Pinocchio headers not found, skipped")
+  endif()
+endif()

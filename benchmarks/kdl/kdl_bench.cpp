@@ -1,0 +1,248 @@
+// KDL peer benchmark: ChainFkSolverPos_recursive timing and the ChainIkSolverPos_NR_JL /
+// ChainIkSolverPos_LMA position solvers on the peer protocol's targets (DESIGN.md §5).
+//
+//   kdl_bench INPUT OUTPUT [--solvers nr_jl,lma] [--no-restart]
+//
+// INPUT is written by benchmarks/peers.py (format in bench_input.hpp). Each solve runs
+// from the given seed; while the solver has not converged and the time limit has not
+// passed, it continues (NR_JL: in chunks of iterations from its last iterate, so the
+// deadline is checked often) and, after a start's iteration budget, restarts from a
+// random configuration within limits (deterministic per target), as TRAC-IK's timed
+// KDL baseline does. The success test is applied by Python (protocol.is_success) to the
+// written joint vectors, never taken from KDL's return code.
+//
+// OUTPUT (text):
+//   fk_check K          then K rows of 16 numbers: FK at each seed (for a cross-check)
+//   fk_ns VALUE         ns per ChainFkSolverPos_recursive::JntToCart call
+//   solver NAME K       then K rows: elapsed_s kdl_rc starts q_1..q_n
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_lma.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+#include <kdl/frames.hpp>
+
+#include "bench_input.hpp"
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+KDL::Frame to_frame(const std::array<double, 16>& m) {
+  return KDL::Frame(KDL::Rotation(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]),
+                    KDL::Vector(m[3], m[7], m[11]));
+}
+
+// Flange = base * F_1 * J_1(q_1) * F_2 * J_2(q_2) ... F_n * J_n(q_n) * tool with
+// F_i = DH_Craig1989(a_{i-1}, alpha_{i-1}, d_i, theta_offset_i): RotZ(q) and TransZ(q)
+// commute with RotZ(offset) TransZ(d), so Craig's A_i = F_i * J_i(q_i). A KDL segment is
+// "joint, then f_tip", hence segment i carries joint i and F_{i+1} (the last one the tool).
+KDL::Chain make_chain(const peer_bench::Input& in) {
+  KDL::Chain chain;
+  std::vector<KDL::Frame> F;
+  for (const auto& r : in.dh) F.push_back(KDL::Frame::DH_Craig1989(r.a, r.alpha, r.d, r.theta_offset));
+  chain.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), to_frame(in.base) * F[0]));
+  for (int i = 0; i < in.dof; ++i) {
+    const KDL::Joint joint(in.dh[i].prismatic ? KDL::Joint::TransZ : KDL::Joint::RotZ);
+    const KDL::Frame tip = i + 1 < in.dof ? F[i + 1] : to_frame(in.tool);
+    chain.addSegment(KDL::Segment(joint, tip));
+  }
+  return chain;
+}
+
+void write_frame(std::FILE* out, const KDL::Frame& f) {
+  for (int r = 0; r < 3; ++r) {
+    for (int c = 0; c < 3; ++c) std::fprintf(out, "%.17g ", f.M(r, c));
+    std::fprintf(out, "%.17g ", f.p(r));
+  }
+  std::fprintf(out, "0 0 0 1\n");
+}
+
+double fk_ns(const peer_bench::Input& in, KDL::ChainFkSolverPos_recursive& fk) {
+  // Cycle over the seeds (or random configurations) so the branch predictor and sin/cos
+  // see realistic inputs; keep a sink so the loop is not optimised away.
+  std::vector<KDL::JntArray> qs;
+  std::mt19937_64 rng(12345);
+  for (int k = 0; k < 256; ++k) {
+    KDL::JntArray q(in.dof);
+    for (int i = 0; i < in.dof; ++i) {
+      double lo, hi;
+      peer_bench::finite_range(in, i, lo, hi);
+      q(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    qs.push_back(q);
+  }
+  KDL::Frame f;
+  double sink = 0.0;
+  for (int k = 0; k < 1000; ++k) fk.JntToCart(qs[k % qs.size()], f), sink += f.p.x();  // warm-up
+  double best = 1e300;
+  for (int rep = 0; rep < 5; ++rep) {  // best of 5: the box is shared
+    const auto t0 = Clock::now();
+    for (long k = 0; k < in.fk_calls; ++k) {
+      fk.JntToCart(qs[k & 255], f);
+      sink += f.p.x();
+    }
+    const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / in.fk_calls;
+    if (ns < best) best = ns;
+  }
+  if (sink == 1234.5678) std::cerr << "";  // keep sink alive
+  return best;
+}
+
+struct SolveResult {
+  double elapsed_s;
+  int rc;
+  int starts;
+  KDL::JntArray q;
+};
+
+template <class Attempt>
+SolveResult timed_solve(const peer_bench::Input& in, std::size_t target_index, bool restart, Attempt&& attempt) {
+  const int n = in.dof;
+  KDL::JntArray q_start(n), q_out(n);
+  for (int i = 0; i < n; ++i) q_start(i) = in.seeds[target_index][i];
+  std::mt19937_64 rng(0x9E3779B97F4A7C15ull ^ target_index);
+  const KDL::Frame goal = to_frame(in.targets[target_index]);
+  const auto t0 = Clock::now();
+  const auto deadline = t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(in.time_limit));
+  int rc = -1;
+  int starts = 0;
+  while (true) {
+    ++starts;
+    rc = attempt(q_start, goal, q_out, deadline);
+    if (rc >= 0 || !restart || Clock::now() >= deadline) break;
+    for (int i = 0; i < n; ++i) {
+      double lo, hi;
+      peer_bench::finite_range(in, i, lo, hi);
+      q_start(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+  }
+  const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+  return {elapsed, rc, starts, q_out};
+}
+
+void write_results(std::FILE* out, const char* name, const std::vector<SolveResult>& results) {
+  std::fprintf(out, "solver %s %zu\n", name, results.size());
+  for (const auto& r : results) {
+    std::fprintf(out, "%.9g %d %d", r.elapsed_s, r.rc, r.starts);
+    for (unsigned i = 0; i < r.q.rows(); ++i) std::fprintf(out, " %.17g", r.q(i));
+    std::fprintf(out, "\n");
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: kdl_bench INPUT OUTPUT [--solvers nr_jl,lma] [--no-restart]\n";
+    return 2;
+  }
+  std::string solvers = "nr_jl,lma";
+  bool restart = true;
+  for (int a = 3; a < argc; ++a) {
+    if (std::strcmp(argv[a], "--solvers") == 0 && a + 1 < argc) {
+      solvers = argv[++a];
+    } else if (std::strcmp(argv[a], "--no-restart") == 0) {
+      restart = false;
+    } else {
+      std::cerr << "kdl_bench: unknown argument " << argv[a] << "\n";
+      return 2;
+    }
+  }
+  peer_bench::Input in;
+  try {
+    in = peer_bench::read_input(argv[1]);
+  } catch (const std::exception& e) {
+    std::cerr << "kdl_bench: " << e.what() << "\n";
+    return 2;
+  }
+  std::FILE* out = std::fopen(argv[2], "w");
+  if (!out) {
+    std::cerr << "kdl_bench: cannot write " << argv[2] << "\n";
+    return 2;
+  }
+  const int n = in.dof;
+  const KDL::Chain chain = make_chain(in);
+  KDL::ChainFkSolverPos_recursive fk(chain);
+
+  std::fprintf(out, "fk_check %zu\n", in.seeds.size());
+  for (const auto& s : in.seeds) {
+    KDL::JntArray q(n);
+    for (int i = 0; i < n; ++i) q(i) = s[i];
+    KDL::Frame f;
+    fk.JntToCart(q, f);
+    write_frame(out, f);
+  }
+  std::fprintf(out, "fk_ns %.6g\n", in.fk_calls > 0 ? fk_ns(in, fk) : 0.0);
+  std::fflush(out);
+
+  // KDL wants finite limits; a continuous joint gets a huge range.
+  KDL::JntArray q_min(n), q_max(n);
+  for (int i = 0; i < n; ++i) {
+    q_min(i) = std::isfinite(in.lower[i]) ? in.lower[i] : -1e10;
+    q_max(i) = std::isfinite(in.upper[i]) ? in.upper[i] : 1e10;
+  }
+
+  if (solvers.find("nr_jl") != std::string::npos) {
+    // eps: every twist component below the tolerance (KDL::Equal is per component).
+    // 100 iterations per start (KDL's default), run 10 at a time to watch the deadline;
+    // NR_JL's state is q alone, so chunks continue exactly.
+    constexpr unsigned chunk = 10, per_start = 100;
+    KDL::ChainIkSolverVel_pinv vel(chain);
+    KDL::ChainIkSolverPos_NR_JL ik(chain, q_min, q_max, fk, vel, chunk, in.tolerance);
+    std::vector<SolveResult> results;
+    for (std::size_t k = 0; k < in.targets.size(); ++k) {
+      results.push_back(timed_solve(in, k, restart, [&](const KDL::JntArray& q0, const KDL::Frame& goal,
+                                                         KDL::JntArray& q_out, Clock::time_point deadline) {
+        KDL::JntArray q = q0;
+        int rc = -1;
+        for (unsigned done = 0; done < per_start; done += chunk) {
+          rc = ik.CartToJnt(q, goal, q_out);
+          if (rc >= 0 || Clock::now() >= deadline) break;
+          q = q_out;
+        }
+        return rc;
+      }));
+    }
+    write_results(out, "kdl_nr_jl", results);
+    std::fflush(out);
+  }
+  if (solvers.find("lma") != std::string::npos) {
+    // Unit task-space weights so that |weighted error| < eps implies every component
+    // below the tolerance (KDL's default weights rotation by 0.01, which accepts
+    // ~1e-3 rad). 100 iterations per start.
+    Eigen::Matrix<double, 6, 1> L;
+    L.setOnes();
+    KDL::ChainIkSolverPos_LMA ik(chain, L, in.tolerance, 100);
+    std::vector<SolveResult> results;
+    for (std::size_t k = 0; k < in.targets.size(); ++k) {
+      results.push_back(timed_solve(in, k, restart, [&](const KDL::JntArray& q0, const KDL::Frame& goal,
+                                                         KDL::JntArray& q_out, Clock::time_point) {
+        const int rc = ik.CartToJnt(q0, goal, q_out);
+        // LMA ignores joint limits: bring revolute angles into them by whole turns where
+        // possible; a solution still outside is a failed start.
+        constexpr double two_pi = 6.28318530717958647692;
+        for (int i = 0; i < n; ++i) {
+          if (!in.dh[i].prismatic) {
+            while (q_out(i) > q_max(i) && q_out(i) - two_pi >= q_min(i)) q_out(i) -= two_pi;
+            while (q_out(i) < q_min(i) && q_out(i) + two_pi <= q_max(i)) q_out(i) += two_pi;
+          }
+          if (q_out(i) < q_min(i) || q_out(i) > q_max(i)) return rc >= 0 ? -100 : rc;
+        }
+        return rc;
+      }));
+    }
+    write_results(out, "kdl_lma", results);
+  }
+  std::fclose(out);
+  return 0;
+}

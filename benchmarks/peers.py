@@ -1,0 +1,491 @@
+"""Peer IK/FK solvers for the peer protocol (DESIGN.md §5), on the same chains as directik.
+
+Every adapter has the protocol's shape `solve(T, seed) -> (q, elapsed_s)` (elapsed
+measured around one solve, single thread); the protocol, not the peer, decides success.
+Each peer is built from the robot's own modified-DH table and checked against
+`directik.Robot.fk` to 1e-10 before it is timed. A peer that is not installed gives
+`Unavailable(reason)` instead of an adapter, so callers can skip with that reason.
+
+- KDL (Debian liborocos-kdl-dev): ChainFkSolverPos_recursive, ChainIkSolverPos_NR_JL and
+  ChainIkSolverPos_LMA through the C++ program in benchmarks/kdl (built here on demand,
+  never part of the installed package). The program times each solve itself; Python
+  replays its (q, elapsed) per target.
+- Pinocchio (PyPI pin): the damped-Newton IK loop of Pinocchio's inverse-kinematics
+  example (log6 error, damped pseudo-inverse, joint-limit clamp), in Python; FK per call
+  from Python and, when its headers are there, from a C++ loop (pin_fk_bench).
+- robotics-toolbox (PyPI roboticstoolbox-python): `ETS.ik_LM`, its C++ LM solver.
+
+All peers get the protocol's 5 ms budget; on a failed start they restart from a random
+configuration within limits while time remains (TRAC-IK's timed-KDL rule; ik_LM does so
+itself through `slimit`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import importlib.util
+import os
+import pathlib
+import shutil
+import subprocess
+import tempfile
+import time
+import warnings
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+import directik
+from directik.model_file import read_model_file
+
+from protocol import TIME_LIMIT_S, TOLERANCE, finite_limits
+
+ROOT = pathlib.Path(__file__).resolve().parents[1]
+KDL_SOURCE = ROOT / "benchmarks" / "kdl"
+KDL_BUILD = ROOT / "build" / "kdl_bench"
+FK_CHECK_TOL = 1e-10
+
+Solve = Callable[[np.ndarray, np.ndarray], "tuple[np.ndarray, float]"]
+
+
+@dataclasses.dataclass(frozen=True)
+class Unavailable:
+    """A peer that cannot run here, and why (use as a pytest skip reason)."""
+
+    reason: str
+
+    def __bool__(self) -> bool:
+        return False
+
+
+# --------------------------------------------------------------------------- DH tables
+@dataclasses.dataclass(frozen=True)
+class DHChain:
+    """A robot's Craig modified-DH table, as every peer is built from it."""
+
+    name: str
+    rows: tuple  # (a_{i-1}, alpha_{i-1}, d_i, theta_offset_i, "R"|"P")
+    lower: np.ndarray
+    upper: np.ndarray
+    base: np.ndarray
+    tool: np.ndarray
+
+    @property
+    def dof(self) -> int:
+        return len(self.rows)
+
+
+def dh_chain(robot) -> DHChain:
+    """The modified-DH table of a bundled robot (read from its model file)."""
+    convention, spec = read_model_file(directik.robots.path(robot.name))
+    if convention != "modified":
+        raise ValueError(f"peers: expected a modified-DH model for {robot.name!r}, got {convention!r}")
+    rows = tuple((float(a), float(al), float(d), float(th), str(t).upper()[0]) for a, al, d, th, t in spec["rows"])
+    n = len(rows)
+    lower = np.full(n, -np.inf) if spec["lower"] is None else np.asarray(spec["lower"], float)
+    upper = np.full(n, np.inf) if spec["upper"] is None else np.asarray(spec["upper"], float)
+    base = np.eye(4) if spec["base"] is None else np.asarray(spec["base"], float)
+    tool = np.eye(4) if spec["tool"] is None else np.asarray(spec["tool"], float)
+    return DHChain(robot.name, rows, lower, upper, base, tool)
+
+
+def craig_transform(a: float, alpha: float, d: float, theta: float) -> np.ndarray:
+    """RotX(alpha) TransX(a) RotZ(theta) TransZ(d) (Craig's modified DH link transform)."""
+    ca, sa, ct, st = np.cos(alpha), np.sin(alpha), np.cos(theta), np.sin(theta)
+    return np.array([
+        [ct, -st, 0.0, a],
+        [st * ca, ct * ca, -sa, -sa * d],
+        [st * sa, ct * sa, ca, ca * d],
+        [0.0, 0.0, 0.0, 1.0],
+    ])
+
+
+def check_fk(name: str, fk: Callable[[np.ndarray], np.ndarray], robot, qs: np.ndarray) -> float:
+    """Largest |peer FK - directik FK| over qs; raises AssertionError above 1e-10."""
+    worst = max(float(np.max(np.abs(np.asarray(fk(q)) - robot.fk(q)))) for q in qs)
+    assert worst < FK_CHECK_TOL, f"{name}: FK differs from directik by {worst:.3g} on {robot.name}"
+    return worst
+
+
+def check_configurations(robot, count: int = 20, seed: int = 7) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    lo, hi = finite_limits(robot)
+    return rng.uniform(lo, hi, size=(count, robot.dof))
+
+
+class Replay:
+    """A protocol `solve` that hands out precomputed (q, elapsed) in target order.
+
+    For peers timed out of process (the KDL program): run_protocol calls it with the same
+    targets in the same order; a mismatch raises instead of pairing results wrongly.
+    """
+
+    def __init__(self, targets: np.ndarray, q: np.ndarray, elapsed_s: np.ndarray):
+        self.targets, self.q, self.elapsed_s = targets, q, elapsed_s
+        self.k = 0
+
+    def __call__(self, T: np.ndarray, seed: np.ndarray):
+        k = self.k
+        if k >= len(self.targets) or not np.array_equal(T, self.targets[k]):
+            raise AssertionError(f"Replay: call {k} does not match the targets the peer was run on")
+        self.k += 1
+        return self.q[k], float(self.elapsed_s[k])
+
+
+# --------------------------------------------------------------------------- directik
+#: directik's default solver under the protocol: the protocol's 5 ms budget and a norm
+#: tolerance of 1e-5 (which implies every component below 1e-5); nothing else changed.
+DIRECTIK_PROTOCOL_OPTIONS = {"tolerance": TOLERANCE, "max_time": TIME_LIMIT_S}
+
+
+def directik_solver(robot, **options):
+    """directik's solver (default options + DIRECTIK_PROTOCOL_OPTIONS, overridden by
+    `options`) as a protocol `solve`, or Unavailable before issue 3 lands."""
+    if not hasattr(directik, "Solver"):
+        return Unavailable("directik.Solver not available yet (issue 3: direct-search solver)")
+    solver = directik.Solver(robot, **{**DIRECTIK_PROTOCOL_OPTIONS, **options})
+
+    def solve(T, seed):
+        t0 = time.perf_counter()
+        result = solver.solve(T, seed=seed)
+        return np.asarray(result.q), time.perf_counter() - t0
+
+    solve.solver = solver
+    return solve
+
+
+# --------------------------------------------------------------------------- KDL
+def _pin_prefix() -> Optional[pathlib.Path]:
+    """The cmeel prefix of the PyPI pin wheel (holds Pinocchio's headers), if installed."""
+    spec = importlib.util.find_spec("pinocchio")
+    if spec is None or spec.origin is None:
+        return None
+    for parent in pathlib.Path(spec.origin).resolve().parents:
+        if (parent / "include" / "pinocchio" / "multibody.hpp").is_file():
+            return parent
+    return None
+
+
+_BUILT: dict = {}
+
+
+def build_kdl_bench(build_dir: Optional[os.PathLike] = None, jobs: int = 2):
+    """Configure and build benchmarks/kdl (kdl_bench, and pin_fk_bench where Pinocchio's
+    headers exist) once per process; returns the build directory or Unavailable(reason).
+
+    The build directory defaults to build/kdl_bench (or $DIRECTIK_KDL_BENCH_BUILD)."""
+    build = pathlib.Path(build_dir or os.environ.get("DIRECTIK_KDL_BENCH_BUILD") or KDL_BUILD)
+    if build not in _BUILT:
+        _BUILT[build] = _build(build, jobs)
+    return _BUILT[build]
+
+
+def _build(build: pathlib.Path, jobs: int):
+    cmake = shutil.which("cmake")
+    if cmake is None:
+        return Unavailable("cmake not found: cannot build the KDL benchmark program")
+    exe = build / "kdl_bench"
+    sources = list(KDL_SOURCE.iterdir())
+    if exe.is_file() and all(exe.stat().st_mtime >= s.stat().st_mtime for s in sources):
+        return build
+    args = [cmake, "-S", str(KDL_SOURCE), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"]
+    if shutil.which("ninja"):
+        args += ["-G", "Ninja"] if not (build / "CMakeCache.txt").exists() else []
+    prefix = _pin_prefix()
+    if prefix is not None:
+        args.append(f"-DPEER_BENCH_PIN_PREFIX={prefix}")
+    for step in (args, [cmake, "--build", str(build), "-j", str(jobs)]):
+        proc = subprocess.run(step, capture_output=True, text=True)
+        if proc.returncode != 0:
+            tail = (proc.stdout + proc.stderr).strip().splitlines()[-6:]
+            return Unavailable("building benchmarks/kdl failed: " + " | ".join(tail))
+    if not exe.is_file():
+        return Unavailable("KDL (orocos_kdl CMake package, Debian liborocos-kdl-dev) not found")
+    return build
+
+
+def _fmt(values) -> str:
+    return " ".join(repr(float(v)) for v in np.ravel(values))
+
+
+def write_bench_input(path, chain: DHChain, targets: np.ndarray, seeds: np.ndarray, fk_calls: int) -> None:
+    """The plain-text input of kdl_bench / pin_fk_bench (format in benchmarks/kdl/bench_input.hpp)."""
+    lines = ["directik-peer-bench 1", f"dof {chain.dof}", f"base {_fmt(chain.base)}", f"tool {_fmt(chain.tool)}", "dh"]
+    lines += [f"{_fmt(r[:4])} {r[4]}" for r in chain.rows]
+    lines += [
+        f"lower {_fmt(chain.lower)}",
+        f"upper {_fmt(chain.upper)}",
+        f"tolerance {TOLERANCE!r}",
+        f"time_limit {TIME_LIMIT_S!r}",
+        f"fk_calls {int(fk_calls)}",
+        f"targets {len(targets)}",
+    ]
+    lines += [f"{_fmt(T)} {_fmt(s)}" for T, s in zip(targets, seeds)]
+    pathlib.Path(path).write_text("\n".join(lines) + "\n", encoding="ascii")
+
+
+@dataclasses.dataclass
+class KdlRun:
+    """One kdl_bench run: FK ns per call and per-solver results in target order."""
+
+    fk_ns: float
+    fk_max_error: float
+    q: dict  # solver name -> (K, n)
+    elapsed_s: dict  # solver name -> (K,)
+    starts: dict  # solver name -> (K,) number of starts (1 + restarts)
+
+    def solve(self, name: str, targets: np.ndarray) -> Replay:
+        return Replay(targets, self.q[name], self.elapsed_s[name])
+
+
+def _parse_output(text: str, robot, seeds: np.ndarray):
+    tok = text.split()
+    pos = 0
+    fk = None
+    fk_ns = float("nan")
+    q, el, st = {}, {}, {}
+    while pos < len(tok):
+        key = tok[pos]
+        if key == "fk_check":
+            k = int(tok[pos + 1])
+            fk = np.array(tok[pos + 2: pos + 2 + 16 * k], float).reshape(k, 4, 4)
+            pos += 2 + 16 * k
+        elif key == "fk_ns":
+            fk_ns = float(tok[pos + 1])
+            pos += 2
+        elif key == "solver":
+            name, k = tok[pos + 1], int(tok[pos + 2])
+            width = 3 + robot.dof
+            rows = np.array(tok[pos + 3: pos + 3 + width * k], float).reshape(k, width)
+            el[name], st[name], q[name] = rows[:, 0], rows[:, 2].astype(int), rows[:, 3:]
+            pos += 3 + width * k
+        else:
+            raise ValueError(f"peer bench output: unexpected token {key!r}")
+    if fk is None:
+        raise ValueError("peer bench output: no fk_check block")
+    err = float(np.max(np.abs(fk - robot.fk(seeds)))) if len(seeds) else 0.0
+    return fk_ns, err, q, el, st
+
+
+def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str] = ("nr_jl", "lma"),
+            fk_calls: int = 200_000, restart: bool = True):
+    """Run kdl_bench on these targets/seeds; returns KdlRun or Unavailable.
+
+    Raises AssertionError when KDL's FK of the chain differs from directik's by > 1e-10."""
+    build = build_kdl_bench()
+    if not build:
+        return build
+    chain = dh_chain(robot)
+    with tempfile.TemporaryDirectory(prefix="kdl_bench_") as tmp:
+        inp, out = pathlib.Path(tmp, "input.txt"), pathlib.Path(tmp, "output.txt")
+        write_bench_input(inp, chain, targets, seeds, fk_calls)
+        cmd = [str(build / "kdl_bench"), str(inp), str(out), "--solvers", ",".join(solvers) or "none"]
+        if not restart:
+            cmd.append("--no-restart")
+        proc = subprocess.run(cmd, capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"kdl_bench failed ({proc.returncode}): {proc.stderr.strip()}")
+        fk_ns, err, q, el, st = _parse_output(out.read_text(), robot, seeds)
+    assert err < FK_CHECK_TOL, f"KDL: FK differs from directik by {err:.3g} on {robot.name}"
+    return KdlRun(fk_ns, err, {f"kdl_{k}" if not k.startswith("kdl_") else k: v for k, v in q.items()},
+                  {k: v for k, v in el.items()}, st)
+
+
+def pin_fk_ns_cpp(robot, fk_calls: int = 200_000):
+    """Pinocchio C++ forwardKinematics ns per call (pin_fk_bench), or Unavailable."""
+    build = build_kdl_bench()
+    if not build:
+        return build
+    exe = build / "pin_fk_bench"
+    if not exe.is_file():
+        return Unavailable("pin_fk_bench not built (Pinocchio headers from the pin wheel not found)")
+    seeds = check_configurations(robot)
+    with tempfile.TemporaryDirectory(prefix="pin_fk_") as tmp:
+        inp, out = pathlib.Path(tmp, "input.txt"), pathlib.Path(tmp, "output.txt")
+        write_bench_input(inp, dh_chain(robot), robot.fk(seeds), seeds, fk_calls)
+        proc = subprocess.run([str(exe), str(inp), str(out)], capture_output=True, text=True)
+        if proc.returncode != 0:
+            raise RuntimeError(f"pin_fk_bench failed ({proc.returncode}): {proc.stderr.strip()}")
+        fk_ns, err, _, _, _ = _parse_output(out.read_text(), robot, seeds)
+    assert err < FK_CHECK_TOL, f"Pinocchio (C++): FK differs from directik by {err:.3g} on {robot.name}"
+    return fk_ns
+
+
+# --------------------------------------------------------------------------- Pinocchio
+def _import_pin():
+    if importlib.util.find_spec("pinocchio") is None:
+        return Unavailable("Pinocchio not installed (pip install pin)")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import pinocchio
+
+    return pinocchio
+
+
+class PinModel:
+    """A Pinocchio model of the DH chain: one z joint per row placed at base*F_1, F_2, ...
+    (F_i = craig_transform(a, alpha, d, offset)); the tool is the fixed `tool` SE3 on the
+    last joint. `fk(q)` gives the flange pose (checked against directik on construction)."""
+
+    def __init__(self, pin, robot):
+        self.pin = pin
+        chain = dh_chain(robot)
+        model = pin.Model()
+        parent = 0
+        for i, (a, alpha, d, offset, kind) in enumerate(chain.rows):
+            placement = craig_transform(a, alpha, d, offset)
+            if i == 0:
+                placement = chain.base @ placement
+            joint = pin.JointModelPZ() if kind == "P" else pin.JointModelRZ()
+            lo, hi = np.array([chain.lower[i]]), np.array([chain.upper[i]])
+            big = np.array([1e10])
+            parent = model.addJoint(parent, joint, pin.SE3(placement), f"joint{i + 1}",
+                                    big, big, np.where(np.isfinite(lo), lo, -1e10), np.where(np.isfinite(hi), hi, 1e10))
+        self.model, self.data = model, model.createData()
+        self.joint_id = parent
+        self.tool = pin.SE3(chain.tool)
+        self.tool_inv = self.tool.inverse()
+        self.robot = robot
+        check_fk("Pinocchio", self.fk, robot, check_configurations(robot))
+
+    def fk(self, q: np.ndarray) -> np.ndarray:
+        self.pin.forwardKinematics(self.model, self.data, q)
+        return (self.data.oMi[self.joint_id] * self.tool).homogeneous
+
+
+def pin_model(robot):
+    pin = _import_pin()
+    if not pin:
+        return pin
+    return PinModel(pin, robot)
+
+
+def pin_fk_call(pm: PinModel) -> Callable[[np.ndarray], None]:
+    """One Pinocchio FK per call from Python: forwardKinematics then the flange SE3."""
+    pin, model, data, jid, tool = pm.pin, pm.model, pm.data, pm.joint_id, pm.tool
+
+    def fk(q):
+        pin.forwardKinematics(model, data, q)
+        return data.oMi[jid] * tool
+
+    return fk
+
+
+def pin_ik_solver(robot, eps: float = 1e-6, damp: float = 1e-6, iterations_per_start: int = 20,
+                  time_limit_s: float = TIME_LIMIT_S, seed: int = 0):
+    """Pinocchio's damped-Newton IK example as a protocol `solve`, or Unavailable.
+
+    Per iteration: forwardKinematics, err = log6(oMi^-1 * oMdes) (local frame),
+    J = -Jlog6(iMd^-1) * computeJointJacobian, v = -J^T (J J^T + damp I)^-1 err,
+    q <- clamp(integrate(q, v), limits) (full step: the example's DT = 0.1 is only for
+    illustration). Stops at |err| < eps (so every component is below it), restarts from
+    a random configuration within limits after `iterations_per_start`, and gives up at
+    the time limit. eps = 1e-6 < the protocol's 1e-5: log6's translation is not exactly
+    the world position error away from convergence.
+    """
+    pm = pin_model(robot)
+    if not pm:
+        return pm
+    pin, model, data, jid = pm.pin, pm.model, pm.data, pm.joint_id
+    lo, hi = robot.lower, robot.upper
+    flo, fhi = finite_limits(robot)
+    rng = np.random.default_rng(seed)
+    eye6 = np.eye(6)
+    tool_inv = pm.tool_inv
+
+    def solve(T, q0):
+        t0 = time.perf_counter()
+        deadline = t0 + time_limit_s
+        oMdes = pin.SE3(T) * tool_inv  # desired pose of the last joint frame
+        q = np.array(q0, dtype=float)
+        it = 0
+        while True:
+            pin.forwardKinematics(model, data, q)
+            iMd = data.oMi[jid].actInv(oMdes)
+            err = pin.log(iMd).vector
+            if np.linalg.norm(err) < eps or time.perf_counter() > deadline:
+                break
+            if it >= iterations_per_start:
+                q = rng.uniform(flo, fhi)
+                it = 0
+                continue
+            J = pin.computeJointJacobian(model, data, q, jid)
+            J = -pin.Jlog6(iMd.inverse()) @ J
+            v = -J.T @ np.linalg.solve(J @ J.T + damp * eye6, err)
+            q = np.clip(pin.integrate(model, q, v), lo, hi)
+            it += 1
+        return q, time.perf_counter() - t0
+
+    solve.model = pm
+    return solve
+
+
+# --------------------------------------------------------------------------- robotics-toolbox
+def _import_rtb():
+    if importlib.util.find_spec("roboticstoolbox") is None:
+        return Unavailable("robotics-toolbox not installed (pip install roboticstoolbox-python)")
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        import roboticstoolbox as rtb
+        from spatialmath import SE3
+
+    return rtb, SE3
+
+
+def rtb_ets(robot):
+    """An rtb ETS of the DH chain (rtb.DHRobot of RevoluteMDH/PrismaticMDH links, base,
+    tool), checked against directik's FK; or Unavailable."""
+    mods = _import_rtb()
+    if not mods:
+        return mods
+    rtb, SE3 = mods
+    chain = dh_chain(robot)
+    links = []
+    for i, (a, alpha, d, offset, kind) in enumerate(chain.rows):
+        qlim = [chain.lower[i], chain.upper[i]] if np.isfinite(chain.lower[i]) and np.isfinite(chain.upper[i]) else None
+        if kind == "P":
+            links.append(rtb.PrismaticMDH(a=a, alpha=alpha, theta=offset, offset=d, qlim=qlim))
+        else:
+            links.append(rtb.RevoluteMDH(a=a, alpha=alpha, d=d, offset=offset, qlim=qlim))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        dh = rtb.DHRobot(links, base=SE3(chain.base, check=False), tool=SE3(chain.tool, check=False), name=robot.name)
+        ets = dh.ets()
+    check_fk("robotics-toolbox", lambda q: ets.fkine(q).A, robot, check_configurations(robot))
+    return ets
+
+
+def rtb_ik_solver(robot, tol: float = 5e-11, ilimit: int = 30, slimit: int = 100):
+    """robotics-toolbox `ETS.ik_LM` (C++, Chan's damping) as a protocol `solve`, or Unavailable.
+
+    tol bounds rtb's residual E = 0.5 e^T e (e: position and angle-axis error), so
+    tol = 5e-11 means every component below 1e-5. `joint_limits=True` makes ik_LM reject
+    solutions outside the limits and restart from a random configuration (up to
+    `slimit` searches of `ilimit` iterations; it has no wall-clock limit of its own).
+    """
+    ets = rtb_ets(robot)
+    if not ets:
+        return ets
+
+    def solve(T, q0):
+        t0 = time.perf_counter()
+        sol = ets.ik_LM(T, q0=q0, ilimit=ilimit, slimit=slimit, tol=tol, joint_limits=True)
+        return np.asarray(sol.q, dtype=float), time.perf_counter() - t0
+
+    solve.ets = ets
+    return solve
+
+
+# --------------------------------------------------------------------------- registry
+def protocol_solvers(robot, targets: np.ndarray, seeds: np.ndarray, kdl_run=None) -> dict:
+    """name -> protocol `solve` or Unavailable, for directik and every peer.
+
+    KDL runs once here on (targets, seeds) (its solves are timed in C++); pass the result
+    of an earlier run_kdl as kdl_run to reuse it."""
+    out = {"directik": directik_solver(robot)}
+    kdl = kdl_run if kdl_run is not None else run_kdl(robot, targets, seeds)
+    for name in ("kdl_nr_jl", "kdl_lma"):
+        out[name] = kdl.solve(name, targets) if kdl else kdl
+    out["pin_dnewton_py"] = pin_ik_solver(robot)
+    out["rtb_ik_LM"] = rtb_ik_solver(robot)
+    return out
