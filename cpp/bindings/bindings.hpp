@@ -20,4 +20,5 @@ class SingularJacobianError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+void bind_batch(pybind11::module_& m);
 }  // namespace directik::bindings

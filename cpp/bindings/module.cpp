@@ -17,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   directik::bindings::bind_search(m);
   directik::bindings::bind_dynamics(m);
   directik::bindings::bind_rates(m);
+  directik::bindings::bind_batch(m);
 }

@@ -22,7 +22,9 @@ void DynamicsWorkspace::resize(int dof) {
   tau.setZero(n);
   rhs.setZero(n);
   M.setZero(n, n);
-  llt = Eigen::LLT<Eigen::MatrixXd>(n);
+  // Factorising the identity sizes the factor's storage and sets its status (LLT(n) leaves
+  // the status uninitialised, which a later copy or move would read).
+  llt.compute(Eigen::MatrixXd::Identity(n, n));
 }
 
 namespace detail {
@@ -133,18 +135,26 @@ void crba(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
     Io.diagonal().array() += body.mass * body.com.squaredNorm();
     Io.noalias() -= body.mass * body.com * body.com.transpose();
     if (i + 1 < n) {
+      // Only the upper triangle is formed (the matrix is symmetric), then mirrored.
       const Transform& X = ws.X[k + 1];
       const double mc = ws.mass[k + 1];
       const Vector3 hc = X.R * ws.force.col(i + 1);
-      const Matrix3 RI = X.R * ws.inertia_o[k + 1];
-      Io.noalias() += RI * X.R.transpose();
-      const double pp = X.p.squaredNorm(), ph = X.p.dot(hc);
-      Io.diagonal().array() += mc * pp + 2.0 * ph;
-      Io.noalias() -= mc * X.p * X.p.transpose();
-      Io.noalias() -= X.p * hc.transpose();
-      Io.noalias() -= hc * X.p.transpose();
+      Matrix3 IRt;
+      IRt.noalias() = ws.inertia_o[k + 1] * X.R.transpose();
+      const Vector3& p = X.p;
+      const Vector3 u = mc * p + hc;  // −m[p]×[p]× − [p]×[hc]× − [hc]×[p]× = (p·u + p·hc) 1 − p uᵀ − hc pᵀ
+      const double diag = p.dot(u) + p.dot(hc);
+      for (int a = 0; a < 3; ++a) {
+        for (int b = a; b < 3; ++b) {
+          Io(a, b) += X.R.row(a).dot(IRt.col(b)) - p[a] * u[b] - hc[a] * p[b];
+        }
+        Io(a, a) += diag;
+      }
+      Io(1, 0) = Io(0, 1);
+      Io(2, 0) = Io(0, 2);
+      Io(2, 1) = Io(1, 2);
       m += mc;
-      h += mc * X.p + hc;
+      h += u;
     }
     ws.mass[k] = m;
     ws.force.col(i) = h;
@@ -224,8 +234,7 @@ void mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<con
   detail::check_vector(model, q, "q");
   detail::check_size("M rows", model.dof(), static_cast<long>(M.rows()));
   detail::check_size("M cols", model.dof(), static_cast<long>(M.cols()));
-  detail::crba(model, ws, q, ws.M);
-  M = ws.M;
+  detail::crba(model, ws, q, M);
 }
 
 bool factorize_mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {

@@ -116,9 +116,20 @@ double JointErrorTerms::best_value(double weight, double current, double lower, 
   const double best = std::atan2(-ks, -kc);
   if (continuous) return best;
   constexpr double two_pi = 2.0 * M_PI;
-  double t = lower + std::fmod(best - lower, two_pi);
-  if (t < lower) t += two_pi;
-  if (t <= upper) return t;
+  // Of the minimiser's representatives best + 2 pi k inside the limits, take the one nearest
+  // the current value: a range wider than one turn must not send the joint a turn away.
+  const double near = best + two_pi * std::round((current - best) / two_pi);
+  double t = near;
+  if (t < lower || t > upper) {
+    const double lo_rep = near - two_pi, hi_rep = near + two_pi;
+    const bool lo_ok = lo_rep >= lower && lo_rep <= upper, hi_ok = hi_rep >= lower && hi_rep <= upper;
+    if (lo_ok && hi_ok) {
+      t = (current - lo_rep) <= (hi_rep - current) ? lo_rep : hi_rep;
+    } else {
+      t = lo_ok ? lo_rep : hi_rep;
+    }
+  }
+  if (t >= lower && t <= upper) return t;
   // The sinusoid has one minimum per turn, so on an arc without it the minimum is an end.
   const double fl = kc * std::cos(lower) + ks * std::sin(lower);
   const double fu = kc * std::cos(upper) + ks * std::sin(upper);

@@ -24,6 +24,7 @@ from ._core import (
 from .robot import Robot
 from . import robots
 from . import rates
+from .batch import BatchResult, PathResult, solve_batch, solve_path
 from .solver import Decision, ErrorFunction, JointScaling, Pattern, SolveResult, Solver, SolverOptions, Status, solve
 
 try:
@@ -32,6 +33,10 @@ except PackageNotFoundError:  # running from a source tree
     __version__ = "0+unknown"
 
 __all__ = [
+    "BatchResult",
+    "PathResult",
+    "solve_batch",
+    "solve_path",
     "DHConvention",
     "DHRow",
     "Decision",

@@ -1,0 +1,96 @@
+// solve_batch and solve_path: arrays in, arrays out, GIL released while solving.
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "convert.hpp"
+#include "directik/batch.hpp"
+#include "directik/path.hpp"
+
+namespace directik::bindings {
+
+namespace {
+
+std::vector<Transform> to_targets(const DoubleArray& a) {
+  check_shape("targets", a, {-1, 4, 4});
+  const py::ssize_t N = a.shape(0);
+  std::vector<Transform> out(static_cast<std::size_t>(N));
+  for (py::ssize_t k = 0; k < N; ++k) {
+    Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(a.data() + 16 * k);
+    const std::string what = "targets[" + std::to_string(k) + "]";
+    out[static_cast<std::size_t>(k)] = Transform::from_matrix(M, what.c_str());
+  }
+  return out;
+}
+
+template <typename T>
+py::array_t<T> to_numpy(const std::vector<T>& v) {
+  py::array_t<T> out(static_cast<py::ssize_t>(v.size()));
+  std::copy(v.begin(), v.end(), out.mutable_data());
+  return out;
+}
+
+py::dict to_dict(const BatchResult& r) {
+  std::vector<int> status(r.status.size());
+  for (std::size_t i = 0; i < status.size(); ++i) status[i] = static_cast<int>(r.status[i]);
+  py::dict d;
+  d["q"] = RowMatrixXd(r.q);
+  d["success"] = to_numpy(r.success).attr("astype")("bool");
+  d["status"] = to_numpy(status);
+  d["position_error"] = Eigen::VectorXd(r.position_error);
+  d["orientation_error"] = Eigen::VectorXd(r.orientation_error);
+  d["elapsed"] = Eigen::VectorXd(r.elapsed);
+  d["evaluations"] = to_numpy(r.evaluations);
+  d["restarts"] = to_numpy(r.restarts);
+  return d;
+}
+
+}  // namespace
+
+void bind_batch(py::module_& m) {
+  m.def(
+      "solve_batch",
+      [](std::shared_ptr<Model> model, const SolverOptions& options, const DoubleArray& targets,
+         const py::object& seeds, int threads) {
+        std::vector<Transform> T = to_targets(targets);
+        RowMatrixXd S;
+        if (!seeds.is_none()) {
+          DoubleArray s = DoubleArray::ensure(seeds);
+          if (!s) throw InvalidArgument("seeds: expected a float array of shape (N, n)");
+          check_shape("seeds", s, {static_cast<py::ssize_t>(T.size()), model->dof()});
+          S = Eigen::Map<const RowMatrixXd>(s.data(), s.shape(0), s.shape(1));
+        }
+        BatchResult r;
+        {
+          py::gil_scoped_release release;
+          r = solve_batch(model, options, T, S, threads);
+        }
+        py::dict d = to_dict(r);
+        d["threads"] = batch_thread_count(threads, static_cast<long>(T.size()));
+        return d;
+      },
+      py::arg("model"), py::arg("options"), py::arg("targets"), py::arg("seeds") = py::none(),
+      py::arg("threads") = 0,
+      "Core of directik.solve_batch: solves (N, 4, 4) targets on a thread pool; returns a dict of arrays.");
+  m.def(
+      "solve_path",
+      [](std::shared_ptr<Model> model, const SolverOptions& options, const DoubleArray& targets,
+         const DoubleArray& seed, double max_joint_step) {
+        std::vector<Transform> T = to_targets(targets);
+        Eigen::VectorXd q0 = to_vector(seed, model->dof(), "seed");
+        PathResult r;
+        {
+          py::gil_scoped_release release;
+          r = solve_path(model, options, T, q0, max_joint_step);
+        }
+        py::dict d = to_dict(r.points);
+        d["jump"] = to_numpy(r.jump).attr("astype")("bool");
+        d["joint_step"] = Eigen::VectorXd(r.joint_step);
+        d["total_time"] = r.total_time;
+        return d;
+      },
+      py::arg("model"), py::arg("options"), py::arg("targets"), py::arg("seed"), py::arg("max_joint_step"),
+      "Core of directik.solve_path: warm-started solves along (N, 4, 4) targets; returns a dict of arrays.");
+}
+
+}  // namespace directik::bindings

@@ -1,0 +1,72 @@
+#include "directik/path.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include "directik/error.hpp"
+
+namespace directik {
+
+namespace {
+
+double joint_distance(const Model& model, int i, double a, double b) {
+  double d = a - b;
+  if (model.is_continuous(i)) d = std::remainder(d, 2.0 * M_PI);
+  return std::abs(d);
+}
+
+}  // namespace
+
+PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+                      const std::vector<Transform>& targets, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                      double max_joint_step) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const long N = static_cast<long>(targets.size());
+  const int n = model->dof();
+  if (!(max_joint_step > 0.0) || !std::isfinite(max_joint_step)) {
+    throw InvalidArgument("max_joint_step: expected a finite value > 0, got " + std::to_string(max_joint_step));
+  }
+  model->check_configuration(seed, "seed");
+  if (!model->within_limits(seed)) throw InvalidArgument("seed: expected a configuration within the joint limits");
+  Solver solver(model, options);
+
+  PathResult out;
+  BatchResult& p = out.points;
+  p.q.resize(N, n);
+  p.success.assign(static_cast<std::size_t>(N), 0);
+  p.status.assign(static_cast<std::size_t>(N), Status::LocalMinimum);
+  p.position_error.resize(N);
+  p.orientation_error.resize(N);
+  p.elapsed.resize(N);
+  p.evaluations.assign(static_cast<std::size_t>(N), 0);
+  p.restarts.assign(static_cast<std::size_t>(N), 0);
+  out.jump.assign(static_cast<std::size_t>(N), 0);
+  out.joint_step.resize(N);
+
+  Eigen::VectorXd base = seed, previous = seed;
+  SolveResult r;
+  r.q.resize(n);
+  r.step.resize(n);
+  for (long k = 0; k < N; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    solver.solve(targets[i], base, r);
+    p.q.row(k) = r.q.transpose();
+    p.success[i] = r.success ? 1 : 0;
+    p.status[i] = r.status;
+    p.position_error[k] = r.position_error;
+    p.orientation_error[k] = r.orientation_error;
+    p.elapsed[k] = r.elapsed;
+    p.evaluations[i] = r.evaluations;
+    p.restarts[i] = r.restarts;
+    double step = 0.0;
+    for (int j = 0; j < n; ++j) step = std::max(step, joint_distance(*model, j, r.q[j], previous[j]));
+    out.joint_step[k] = step;
+    out.jump[i] = step > max_joint_step ? 1 : 0;
+    previous = r.q;
+    if (r.success) base = r.q;  // the robot's current configuration is the next base point
+  }
+  out.total_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace directik

@@ -1,0 +1,186 @@
+"""Many targets at once (`solve_batch`, a C++ thread pool) and paths (`solve_path`,
+warm-started from the previous solution). Both return arrays, not N Python objects.
+
+Thread safety: a Robot may be shared by any number of threads; each `Solver` must be used
+by one thread at a time. `solve_batch` makes one Solver (one workspace) per worker thread.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Optional
+
+import numpy as np
+
+from . import _core
+from ._core import InvalidArgumentError, Status
+from .solver import make_options
+
+__all__ = ["BatchResult", "PathResult", "solve_batch", "solve_path"]
+
+
+@dataclasses.dataclass(frozen=True)
+class BatchResult:
+    """Per-target outcomes of `solve_batch` (N targets, n joints).
+
+    Attributes
+    ----------
+    q : (N, n) float array
+        Best joint vector found for each target (within limits).
+    success : (N,) bool array
+    status : (N,) int array
+        `directik.Status` values; `statuses()` gives the enum members.
+    position_error : (N,) float array, m
+    orientation_error : (N,) float array, rad
+    elapsed : (N,) float array, s per solve
+    evaluations : (N,) int array
+    restarts : (N,) int array
+    threads : int
+        Worker threads used.
+    """
+
+    q: np.ndarray
+    success: np.ndarray
+    status: np.ndarray
+    position_error: np.ndarray
+    orientation_error: np.ndarray
+    elapsed: np.ndarray
+    evaluations: np.ndarray
+    restarts: np.ndarray
+    threads: int = 1
+
+    def statuses(self) -> list:
+        """`status` as a list of `directik.Status` members."""
+        return [Status(int(s)) for s in self.status]
+
+    @property
+    def solve_rate(self) -> float:
+        return float(np.mean(self.success)) if len(self.success) else 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class PathResult(BatchResult):
+    """Per-point outcomes of `solve_path`: those of `BatchResult` plus
+
+    Attributes
+    ----------
+    jump : (N,) bool array
+        True where the solution moved more than max_joint_step from its predecessor (point 0: from the seed).
+    joint_step : (N,) float array
+        Largest joint change from the predecessor (rad / m; continuous joints wrapped).
+    total_time : float
+        Seconds for the whole path.
+    """
+
+    jump: np.ndarray = None  # type: ignore[assignment]
+    joint_step: np.ndarray = None  # type: ignore[assignment]
+    total_time: float = 0.0
+
+
+def _targets(targets: Any) -> np.ndarray:
+    a = np.asarray(targets, dtype=float)
+    if a.shape == (4, 4):
+        a = a[None]
+    return np.ascontiguousarray(a)
+
+
+def solve_batch(
+    robot: _core.Model,
+    targets: Any,
+    seeds: Optional[Any] = None,
+    *,
+    threads: Optional[int] = None,
+    progress: bool = False,
+    chunk_size: int = 1000,
+    **options: Any,
+) -> BatchResult:
+    """Solve many IK targets on a C++ thread pool (GIL released, one workspace per thread).
+
+    Results are identical to solving the targets one by one with `directik.solve` and the same
+    options (every solve reseeds its restart generator from ``rng_seed``), except where a solve
+    runs into ``max_time``, which depends on the machine's load.
+
+    Parameters
+    ----------
+    robot : Robot
+    targets : (N, 4, 4) array
+        Desired flange poses (rigid transforms).
+    seeds : (N, n) array, optional
+        Start per target (within limits); default the mid-point of the limits.
+    threads : int, optional
+        Worker threads; default all cores.
+    progress : bool
+        Show a tqdm progress bar (only if tqdm is installed), solving in chunks of `chunk_size`.
+    **options
+        Solver options, as for `directik.Solver`.
+
+    Raises
+    ------
+    InvalidArgumentError
+        Bad shapes, a non-rigid target, a seed outside the limits, an unknown option.
+    """
+    T = _targets(targets)
+    opts = make_options(**options)
+    nthreads = 0 if threads is None else int(threads)
+    if threads is not None and nthreads < 1:
+        raise InvalidArgumentError(f"threads: expected >= 1 or None, got {threads!r}")
+    if chunk_size < 1:
+        raise InvalidArgumentError(f"chunk_size: expected >= 1, got {chunk_size!r}")
+    S = None if seeds is None else np.ascontiguousarray(np.asarray(seeds, dtype=float))
+    bar = None
+    if progress:
+        try:
+            from tqdm import tqdm
+        except ImportError:
+            tqdm = None
+        if tqdm is not None:
+            bar = tqdm(total=len(T), unit="target")
+    parts = []
+    step = len(T) if bar is None else chunk_size
+    for start in range(0, max(len(T), 1), max(step, 1)):
+        stop = min(start + step, len(T))
+        if S is not None and S.ndim == 2 and S.shape[0] == len(T):
+            seed_part = S[start:stop]
+        else:
+            seed_part = S  # wrong shapes are reported by the core with the full shape
+        parts.append(_core.solve_batch(robot, opts, T[start:stop], seed_part, nthreads))
+        if bar is not None:
+            bar.update(stop - start)
+        if stop >= len(T):
+            break
+    if bar is not None:
+        bar.close()
+    merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0] if k != "threads"}
+    return BatchResult(threads=max(p["threads"] for p in parts), **merged)
+
+
+def solve_path(
+    robot: _core.Model,
+    targets: Any,
+    seed: Any,
+    *,
+    max_joint_step: float = 0.5,
+    **options: Any,
+) -> PathResult:
+    """Solve a sequence of poses, each warm-started from the previous solution.
+
+    The source's base point is the robot's current configuration: point k starts from the
+    solution of the last point that converged (point 0 from `seed`). Points whose solution
+    moves more than `max_joint_step` (rad / m, any joint) from the predecessor are flagged in
+    `jump`.
+
+    Parameters
+    ----------
+    robot : Robot
+    targets : (N, 4, 4) array
+    seed : (n,) array
+        The robot's configuration before the path (within limits).
+    max_joint_step : float
+        Jump threshold, > 0.
+    **options
+        Solver options, as for `directik.Solver`. For tracking, ``restarts=0`` keeps the
+        solution on the seed's branch (a restart may land on another branch: a jump).
+    """
+    T = _targets(targets)
+    r = _core.solve_path(robot, make_options(**options), T, np.asarray(seed, dtype=float), float(max_joint_step))
+    return PathResult(**r)

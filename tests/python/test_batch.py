@@ -1,0 +1,171 @@
+"""solve_batch (thread pool), solve_path (warm-started tracking), concurrency and
+unreachable targets."""
+
+import threading
+
+import numpy as np
+import pytest
+
+import directik
+from conftest import random_configurations
+from directik import InvalidArgumentError
+
+# A generous time budget keeps every solve deterministic (no solve ends on the clock).
+OPTS = dict(max_time=2.0, rng_seed=7)
+
+
+@pytest.fixture(scope="module")
+def ur5():
+    return directik.robots.load("ur5")
+
+
+@pytest.fixture(scope="module")
+def targets(ur5):
+    return ur5.fk(random_configurations(ur5, 60, seed=11))
+
+
+def _same(result, sequential):
+    np.testing.assert_array_equal(result.q, np.array([r.q for r in sequential]))
+    np.testing.assert_array_equal(result.success, [r.success for r in sequential])
+    np.testing.assert_array_equal(result.statuses(), [r.status for r in sequential])
+    np.testing.assert_array_equal(result.evaluations, [r.evaluations for r in sequential])
+
+
+def test_batch_equals_sequential_solves(ur5, targets):
+    solver = directik.Solver(ur5, **OPTS)
+    sequential = [solver.solve(T) for T in targets]
+    for threads in (1, 2, 3):
+        result = directik.solve_batch(ur5, targets, threads=threads, **OPTS)
+        assert result.threads == threads
+        _same(result, sequential)
+    assert result.solve_rate >= 0.95
+    ok = result.success
+    assert np.all(result.position_error[ok] <= 1e-6) and np.all(result.orientation_error[ok] <= 1e-6)
+
+
+def test_batch_with_seeds_equals_sequential(ur5, targets):
+    seeds = random_configurations(ur5, len(targets), seed=12)
+    solver = directik.Solver(ur5, **OPTS)
+    sequential = [solver.solve(T, s) for T, s in zip(targets, seeds)]
+    _same(directik.solve_batch(ur5, targets, seeds, threads=2, **OPTS), sequential)
+
+
+def test_batch_in_progress_chunks_equals_one_call(ur5, targets):
+    whole = directik.solve_batch(ur5, targets, threads=2, **OPTS)
+    chunked = directik.solve_batch(ur5, targets, threads=2, progress=True, chunk_size=7, **OPTS)
+    np.testing.assert_array_equal(whole.q, chunked.q)
+
+
+def test_python_threads_sharing_one_robot(ur5, targets):
+    expected = [directik.Solver(ur5, **OPTS).solve(T).q for T in targets]
+    got = [None] * len(targets)
+    errors = []
+
+    def worker(indices):
+        solver = directik.Solver(ur5, **OPTS)  # one Solver per thread, the Robot shared
+        try:
+            for k in indices:
+                got[k] = solver.solve(targets[k]).q
+        except Exception as exc:  # pragma: no cover - reported below
+            errors.append(exc)
+
+    threads = [threading.Thread(target=worker, args=(range(t, len(targets), 6),)) for t in range(6)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    for e, g in zip(expected, got):
+        np.testing.assert_array_equal(e, g)
+
+
+def _rot_z(a):
+    c, s = np.cos(a), np.sin(a)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+
+
+def _line(T0, direction, length, count):
+    out = np.repeat(T0[None], count, axis=0)
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    out[:, :3, 3] += np.linspace(0, length, count)[:, None] * d
+    return out
+
+
+def _circle(T0, radius, count):
+    out = np.repeat(T0[None], count, axis=0)
+    t = np.linspace(0, 2 * np.pi, count)
+    out[:, 0, 3] += radius * (np.cos(t) - 1.0)
+    out[:, 1, 3] += radius * np.sin(t)
+    return out
+
+
+PATH_CASES = {
+    "ur5": np.array([0.3, -1.2, 1.5, -1.9, -1.57, 0.2]),
+    "panda": np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(PATH_CASES))
+@pytest.mark.parametrize("shape", ["line", "circle"])
+def test_path_is_tracked_without_jumps(name, shape):
+    robot = directik.robots.load(name)
+    q0 = PATH_CASES[name]
+    T0 = robot.fk(q0)
+    targets = _line(T0, (1.0, 0.5, -0.5), 0.2, 60) if shape == "line" else _circle(T0, 0.1, 80)
+    result = directik.solve_path(robot, targets, q0, max_joint_step=0.2, **OPTS)
+    assert result.success.all(), result.statuses()
+    assert not result.jump.any(), result.joint_step.max()
+    assert np.all(result.joint_step <= 0.2)
+    assert np.all(result.position_error <= 1e-6)
+    assert result.total_time > 0
+    np.testing.assert_allclose(robot.fk(result.q)[:, :3, 3], targets[:, :3, 3], atol=1e-6)
+
+
+def test_path_flags_a_jump(ur5):
+    q0 = PATH_CASES["ur5"]
+    far = random_configurations(ur5, 1, seed=13)[0]
+    targets = np.stack([ur5.fk(q0), ur5.fk(far)])
+    result = directik.solve_path(ur5, targets, q0, max_joint_step=0.1, **OPTS)
+    assert not result.jump[0]
+    assert result.jump[1] == (result.joint_step[1] > 0.1)
+    assert result.jump[1]
+
+
+def test_unreachable_target_fails_within_budget_with_best_configuration(ur5):
+    T = np.eye(4)
+    T[:3, 3] = (3.0, 0.0, 0.5)  # the UR5 reaches about 0.85 m
+    budget = 0.05
+    result = directik.solve(ur5, T, max_time=budget)
+    assert not result.success
+    assert result.status != directik.Status.Converged
+    assert result.elapsed < budget + 0.05
+    assert ur5.within_limits(result.q)
+    # The best configuration found stretches towards the target: far better than the seed.
+    seed_distance = np.linalg.norm(ur5.fk(ur5.mid_configuration())[:3, 3] - T[:3, 3])
+    assert result.position_error < seed_distance
+    assert result.position_error == pytest.approx(np.linalg.norm(ur5.fk(result.q)[:3, 3] - T[:3, 3]), abs=1e-12)
+    batch = directik.solve_batch(ur5, np.stack([T, T]), max_time=budget)
+    assert not batch.success.any()
+
+
+def test_batch_and_path_bad_input(ur5, targets):
+    with pytest.raises(InvalidArgumentError, match=r"targets: expected shape \(N, 4, 4\), got \(3, 4\)"):
+        directik.solve_batch(ur5, np.zeros((3, 4)))
+    bad = targets.copy()
+    bad[2, 0, 0] = 3.0
+    with pytest.raises(InvalidArgumentError, match=r"targets\[2\]: expected an orthonormal rotation"):
+        directik.solve_batch(ur5, bad)
+    with pytest.raises(InvalidArgumentError, match=r"seeds: expected shape \(60, 6\), got \(60, 5\)"):
+        directik.solve_batch(ur5, targets, np.zeros((60, 5)))
+    seeds = np.zeros((60, 6))
+    seeds[4, 1] = 100.0
+    with pytest.raises(InvalidArgumentError, match="row 4 outside"):
+        directik.solve_batch(ur5, targets, seeds)
+    with pytest.raises(InvalidArgumentError, match="threads: expected >= 1"):
+        directik.solve_batch(ur5, targets, threads=0)
+    with pytest.raises(InvalidArgumentError, match="unknown option 'tolerence'"):
+        directik.solve_batch(ur5, targets, tolerence=1e-3)
+    with pytest.raises(InvalidArgumentError, match="max_joint_step: expected a finite value > 0, got -1"):
+        directik.solve_path(ur5, targets[:3], np.zeros(6), max_joint_step=-1.0)
+    with pytest.raises(InvalidArgumentError, match=r"seed: expected shape \(6,\), got \(2,\)"):
+        directik.solve_path(ur5, targets[:3], np.zeros(2))
