@@ -17,9 +17,20 @@ DynamicsWorkspace& workspace(const Model& model) {
   return ws;
 }
 
+// Uninitialised C-ordered float64 array of shape (rows,) or (rows, cols), made directly through
+// numpy's C API: pybind11's shape-vector constructor costs about a tenth of a small call.
+py::array_t<double> new_array(py::ssize_t rows, py::ssize_t cols = 0) {
+  auto& api = py::detail::npy_api::get();
+  const Py_intptr_t dims[2] = {rows, cols};
+  PyObject* descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);
+  PyObject* out = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, cols ? 2 : 1, dims, nullptr, nullptr, 0, nullptr);
+  if (!out) throw py::error_already_set();
+  return py::reinterpret_steal<py::array_t<double>>(out);
+}
+
 // Fresh (n,) array and a writable Eigen view of it.
 struct OutVector {
-  explicit OutVector(long n) : array(static_cast<py::ssize_t>(n)), view(array.mutable_data(), n) {}
+  explicit OutVector(long n) : array(new_array(n)), view(array.mutable_data(), n) {}
   py::array_t<double> array;
   Eigen::Map<Eigen::VectorXd> view;
 };
@@ -38,7 +49,7 @@ py::array_t<double> inverse_dynamics_py(const Model& model, const DoubleArray& q
 py::array_t<double> mass_matrix_py(const Model& model, const DoubleArray& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
-  py::array_t<double> out({static_cast<py::ssize_t>(n), static_cast<py::ssize_t>(n)});
+  py::array_t<double> out = new_array(n, n);
   // M is symmetric, so its column-major image is also the row-major (C-order) array.
   Eigen::Map<Eigen::MatrixXd> M(out.mutable_data(), n, n);
   mass_matrix(model, workspace(model), qv, M);

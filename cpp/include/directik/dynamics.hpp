@@ -78,7 +78,7 @@ void nonlinear_effects(const Model& model, DynamicsWorkspace& ws, const Eigen::R
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h);
 
 /// Joint-space inertia matrix M(q) (the source's I*) by the composite-rigid-body algorithm,
-/// O(n²), symmetric. Also left in ws.M (not factorised).
+/// O(n²), symmetric.
 /// @param M  output, n x n
 /// @throws InvalidArgument, MissingData as inverse_dynamics
 void mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
