@@ -80,7 +80,11 @@ Solver::Solver(std::shared_ptr<const Model> model, const SolverOptions& options)
   best_q_.resize(n);
   best_step_.resize(n);
   mid_ = model_->mid_configuration();
-  history_.assign(static_cast<std::size_t>(o.stall_iterations), 0.0);
+  // Progress window in iterations: one steepest-descent iteration moves a single joint and a
+  // plain sweep has no acceleration, so their windows are longer (n and 4 times).
+  const int window = o.stall_iterations * (o.decision == Decision::SteepestDescent ? n
+                                           : o.decision == Decision::Opportunistic ? 4 : 1);
+  history_.assign(static_cast<std::size_t>(window), 0.0);
 }
 
 double Solver::error_at(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) const {

@@ -1,0 +1,314 @@
+"""Direct-search IK solver: exploration counts, round trips, singular targets against a plain
+Newton iteration, the exhaustive local-minimum property, determinism, threads, bad input."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+
+import directik
+from directik import Decision, ErrorFunction, InvalidArgumentError, Pattern, Status
+
+from conftest import random_configurations
+
+PATTERNS = [Pattern.Simple, Pattern.Factorial, Pattern.Exhaustive, Pattern.ExactCoordinate]
+DECISIONS = [Decision.SteepestDescent, Decision.Opportunistic, Decision.PatternMove]
+
+
+def squared_error(robot, c, T_target, q):
+    """The solver's default error, written from robot.fk: |dp|^2 + (c^2 / 2) |R - R_D|_F^2."""
+    T = robot.fk(q)
+    return np.sum((T[:3, 3] - T_target[:3, 3]) ** 2) + 0.5 * c * c * np.sum((T[:3, :3] - T_target[:3, :3]) ** 2)
+
+
+# ---------------------------------------------------------------- trials per exploration
+@pytest.mark.parametrize("name", ["planar3r", "puma560"])
+@pytest.mark.parametrize(
+    "pattern, expected",
+    [(Pattern.Simple, lambda n: 2 * n), (Pattern.Factorial, lambda n: 2**n), (Pattern.Exhaustive, lambda n: 3**n - 1)],
+)
+def test_trials_per_exploration(name, pattern, expected):
+    robot = directik.robots.load(name)
+    q = random_configurations(robot, 2, seed=3)
+    T = robot.fk(q[1])
+    # One exploration (max_iterations=1) with steepest descent evaluates the whole pattern,
+    # plus the one evaluation of the start.
+    res = directik.solve(robot, T, q[0], pattern=pattern, decision="steepest_descent", max_iterations=1, restarts=0)
+    assert res.status == Status.MaxIterations
+    assert res.iterations == 1
+    assert res.evaluations == 1 + expected(robot.dof)
+    # Shared prefixes: no more than 2 link products per trial on average.
+    assert res.link_products <= 2 * (res.evaluations - 1) + 3 * robot.dof
+
+
+# ---------------------------------------------------------------- round trips
+@pytest.mark.slow
+def test_round_trip_default(robot):
+    qs = random_configurations(robot, 200, seed=11)
+    targets = robot.fk(qs)
+    solver = directik.Solver(robot)
+    solved = 0
+    for T in targets:
+        res = solver.solve(T)
+        assert robot.within_limits(res.q, 1e-12)
+        T_q = robot.fk(res.q)
+        assert res.position_error == pytest.approx(np.linalg.norm(T_q[:3, 3] - T[:3, 3]), abs=1e-12)
+        if res.success:
+            assert res.position_error <= 1e-6 and res.orientation_error <= 1e-6
+            solved += 1
+    assert solved >= 198, f"{robot.name}: {solved}/200 solved"
+
+
+@pytest.mark.parametrize("pattern", PATTERNS)
+@pytest.mark.parametrize("decision", DECISIONS)
+def test_every_combination_solves_planar(pattern, decision):
+    robot = directik.robots.load("planar3r")
+    qs = random_configurations(robot, 6, seed=5)
+    # Plain exact sweeps (no pattern move) converge only linearly: restart on no progress only.
+    solver = directik.Solver(robot, pattern=pattern, decision=decision, max_time=0.5, rng_seed=1, stall_factor=0.99)
+    for T in robot.fk(qs):
+        res = solver.solve(T)
+        assert res.success, (pattern, decision, res)
+        assert robot.within_limits(res.q)
+
+
+@pytest.mark.parametrize("error", ["sum_rotation_elements", "sum_xyz_angles"])
+def test_source_error_forms_solve(error):
+    robot = directik.robots.load("puma560")
+    qs = random_configurations(robot, 3, seed=8)
+    solver = directik.Solver(robot, pattern="simple", decision="pattern_move", error=error, max_time=0.5)
+    ok = sum(solver.solve(T).success for T in robot.fk(qs))
+    assert ok >= 2
+
+
+def test_xyz_angle_error_degenerate_case():
+    # beta = 90 deg: eq. 3.53 (only X + Z sum) must give 0 for the same rotation, > 0 otherwise.
+    robot = directik.robots.load("puma560")
+    solver = directik.Solver(robot, pattern="simple", error="sum_xyz_angles", orientation_scale=1.0)
+    q = np.zeros(6)
+    T = robot.fk(q)
+    Ry = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], dtype=float)
+    T_deg = T.copy()
+    T_deg[:3, :3] = Ry
+    q_deg = None
+    assert solver.error_at(T, q) == pytest.approx(0.0, abs=1e-12)
+    assert solver.error_at(T_deg, q) > 0.1
+    del q_deg
+
+
+# ---------------------------------------------------------------- singular targets
+def _rotvec(R):
+    w = np.array([R[2, 1] - R[1, 2], R[0, 2] - R[2, 0], R[1, 0] - R[0, 1]])
+    s, c = 0.5 * np.linalg.norm(w), 0.5 * (np.trace(R) - 1.0)
+    a = np.arctan2(s, c)
+    return w * (0.5 * a / s) if s > 1e-12 else 0.5 * w
+
+
+def newton_pinv(robot, T, q, iterations):
+    """Plain Newton-Raphson with the Jacobian pseudo-inverse; returns the max-abs pose error per iteration."""
+    history = []
+    for _ in range(iterations):
+        F = robot.fk(q)
+        e = np.concatenate([T[:3, 3] - F[:3, 3], _rotvec(T[:3, :3] @ F[:3, :3].T)])
+        history.append(np.abs(e).max())
+        q = q + np.linalg.pinv(robot.jacobian(q)) @ e
+    return np.array(history)
+
+
+def puma_shoulder_singular():
+    """PUMA 560 with the wrist centre on the shoulder singular surface: bisection on det J over q2."""
+    robot = directik.robots.load("puma560")
+    q = np.array([0.2, 0.0, -0.9, 0.4, 0.7, 0.3])
+
+    def det(q2):
+        qq = q.copy()
+        qq[1] = q2
+        return np.linalg.det(robot.jacobian(qq))
+
+    grid = np.linspace(robot.lower[1], robot.upper[1], 200)
+    vals = [det(g) for g in grid]
+    k = next(i for i in range(len(grid) - 1) if vals[i] * vals[i + 1] < 0)
+    lo, hi = grid[k], grid[k + 1]
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        if det(lo) * det(mid) <= 0:
+            hi = mid
+        else:
+            lo = mid
+    q[1] = 0.5 * (lo + hi)
+    return q
+
+
+SINGULAR = {
+    "puma560 wrist q5=0": ("puma560", lambda: np.array([0.3, -0.5, 0.4, 0.2, 0.0, 0.1])),
+    "ur5 elbow stretched": ("ur5", lambda: np.array([0.3, -1.0, 0.0, -0.7, 1.0, 0.2])),
+    "puma560 shoulder": ("puma560", puma_shoulder_singular),
+    "planar3r stretched": ("planar3r", lambda: np.array([0.3, 0.0, 0.0])),
+}
+
+
+@pytest.mark.parametrize("case", list(SINGULAR))
+def test_singular_targets_direct_search_vs_newton(case):
+    name, make_q = SINGULAR[case]
+    robot = directik.robots.load(name)
+    q_true = make_q()
+    sv = np.linalg.svd(robot.jacobian(q_true), compute_uv=False)
+    assert sv[-1] < 1e-9 * sv[0], "the target configuration is singular"
+    T = robot.fk(q_true)
+    seed = np.clip(q_true + 0.2 * np.array([1, -1, 1, -1, 1, -1])[: robot.dof], robot.lower, robot.upper)
+
+    # Degenerate minima converge sublinearly: a patient progress test (the defaults restart
+    # after the error falls less than 2x in 8 iterations, tuned for regular targets).
+    res = directik.solve(robot, T, seed, tolerance=1e-9, max_time=0.5, stall_iterations=20, stall_factor=0.9)
+    assert res.success and res.position_error <= 1e-9 and res.orientation_error <= 1e-9
+
+    # Newton from the same seed, the same number of iterations as a regular target needs.
+    regular = np.array([0.4, -0.3, 0.7, 0.5, 0.8, -0.6])[: robot.dof]
+    assert np.linalg.svd(robot.jacobian(regular), compute_uv=False)[-1] > 1e-2
+    h_regular = newton_pinv(robot, robot.fk(regular), regular + 0.2 * np.array([1, -1, 1, -1, 1, -1])[: robot.dof], 8)
+    h_singular = newton_pinv(robot, T, seed, 8)
+    assert h_regular[-1] < 1e-12, "Newton converges quadratically on the regular target"
+    if case == "puma560 wrist q5=0":
+        # Measured: at the wrist singularity the solutions form a curve (q4 + q6 fixed) and
+        # plain Newton still converges quadratically — the direct search has no edge here
+        # beyond not needing J. Asserted so that a change in this behaviour is noticed.
+        assert h_singular[-1] < 1e-12
+    else:
+        # At a boundary singularity Newton degrades to linear convergence (error / 4 per
+        # iteration): after 8 iterations it is still far from 1e-9 where the regular target is at 1e-12.
+        assert h_singular[-1] > 1e-7
+        ratios = h_singular[4:8] / h_singular[3:7]
+        assert np.all(ratios > 0.1), ratios
+
+
+# ---------------------------------------------------------------- exhaustive local minimum
+@pytest.mark.parametrize("name", ["planar3r", "puma560"])
+def test_exhaustive_local_minimum_has_no_better_neighbour(name):
+    robot = directik.robots.load(name)
+    T = robot.fk(random_configurations(robot, 1, seed=2)[0])
+    T[:3, 3] += np.array([3.0, -2.0, 1.5])  # out of reach: the search ends at a minimum
+    solver = directik.Solver(robot, pattern="exhaustive", decision="steepest_descent", restarts=0,
+                             resolution=1e-4, initial_step=0.2, max_scale_adaptations=0, max_time=5.0)
+    res = solver.solve(T)
+    assert res.status == Status.LocalMinimum
+    c = solver.orientation_scale
+    e0 = squared_error(robot, c, T, res.q)
+    assert e0 == pytest.approx(res.error, rel=1e-12)
+    n = robot.dof
+    lo, hi = robot.lower, robot.upper
+    grid = np.array(np.meshgrid(*[[-1, 0, 1]] * n, indexing="ij")).reshape(n, -1).T
+    grid = grid[np.any(grid != 0, axis=1)]
+    assert len(grid) == 3**n - 1
+    neighbours = np.clip(res.q + grid * res.step, lo, hi)
+    errors = np.array([squared_error(robot, c, T, q) for q in neighbours])
+    assert errors.min() >= e0 - 1e-12 * max(1.0, e0)
+
+
+# ---------------------------------------------------------------- determinism, threads
+def test_same_rng_seed_bit_identical():
+    robot = directik.robots.load("panda")
+    targets = robot.fk(random_configurations(robot, 30, seed=21))
+    opts = dict(rng_seed=1234, max_time=10.0, max_evaluations=2_000_000)
+    a = [directik.Solver(robot, **opts).solve(T) for T in targets]
+    b = [directik.Solver(robot, **opts).solve(T) for T in targets]
+    assert sum(r.restarts for r in a) > 0, "some solves must use restarts for this to test the generator"
+    for ra, rb in zip(a, b):
+        assert np.array_equal(ra.q, rb.q)
+        assert (ra.status, ra.evaluations, ra.restarts, ra.iterations) == (rb.status, rb.evaluations, rb.restarts, rb.iterations)
+
+
+def test_threads_with_own_solver_match_single_thread():
+    robot = directik.robots.load("kuka_iiwa14")
+    targets = robot.fk(random_configurations(robot, 40, seed=9))
+    opts = dict(rng_seed=7, max_time=10.0, max_evaluations=2_000_000)
+    single = [directik.Solver(robot, **opts).solve(T).q for T in targets]
+    out = [None] * len(targets)
+
+    def work(indices):
+        solver = directik.Solver(robot, **opts)
+        for i in indices:
+            out[i] = solver.solve(targets[i]).q
+
+    threads = [threading.Thread(target=work, args=(range(k, len(targets), 4),)) for k in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for a, b in zip(single, out):
+        assert np.array_equal(a, b)
+
+
+def test_continuous_joints_wrap():
+    robot = directik.Robot.from_modified_dh(
+        [(0, 0, 0, 0), (0.5, 0, 0, 0), (0.4, 0, 0, 0)], lower=[-np.inf] * 3, upper=[np.inf] * 3,
+        tool=np.array([[1, 0, 0, 0.3], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]]),
+    )
+    T = robot.fk(np.array([3.0, 2.5, -3.0]))
+    res = directik.solve(robot, T, np.array([-3.0, -2.0, 3.0]))
+    assert res.success
+    assert np.all(np.abs(res.q) <= np.pi)
+
+
+def test_budgets_are_reported():
+    robot = directik.robots.load("puma560")
+    T = robot.fk(random_configurations(robot, 1, seed=2)[0])
+    T[:3, 3] += 5.0  # unreachable
+    res = directik.solve(robot, T, max_evaluations=500, restarts=10**6)
+    assert res.status == Status.MaxEvaluations and not res.success
+    res = directik.solve(robot, T, max_time=2e-3, restarts=10**6)
+    assert res.status == Status.TimeLimit and res.elapsed < 0.05
+
+
+# ---------------------------------------------------------------- bad input
+def test_bad_input_raises():
+    robot = directik.robots.load("puma560")
+    solver = directik.Solver(robot)
+    T = robot.fk(robot.mid_configuration())
+    bad = T.copy()
+    bad[:3, :3] *= 1.1
+    with pytest.raises(InvalidArgumentError, match="orthonormal"):
+        solver.solve(bad)
+    with pytest.raises(InvalidArgumentError, match="shape"):
+        solver.solve(T[:3])
+    nan = T.copy()
+    nan[0, 3] = np.nan
+    with pytest.raises(InvalidArgumentError):
+        solver.solve(nan)
+    with pytest.raises(InvalidArgumentError, match="expected shape"):
+        solver.solve(T, np.zeros(5))
+    seed = robot.mid_configuration()
+    seed[0] = robot.upper[0] + 0.5
+    with pytest.raises(InvalidArgumentError, match="within"):
+        solver.solve(T, seed)
+    seed[0] = np.nan
+    with pytest.raises(InvalidArgumentError):
+        solver.solve(T, seed)
+    with pytest.raises(InvalidArgumentError, match="tolerance"):
+        directik.Solver(robot, tolerance=-1e-6)
+    with pytest.raises(InvalidArgumentError, match="unknown option"):
+        directik.Solver(robot, tolerence=1e-6)
+    with pytest.raises(InvalidArgumentError, match="pattern"):
+        directik.Solver(robot, pattern="spiral")
+    with pytest.raises(InvalidArgumentError, match="contraction"):
+        directik.Solver(robot, pattern="simple", contraction=1.5)
+    with pytest.raises(InvalidArgumentError, match="ExactCoordinate"):
+        directik.Solver(robot, error=ErrorFunction.SumXYZAngles)
+
+
+def test_tree_patterns_refused_above_their_joint_limit():
+    rows = [(0.1, 0, 0, 0)] * 11
+    robot = directik.Robot.from_modified_dh(rows, lower=[-1.0] * 11, upper=[1.0] * 11)
+    with pytest.raises(InvalidArgumentError, match="Exhaustive"):
+        directik.Solver(robot, pattern="exhaustive")
+    directik.Solver(robot, pattern="factorial")  # 2^11 is still accepted
+    directik.Solver(robot)  # and the default pattern has no limit
+
+
+def test_enums_and_strings_are_equivalent():
+    robot = directik.robots.load("planar3r")
+    a = directik.Solver(robot, pattern=Pattern.Exhaustive, decision=Decision.PatternMove)
+    b = directik.Solver(robot, pattern="exhaustive", decision="pattern_move")
+    assert a.options.pattern == b.options.pattern == Pattern.Exhaustive
+    assert a.options.decision == b.options.decision == Decision.PatternMove
