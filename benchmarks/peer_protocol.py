@@ -58,26 +58,37 @@ def _best_per_call(fn, args_list, repeats: int = 5, loops: int = 20) -> float:
     return best
 
 
-def fk_figures(robot, kdl_fk_ns: float) -> dict:
-    """FK ns per call/configuration for directik and the peers on this robot."""
+def fk_figures(robot, rounds: int = 3) -> dict:
+    """FK ns per call/configuration for directik and the peers on this robot.
+
+    The implementations are timed back to back, `rounds` times, keeping each one's best:
+    on a shared box the load changes between measurements, and interleaving keeps the
+    ratios honest. The C++ programs take their own best of 5 per round."""
     qs = peers.check_configurations(robot, 1000, seed=3)
-    out = {"dof": robot.dof}
-    Q = np.ascontiguousarray(np.tile(qs, (10, 1)))
-    best = np.inf
-    for _ in range(5):
-        t0 = time.perf_counter()
-        robot.fk(Q)
-        best = min(best, time.perf_counter() - t0)
-    out["directik_batch"] = best / len(Q) * 1e9
     q_list = list(qs)
-    out["directik_py"] = _best_per_call(robot.fk, q_list) * 1e9
-    out["kdl_cpp"] = kdl_fk_ns
+    Q = np.ascontiguousarray(np.tile(qs, (10, 1)))
     pm = peers.pin_model(robot)
-    if pm:
-        out["pin_py"] = _best_per_call(peers.pin_fk_call(pm), q_list) * 1e9
-    cpp = peers.pin_fk_ns_cpp(robot)
-    out["pin_cpp"] = cpp if not isinstance(cpp, peers.Unavailable) else float("nan")
-    return out
+    pin_fk = peers.pin_fk_call(pm) if pm else None
+    best = {}
+
+    def keep(key, value):
+        if value is not None and not isinstance(value, peers.Unavailable) and np.isfinite(value):
+            best[key] = min(best.get(key, np.inf), float(value))
+
+    for _ in range(rounds):
+        t = np.inf
+        for _ in range(5):
+            t0 = time.perf_counter()
+            robot.fk(Q)
+            t = min(t, time.perf_counter() - t0)
+        keep("directik_batch", t / len(Q) * 1e9)
+        keep("directik_py", _best_per_call(robot.fk, q_list) * 1e9)
+        if pin_fk is not None:
+            keep("pin_py", _best_per_call(pin_fk, q_list) * 1e9)
+        kdl = peers.run_kdl(robot, robot.fk(qs[:5]), qs[:5], solvers=(), fk_calls=200_000)
+        keep("kdl_cpp", kdl.fk_ns if kdl else None)
+        keep("pin_cpp", peers.pin_fk_ns_cpp(robot))
+    return {"dof": robot.dof, **best}
 
 
 # --------------------------------------------------------------------------- exploration cost
@@ -114,17 +125,15 @@ def exploration_cost(ns=range(2, 9)):
 
 # --------------------------------------------------------------------------- run
 def run_robot(name: str, count: int, seed_rules, log=print):
+    """Protocol results (mid-point seed, then random seeds) of every solver on one robot."""
     robot = directik.robots.load(name)
     _, targets = make_targets(robot, count)
     seed_sets = {"mid": np.tile(robot.mid_configuration(), (count, 1))}
     if "random" in seed_rules:
         seed_sets["random"] = random_seeds(robot, count)
     results, skipped = [], {}
-    kdl_fk_ns = float("nan")
     for rule, seeds in seed_sets.items():
-        kdl = peers.run_kdl(robot, targets, seeds, fk_calls=200_000 if rule == "mid" else 0)
-        if kdl and rule == "mid":
-            kdl_fk_ns = kdl.fk_ns
+        kdl = peers.run_kdl(robot, targets, seeds, fk_calls=0)
         for solver, solve in peers.protocol_solvers(robot, targets, seeds, kdl_run=kdl).items():
             if not solve:
                 skipped[solver] = solve.reason
@@ -134,8 +143,7 @@ def run_robot(name: str, count: int, seed_rules, log=print):
             results.append(res)
             log(f"{name:<12} {rule:<6} {SOLVER_LABELS[solver]:<36} {100 * res.rate:6.1f}% "
                 f"{res.mean_us:9.1f} {res.median_us:9.1f}")
-    fk = fk_figures(robot, kdl_fk_ns)
-    return results, skipped, fk
+    return results, skipped
 
 
 def markdown(results, skipped, fk, count, machine) -> str:
@@ -159,14 +167,15 @@ def markdown(results, skipped, fk, count, machine) -> str:
                 cells.append(f"{100 * hit[0].rate:.1f}% / {hit[0].mean_us:.0f} / {hit[0].median_us:.0f}" if hit else "–")
             lines.append(f"| {SOLVER_LABELS.get(s, s)} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines.append("**Forward kinematics, ns per call** (best of 5)")
+    lines.append("**Forward kinematics, ns per call** (each the best of 3 interleaved rounds; "
+                 "Pinocchio's Python API has no batch FK, so it is per call)")
     lines.append("")
     lines.append("| robot | n | directik batch (C++ loop, per config) | directik per call (Python) | "
                  "Pinocchio C++ | Pinocchio per call (Python) | KDL C++ | directik batch / Pinocchio C++ | "
                  "directik batch / KDL |")
     lines.append("|---|---|---|---|---|---|---|---|---|")
     for rb, f in fk.items():
-        pin_cpp, kdl = f.get("pin_cpp", np.nan), f.get("kdl_cpp", np.nan)
+        pin_cpp, kdl = f.get("pin_cpp", np.nan), f.get("kdl_cpp", np.nan)  # nan: peer not installed
         lines.append(f"| {rb} | {f['dof']} | {f['directik_batch']:.0f} | {f['directik_py']:.0f} | {pin_cpp:.0f} | "
                      f"{f.get('pin_py', np.nan):.0f} | {kdl:.0f} | {f['directik_batch'] / pin_cpp:.2f} | "
                      f"{f['directik_batch'] / kdl:.2f} |")
@@ -245,10 +254,12 @@ def main(argv=None) -> int:
     print(f"{'robot':<12} {'seed':<6} {'solver':<36} {'rate':>7} {'mean µs':>9} {'median µs':>9}", flush=True)
     results, skipped, fk = [], {}, {}
     for name in args.robots.split(","):
-        r, s, f = run_robot(name, count, seed_rules, log=lambda line: print(line, flush=True))
+        r, s = run_robot(name, count, seed_rules, log=lambda line: print(line, flush=True))
         results += r
         skipped.update(s)
-        fk[name] = f
+    print("timing forward kinematics ...", flush=True)
+    for name in args.robots.split(","):
+        fk[name] = fk_figures(directik.robots.load(name))
     machine = machine_note()
     md = markdown(results, skipped, fk, count, machine)
     print()

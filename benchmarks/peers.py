@@ -157,7 +157,10 @@ def directik_solver(robot, **options):
 # --------------------------------------------------------------------------- KDL
 def _pin_prefix() -> Optional[pathlib.Path]:
     """The cmeel prefix of the PyPI pin wheel (holds Pinocchio's headers), if installed."""
-    spec = importlib.util.find_spec("pinocchio")
+    try:
+        spec = importlib.util.find_spec("pinocchio")
+    except (ImportError, ValueError):
+        return None
     if spec is None or spec.origin is None:
         return None
     for parent in pathlib.Path(spec.origin).resolve().parents:
@@ -166,42 +169,73 @@ def _pin_prefix() -> Optional[pathlib.Path]:
     return None
 
 
-_BUILT: dict = {}
+_CONFIGURED: dict = {}
+_PROGRAMS: dict = {}
 
 
-def build_kdl_bench(build_dir: Optional[os.PathLike] = None, jobs: int = 2):
-    """Configure and build benchmarks/kdl (kdl_bench, and pin_fk_bench where Pinocchio's
-    headers exist) once per process; returns the build directory or Unavailable(reason).
-
-    The build directory defaults to build/kdl_bench (or $DIRECTIK_KDL_BENCH_BUILD)."""
-    build = pathlib.Path(build_dir or os.environ.get("DIRECTIK_KDL_BENCH_BUILD") or KDL_BUILD)
-    if build not in _BUILT:
-        _BUILT[build] = _build(build, jobs)
-    return _BUILT[build]
-
-
-def _build(build: pathlib.Path, jobs: int):
+def _configure(build: pathlib.Path):
+    """Configure benchmarks/kdl into `build` once per process (cmake --build re-runs it
+    when CMakeLists.txt changes); returns None or Unavailable."""
+    if build in _CONFIGURED:
+        return _CONFIGURED[build]
     cmake = shutil.which("cmake")
+    result = None
     if cmake is None:
-        return Unavailable("cmake not found: cannot build the KDL benchmark program")
-    exe = build / "kdl_bench"
-    sources = list(KDL_SOURCE.iterdir())
-    if exe.is_file() and all(exe.stat().st_mtime >= s.stat().st_mtime for s in sources):
-        return build
-    args = [cmake, "-S", str(KDL_SOURCE), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"]
-    if shutil.which("ninja"):
-        args += ["-G", "Ninja"] if not (build / "CMakeCache.txt").exists() else []
-    prefix = _pin_prefix()
-    if prefix is not None:
-        args.append(f"-DPEER_BENCH_PIN_PREFIX={prefix}")
-    for step in (args, [cmake, "--build", str(build), "-j", str(jobs)]):
-        proc = subprocess.run(step, capture_output=True, text=True)
+        result = Unavailable("cmake not found: cannot build the programs in benchmarks/kdl")
+    elif not (build / "CMakeCache.txt").is_file():
+        args = [cmake, "-S", str(KDL_SOURCE), "-B", str(build), "-DCMAKE_BUILD_TYPE=Release"]
+        if shutil.which("ninja"):
+            args += ["-G", "Ninja"]
+        prefix = _pin_prefix()
+        if prefix is not None:
+            args.append(f"-DPEER_BENCH_PIN_PREFIX={prefix}")
+        proc = subprocess.run(args, capture_output=True, text=True)
         if proc.returncode != 0:
             tail = (proc.stdout + proc.stderr).strip().splitlines()[-6:]
-            return Unavailable("building benchmarks/kdl failed: " + " | ".join(tail))
-    if not exe.is_file():
-        return Unavailable("KDL (orocos_kdl CMake package, Debian liborocos-kdl-dev) not found")
-    return build
+            result = Unavailable("configuring benchmarks/kdl failed: " + " | ".join(tail))
+    _CONFIGURED[build] = result
+    return result
+
+
+def _skip_reason(build: pathlib.Path, program: str) -> Optional[str]:
+    """The reason CMake gave for not defining `program` (peer_bench_status.txt), if any."""
+    status = build / "peer_bench_status.txt"
+    if status.is_file():
+        for line in status.read_text().splitlines():
+            name, _, reason = line.partition(": ")
+            if name == program and reason != "ok":
+                return reason
+    return None
+
+
+def build_program(program: str = "kdl_bench", build_dir: Optional[os.PathLike] = None, jobs: int = 2):
+    """Build one program of benchmarks/kdl (`kdl_bench`, or `pin_fk_bench` where Pinocchio's
+    headers exist) on demand, once per process; returns its path or Unavailable(reason).
+
+    The build directory is build/kdl_bench (or $DIRECTIK_KDL_BENCH_BUILD, or build_dir);
+    never more than `jobs` compile jobs (the shared 2-core boxes)."""
+    build = pathlib.Path(build_dir or os.environ.get("DIRECTIK_KDL_BENCH_BUILD") or KDL_BUILD)
+    key = (build, program)
+    if key in _PROGRAMS:
+        return _PROGRAMS[key]
+    conf = _configure(build)
+    if conf is not None:
+        _PROGRAMS[key] = conf
+        return conf
+    exe = build / program
+    sources = list(KDL_SOURCE.iterdir())
+    if not (exe.is_file() and all(exe.stat().st_mtime >= src.stat().st_mtime for src in sources)):
+        proc = subprocess.run([shutil.which("cmake"), "--build", str(build), "--target", program, "-j", str(jobs)],
+                              capture_output=True, text=True)
+        if proc.returncode != 0 or not exe.is_file():
+            reason = _skip_reason(build, program)
+            if reason is None:
+                tail = (proc.stdout + proc.stderr).strip().splitlines()[-6:]
+                reason = f"building {program} failed: " + " | ".join(tail)
+            _PROGRAMS[key] = Unavailable(reason)
+            return _PROGRAMS[key]
+    _PROGRAMS[key] = exe
+    return exe
 
 
 def _fmt(values) -> str:
@@ -272,14 +306,14 @@ def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str
     """Run kdl_bench on these targets/seeds; returns KdlRun or Unavailable.
 
     Raises AssertionError when KDL's FK of the chain differs from directik's by > 1e-10."""
-    build = build_kdl_bench()
-    if not build:
-        return build
+    exe = build_program("kdl_bench")
+    if not exe:
+        return exe
     chain = dh_chain(robot)
     with tempfile.TemporaryDirectory(prefix="kdl_bench_") as tmp:
         inp, out = pathlib.Path(tmp, "input.txt"), pathlib.Path(tmp, "output.txt")
         write_bench_input(inp, chain, targets, seeds, fk_calls)
-        cmd = [str(build / "kdl_bench"), str(inp), str(out), "--solvers", ",".join(solvers) or "none"]
+        cmd = [str(exe), str(inp), str(out), "--solvers", ",".join(solvers) or "none"]
         if not restart:
             cmd.append("--no-restart")
         proc = subprocess.run(cmd, capture_output=True, text=True)
@@ -293,12 +327,9 @@ def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str
 
 def pin_fk_ns_cpp(robot, fk_calls: int = 200_000):
     """Pinocchio C++ forwardKinematics ns per call (pin_fk_bench), or Unavailable."""
-    build = build_kdl_bench()
-    if not build:
-        return build
-    exe = build / "pin_fk_bench"
-    if not exe.is_file():
-        return Unavailable("pin_fk_bench not built (Pinocchio headers from the pin wheel not found)")
+    exe = build_program("pin_fk_bench")
+    if not exe:
+        return exe
     seeds = check_configurations(robot)
     with tempfile.TemporaryDirectory(prefix="pin_fk_") as tmp:
         inp, out = pathlib.Path(tmp, "input.txt"), pathlib.Path(tmp, "output.txt")
@@ -313,12 +344,12 @@ def pin_fk_ns_cpp(robot, fk_calls: int = 200_000):
 
 # --------------------------------------------------------------------------- Pinocchio
 def _import_pin():
-    if importlib.util.find_spec("pinocchio") is None:
-        return Unavailable("Pinocchio not installed (pip install pin)")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        import pinocchio
-
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            import pinocchio
+    except ImportError as exc:
+        return Unavailable(f"Pinocchio not installed (pip install pin): {exc}")
     return pinocchio
 
 
@@ -422,13 +453,13 @@ def pin_ik_solver(robot, eps: float = 1e-6, damp: float = 1e-6, iterations_per_s
 
 # --------------------------------------------------------------------------- robotics-toolbox
 def _import_rtb():
-    if importlib.util.find_spec("roboticstoolbox") is None:
-        return Unavailable("robotics-toolbox not installed (pip install roboticstoolbox-python)")
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        import roboticstoolbox as rtb
-        from spatialmath import SE3
-
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            import roboticstoolbox as rtb
+            from spatialmath import SE3
+    except ImportError as exc:
+        return Unavailable(f"robotics-toolbox not installed (pip install roboticstoolbox-python): {exc}")
     return rtb, SE3
 
 
