@@ -1,0 +1,119 @@
+// Direct search in C++: trial counts per exploration, the one-joint closed form against
+// full FK, shared-prefix cost, a round trip and determinism.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "directik/dh.hpp"
+#include "directik/error.hpp"
+#include "directik/kinematics.hpp"
+#include "directik/search.hpp"
+
+using namespace directik;
+
+namespace {
+
+std::shared_ptr<const Model> puma() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.67183, 0, JointType::Revolute},      {0, h, 0, 0, JointType::Revolute},
+                             {0.4318, 0, 0.15005, 0, JointType::Revolute}, {0.0203, -h, 0.4318, 0, JointType::Revolute},
+                             {0, h, 0, 0, JointType::Revolute},            {0, -h, 0, 0, JointType::Revolute}};
+  return std::make_shared<const Model>(model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(6, -3),
+                                                     Eigen::VectorXd::Constant(6, 3)));
+}
+
+std::shared_ptr<const Model> with_prismatic() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.412, 0, JointType::Revolute}, {0, -h, 0.154, 0, JointType::Revolute},
+                             {0, h, 0, -h, JointType::Prismatic},   {0.0203, 0, 0, 0, JointType::Revolute},
+                             {0, -h, 0, 0, JointType::Revolute},    {0, h, 0, 0, JointType::Revolute}};
+  return std::make_shared<const Model>(model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(6, -3),
+                                                     Eigen::VectorXd::Constant(6, 3)));
+}
+
+}  // namespace
+
+TEST_CASE("one-joint closed form matches full forward kinematics") {
+  for (const auto& model : {puma(), with_prismatic()}) {
+    Eigen::VectorXd q(6), q_target(6);
+    q << 0.3, -0.2, 0.5, 0.1, 0.7, -0.4;
+    q_target << -0.2, 0.4, 0.3, -0.5, 0.2, 0.9;
+    const Transform target = forward_kinematics(*model, q_target);
+    detail::SearchWorkspace ws(*model);
+    detail::prefix_pass(*model, q, ws);
+    detail::suffix_pass(*model, q, ws);
+    for (int i = 0; i < 6; ++i) {
+      JointErrorTerms terms;
+      terms.compute(ws.before[static_cast<std::size_t>(i)], model->links()[static_cast<std::size_t>(i)].type,
+                    ws.after[static_cast<std::size_t>(i)], target);
+      for (double v : {-1.0, 0.2, 1.3}) {
+        Eigen::VectorXd qi = q;
+        qi[i] = v;
+        const Transform T = forward_kinematics(*model, qi);
+        CHECK(terms.position_sq(v) == doctest::Approx((T.p - target.p).squaredNorm()).epsilon(1e-12));
+        CHECK(terms.rotation_sq(v) == doctest::Approx((T.R - target.R).squaredNorm()).epsilon(1e-12));
+      }
+      // The exact minimiser is no worse than a fine scan along the joint.
+      const double w = 0.5 * 0.3 * 0.3;
+      const double best = terms.best_value(w, q[i], -3, 3, false);
+      const double e_best = terms.position_sq(best) + w * terms.rotation_sq(best);
+      for (double v = -3; v <= 3; v += 0.01) CHECK(e_best <= terms.position_sq(v) + w * terms.rotation_sq(v) + 1e-14);
+    }
+  }
+}
+
+TEST_CASE("trials per exploration: 2n, 2^n, 3^n - 1, and shared-prefix cost") {
+  auto model = puma();
+  const int n = 6;
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), out(n), step = Eigen::VectorXd::Constant(n, 0.05);
+  detail::SearchWorkspace ws(*model);
+  Eigen::VectorXd qt(n);
+  qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
+  detail::Objective objective{forward_kinematics(*model, qt), ErrorFunction::Squared, 0.3};
+  const detail::PointError base = detail::evaluate(*model, objective, q, ws);
+  const std::pair<Pattern, long> cases[] = {{Pattern::Simple, 2 * n}, {Pattern::Factorial, 64}, {Pattern::Exhaustive, 728}};
+  for (const auto& [pattern, expected] : cases) {
+    CHECK(trials_per_exploration(pattern, n) == expected);
+    ws.reset_counters();
+    const detail::Exploration r =
+        detail::explore(pattern, detail::ExplorationMode::Best, *model, objective, q, base, step, out, ws);
+    CHECK(r.trials == expected);
+    CHECK(ws.evaluations == expected);
+    CHECK(static_cast<double>(ws.link_products) / static_cast<double>(expected) <= 2.0);
+    // The chosen point's error is what full FK says.
+    if (r.improved) CHECK(r.best.error == doctest::Approx(detail::evaluate(*model, objective, out, ws).error).epsilon(1e-10));
+  }
+}
+
+TEST_CASE("default solver: round trip, limits and determinism") {
+  auto model = puma();
+  Solver solver(model);
+  Solver again(model);
+  Eigen::VectorXd qt(6);
+  qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
+  const Transform target = forward_kinematics(*model, qt);
+  const SolveResult r = solver.solve(target);
+  CHECK(r.success);
+  CHECK(r.status == Status::Converged);
+  CHECK(r.position_error <= 1e-6);
+  CHECK(r.orientation_error <= 1e-6);
+  CHECK(model->within_limits(r.q));
+  const SolveResult r2 = again.solve(target);
+  CHECK(r.q == r2.q);
+  CHECK(r.evaluations == r2.evaluations);
+}
+
+TEST_CASE("invalid options and seeds throw InvalidArgument") {
+  auto model = puma();
+  SolverOptions o;
+  o.tolerance = -1;
+  CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
+  o = SolverOptions();
+  o.error = ErrorFunction::SumXYZAngles;
+  CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
+  Solver solver(model);
+  CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Constant(6, 5.0)), InvalidArgument);
+  CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Zero(5)), InvalidArgument);
+}
