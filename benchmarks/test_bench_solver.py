@@ -1,0 +1,73 @@
+"""Direct-search solver benchmarks (pytest-benchmark; never pass/fail on timing).
+
+    PYTHONPATH=build/solve/site python3 -m pytest benchmarks/test_bench_solver.py --benchmark-only
+    DIRECTIK_BENCH_FULL=1 ...   (1000 protocol targets instead of 100)
+
+Groups:
+- exploration-<pattern>: one exploration (steepest descent, every trial) on planar and spatial
+  chains of n = 2..8 joints; extra_info holds trials, evaluations and link products per trial
+  (the source's relative-cost claim n : 2^n : 3^n, §3.2.5).
+- protocol-<robot>: the peer protocol (benchmarks/protocol.py) per pattern x decision; extra_info
+  holds solve rate, mean and median µs.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+import pytest
+
+import directik
+
+from protocol import COUNT, ROBOTS, TIME_LIMIT_S, make_targets, run_protocol
+
+PATTERNS = ["simple", "factorial", "exhaustive", "exact_coordinate"]
+DECISIONS = ["steepest_descent", "opportunistic", "pattern_move"]
+
+
+def chain(n: int, spatial: bool) -> directik.Robot:
+    """n revolute joints, 0.3 m links; spatial chains alternate the twist by 90 degrees."""
+    rows = [(0.0 if i == 0 else 0.3, (np.pi / 2 if spatial and i % 2 else 0.0), 0.05 if spatial else 0.0, 0.0)
+            for i in range(n)]
+    return directik.Robot.from_modified_dh(rows, lower=[-np.pi] * n, upper=[np.pi] * n, name=f"chain{n}")
+
+
+@pytest.mark.parametrize("pattern", ["simple", "factorial", "exhaustive"])
+@pytest.mark.parametrize("n", range(2, 9))
+@pytest.mark.parametrize("kind", ["planar", "spatial"])
+def test_exploration_cost(benchmark, pattern, n, kind):
+    robot = chain(n, kind == "spatial")
+    rng = np.random.default_rng(n)
+    q0, q1 = rng.uniform(-1, 1, size=(2, n))
+    T = robot.fk(q1)
+    solver = directik.Solver(robot, pattern=pattern, decision="steepest_descent", max_iterations=1, restarts=0)
+    benchmark.group = f"exploration-{pattern}"
+    res = benchmark(solver.solve, T, q0)
+    trials = res.evaluations - 1
+    benchmark.extra_info.update(
+        {"n": n, "kind": kind, "trials": trials, "link_products_per_trial": res.link_products / trials}
+    )
+
+
+@pytest.mark.parametrize("decision", DECISIONS)
+@pytest.mark.parametrize("pattern", PATTERNS)
+@pytest.mark.parametrize("robot_name", ROBOTS)
+def test_protocol(benchmark, robot_name, pattern, decision):
+    robot = directik.robots.load(robot_name)
+    count = COUNT if pattern in ("simple", "exact_coordinate") else min(COUNT, 30)
+    _, targets = make_targets(robot, count)
+    seeds = [robot.mid_configuration()] * count
+    solver = directik.Solver(robot, pattern=pattern, decision=decision, tolerance=1e-5, max_time=TIME_LIMIT_S)
+
+    def solve(T, seed):
+        t0 = time.perf_counter()
+        r = solver.solve(T, seed)
+        return r.q, time.perf_counter() - t0
+
+    benchmark.group = f"protocol-{robot_name}"
+    result = benchmark.pedantic(run_protocol, args=(f"{pattern}/{decision}", robot, solve, targets, seeds),
+                                rounds=1, iterations=1)
+    benchmark.extra_info.update(
+        {"targets": count, "rate": result.rate, "mean_us": result.mean_us, "median_us": result.median_us}
+    )
