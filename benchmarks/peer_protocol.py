@@ -38,6 +38,8 @@ SOLVER_LABELS = {
     "directik": "directik (default)",
     "kdl_nr_jl": "KDL NR_JL",
     "kdl_lma": "KDL LMA",
+    "kdl_nr_jl_rr": "KDL NR_JL + random restarts",
+    "kdl_lma_rr": "KDL LMA + random restarts",
     "pin_dnewton_py": "Pinocchio damped Newton (Py loop)",
     "rtb_ik_LM": "robotics-toolbox ik_LM (C++)",
 }

@@ -8,16 +8,17 @@ Each peer is built from the robot's own modified-DH table and checked against
 
 - KDL (Debian liborocos-kdl-dev): ChainFkSolverPos_recursive, ChainIkSolverPos_NR_JL and
   ChainIkSolverPos_LMA through the C++ program in benchmarks/kdl (built here on demand,
-  never part of the installed package). The program times each solve itself; Python
-  replays its (q, elapsed) per target.
+  never part of the installed package), each from the seed only and with random restarts
+  (TRAC-IK's "KDL" / "KDL-RR"). The program times each solve itself; Python replays its
+  (q, elapsed) per target.
 - Pinocchio (PyPI pin): the damped-Newton IK loop of Pinocchio's inverse-kinematics
   example (log6 error, damped pseudo-inverse, joint-limit clamp), in Python; FK per call
   from Python and, when its headers are there, from a C++ loop (pin_fk_bench).
 - robotics-toolbox (PyPI roboticstoolbox-python): `ETS.ik_LM`, its C++ LM solver.
 
-All peers get the protocol's 5 ms budget; on a failed start they restart from a random
-configuration within limits while time remains (TRAC-IK's timed-KDL rule; ik_LM does so
-itself through `slimit`).
+All peers get the protocol's 5 ms budget. Pinocchio's loop and the KDL *_rr rows restart
+from a random configuration within limits while time remains (ik_LM does so itself
+through `slimit`, directik through its `restarts` option).
 """
 
 from __future__ import annotations
@@ -301,9 +302,14 @@ def _parse_output(text: str, robot, seeds: np.ndarray):
     return fk_ns, err, q, el, st
 
 
-def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str] = ("nr_jl", "lma"),
-            fk_calls: int = 200_000, restart: bool = True):
-    """Run kdl_bench on these targets/seeds; returns KdlRun or Unavailable.
+KDL_SOLVERS = ("nr_jl", "lma", "nr_jl_rr", "lma_rr")
+
+
+def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str] = KDL_SOLVERS,
+            fk_calls: int = 200_000):
+    """Run kdl_bench on these targets/seeds; returns KdlRun (results named kdl_<solver>) or
+    Unavailable. Solvers: nr_jl / lma from the seed only (TRAC-IK's "KDL" reading),
+    nr_jl_rr / lma_rr with random restarts within the time limit ("KDL-RR").
 
     Raises AssertionError when KDL's FK of the chain differs from directik's by > 1e-10."""
     exe = build_program("kdl_bench")
@@ -314,15 +320,12 @@ def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str
         inp, out = pathlib.Path(tmp, "input.txt"), pathlib.Path(tmp, "output.txt")
         write_bench_input(inp, chain, targets, seeds, fk_calls)
         cmd = [str(exe), str(inp), str(out), "--solvers", ",".join(solvers) or "none"]
-        if not restart:
-            cmd.append("--no-restart")
         proc = subprocess.run(cmd, capture_output=True, text=True)
         if proc.returncode != 0:
             raise RuntimeError(f"kdl_bench failed ({proc.returncode}): {proc.stderr.strip()}")
         fk_ns, err, q, el, st = _parse_output(out.read_text(), robot, seeds)
     assert err < FK_CHECK_TOL, f"KDL: FK differs from directik by {err:.3g} on {robot.name}"
-    return KdlRun(fk_ns, err, {f"kdl_{k}" if not k.startswith("kdl_") else k: v for k, v in q.items()},
-                  {k: v for k, v in el.items()}, st)
+    return KdlRun(fk_ns, err, q, el, st)
 
 
 def pin_fk_ns_cpp(robot, fk_calls: int = 200_000):
@@ -515,7 +518,7 @@ def protocol_solvers(robot, targets: np.ndarray, seeds: np.ndarray, kdl_run=None
     of an earlier run_kdl as kdl_run to reuse it."""
     out = {"directik": directik_solver(robot)}
     kdl = kdl_run if kdl_run is not None else run_kdl(robot, targets, seeds)
-    for name in ("kdl_nr_jl", "kdl_lma"):
+    for name in (f"kdl_{k}" for k in KDL_SOLVERS):
         out[name] = kdl.solve(name, targets) if kdl else kdl
     out["pin_dnewton_py"] = pin_ik_solver(robot)
     out["rtb_ik_LM"] = rtb_ik_solver(robot)

@@ -10,8 +10,9 @@ Groups:
   API has no batch FK). KDL's and Pinocchio's C++ FK loops are timed by the programs in
   benchmarks/kdl; their ns per call land in the KDL protocol rows' extra_info and in
   benchmarks/peer_protocol.py's table.
-- ``protocol-<robot>``: one protocol run per solver (directik default, KDL NR_JL, KDL LMA,
-  Pinocchio damped Newton, robotics-toolbox ik_LM) and seed rule (mid-point, random). The
+- ``protocol-<robot>``: one protocol run per solver (directik default; KDL NR_JL and LMA,
+  each from the seed only and with random restarts; Pinocchio damped Newton;
+  robotics-toolbox ik_LM) and seed rule (mid-point, random). The
   time is the whole run; solve rate, mean and median µs per solve go to extra_info.
   Success is decided by protocol.is_success only, so the only assertions are sanity
   (finite q of the right shape); rates are figures, not pass/fail.
@@ -113,7 +114,7 @@ def test_peer_models_match_directik(robot):
 
 
 # --------------------------------------------------------------------------- protocol
-SOLVERS = ["directik", "kdl_nr_jl", "kdl_lma", "pin_dnewton_py", "rtb_ik_LM"]
+SOLVERS = ["directik", "kdl_nr_jl", "kdl_lma", "kdl_nr_jl_rr", "kdl_lma_rr", "pin_dnewton_py", "rtb_ik_LM"]
 
 
 def _sanity(robot, result, q_all):

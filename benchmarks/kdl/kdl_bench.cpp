@@ -1,25 +1,31 @@
 // KDL peer benchmark: ChainFkSolverPos_recursive timing and the ChainIkSolverPos_NR_JL /
 // ChainIkSolverPos_LMA position solvers on the peer protocol's targets (DESIGN.md §5).
 //
-//   kdl_bench INPUT OUTPUT [--solvers nr_jl,lma] [--no-restart]
+//   kdl_bench INPUT OUTPUT [--solvers nr_jl,lma,nr_jl_rr,lma_rr]
 //
-// INPUT is written by benchmarks/peers.py (format in bench_input.hpp). Each solve runs
-// from the given seed; while the solver has not converged and the time limit has not
-// passed, it continues (NR_JL: in chunks of iterations from its last iterate, so the
-// deadline is checked often) and, after a start's iteration budget, restarts from a
-// random configuration within limits (deterministic per target), as TRAC-IK's timed
-// KDL baseline does. The success test is applied by Python (protocol.is_success) to the
-// written joint vectors, never taken from KDL's return code.
+// INPUT is written by benchmarks/peers.py (format in bench_input.hpp). Two readings of
+// each solver, as in TRAC-IK's comparison (its "KDL" and "KDL-RR" columns):
+//   nr_jl, lma        from the given seed only. NR_JL iterates until it converges or the
+//                     time limit passes (one iteration per call from its last iterate,
+//                     so the deadline is checked after each); LMA makes one CartToJnt call with
+//                     KDL's default 500 iterations.
+//   nr_jl_rr, lma_rr  with random restarts: after a start's iteration budget (100) without
+//                     convergence, restart from a random configuration within limits
+//                     (deterministic per target) while the time limit has not passed.
+// The success test is applied by Python (protocol.is_success) to the written joint
+// vectors, never taken from KDL's return code.
 //
 // OUTPUT (text):
 //   fk_check K          then K rows of 16 numbers: FK at each seed (for a cross-check)
-//   fk_ns VALUE         ns per ChainFkSolverPos_recursive::JntToCart call
+//   fk_ns VALUE         ns per ChainFkSolverPos_recursive::JntToCart call (0: not timed)
 //   solver NAME K       then K rows: elapsed_s kdl_rc starts q_1..q_n
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <iostream>
+#include <limits>
+#include <sstream>
 #include <random>
 #include <string>
 #include <vector>
@@ -139,22 +145,43 @@ void write_results(std::FILE* out, const char* name, const std::vector<SolveResu
   }
 }
 
+// LMA ignores joint limits: bring revolute angles into them by whole turns where possible;
+// a solution still outside them is a failed start.
+int wrap_into_limits(const peer_bench::Input& in, const KDL::JntArray& q_min, const KDL::JntArray& q_max,
+                     KDL::JntArray& q, int rc) {
+  constexpr double two_pi = 6.28318530717958647692;
+  for (int i = 0; i < in.dof; ++i) {
+    if (!in.dh[i].prismatic) {
+      while (q(i) > q_max(i) && q(i) - two_pi >= q_min(i)) q(i) -= two_pi;
+      while (q(i) < q_min(i) && q(i) + two_pi <= q_max(i)) q(i) += two_pi;
+    }
+    if (q(i) < q_min(i) || q(i) > q_max(i)) return rc >= 0 ? -100 : rc;
+  }
+  return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::cerr << "usage: kdl_bench INPUT OUTPUT [--solvers nr_jl,lma] [--no-restart]\n";
+    std::cerr << "usage: kdl_bench INPUT OUTPUT [--solvers nr_jl,lma,nr_jl_rr,lma_rr]\n";
     return 2;
   }
-  std::string solvers = "nr_jl,lma";
-  bool restart = true;
+  std::vector<std::string> solvers = {"nr_jl", "lma", "nr_jl_rr", "lma_rr"};
   for (int a = 3; a < argc; ++a) {
     if (std::strcmp(argv[a], "--solvers") == 0 && a + 1 < argc) {
-      solvers = argv[++a];
-    } else if (std::strcmp(argv[a], "--no-restart") == 0) {
-      restart = false;
+      solvers.clear();
+      std::istringstream list(argv[++a]);
+      for (std::string name; std::getline(list, name, ',');)
+        if (!name.empty() && name != "none") solvers.push_back(name);
     } else {
       std::cerr << "kdl_bench: unknown argument " << argv[a] << "\n";
+      return 2;
+    }
+  }
+  for (const auto& name : solvers) {
+    if (name != "nr_jl" && name != "lma" && name != "nr_jl_rr" && name != "lma_rr") {
+      std::cerr << "kdl_bench: unknown solver " << name << " (expected nr_jl, lma, nr_jl_rr, lma_rr)\n";
       return 2;
     }
   }
@@ -192,56 +219,47 @@ int main(int argc, char** argv) {
     q_max(i) = std::isfinite(in.upper[i]) ? in.upper[i] : 1e10;
   }
 
-  if (solvers.find("nr_jl") != std::string::npos) {
-    // eps: every twist component below the tolerance (KDL::Equal is per component).
-    // 100 iterations per start (KDL's default), run 10 at a time to watch the deadline;
-    // NR_JL's state is q alone, so chunks continue exactly.
-    constexpr unsigned chunk = 10, per_start = 100;
-    KDL::ChainIkSolverVel_pinv vel(chain);
-    KDL::ChainIkSolverPos_NR_JL ik(chain, q_min, q_max, fk, vel, chunk, in.tolerance);
+  // NR_JL: eps = the tolerance on every twist component (KDL::Equal is per component).
+  // One iteration per call, so the deadline is checked after every iteration; NR_JL's
+  // state is q alone, so successive calls continue exactly.
+  constexpr unsigned chunk = 1, per_start = 100;
+  KDL::ChainIkSolverVel_pinv vel(chain);
+  KDL::ChainIkSolverPos_NR_JL nr_jl(chain, q_min, q_max, fk, vel, chunk, in.tolerance);
+  // LMA: unit task-space weights, so |weighted error| < eps implies every component below
+  // the tolerance (KDL's default weights rotation by 0.01, which accepts ~1e-3 rad).
+  Eigen::Matrix<double, 6, 1> L;
+  L.setOnes();
+  KDL::ChainIkSolverPos_LMA lma_plain(chain, L, in.tolerance, 500);
+  KDL::ChainIkSolverPos_LMA lma_start(chain, L, in.tolerance, per_start);
+
+  for (const auto& name : solvers) {
+    const bool restart = name.size() > 3 && name.compare(name.size() - 3, 3, "_rr") == 0;
+    const bool is_lma = name.compare(0, 3, "lma") == 0;
     std::vector<SolveResult> results;
     for (std::size_t k = 0; k < in.targets.size(); ++k) {
-      results.push_back(timed_solve(in, k, restart, [&](const KDL::JntArray& q0, const KDL::Frame& goal,
-                                                         KDL::JntArray& q_out, Clock::time_point deadline) {
-        KDL::JntArray q = q0;
-        int rc = -1;
-        for (unsigned done = 0; done < per_start; done += chunk) {
-          rc = ik.CartToJnt(q, goal, q_out);
-          if (rc >= 0 || Clock::now() >= deadline) break;
-          q = q_out;
-        }
-        return rc;
-      }));
-    }
-    write_results(out, "kdl_nr_jl", results);
-    std::fflush(out);
-  }
-  if (solvers.find("lma") != std::string::npos) {
-    // Unit task-space weights so that |weighted error| < eps implies every component
-    // below the tolerance (KDL's default weights rotation by 0.01, which accepts
-    // ~1e-3 rad). 100 iterations per start.
-    Eigen::Matrix<double, 6, 1> L;
-    L.setOnes();
-    KDL::ChainIkSolverPos_LMA ik(chain, L, in.tolerance, 100);
-    std::vector<SolveResult> results;
-    for (std::size_t k = 0; k < in.targets.size(); ++k) {
-      results.push_back(timed_solve(in, k, restart, [&](const KDL::JntArray& q0, const KDL::Frame& goal,
-                                                         KDL::JntArray& q_out, Clock::time_point) {
-        const int rc = ik.CartToJnt(q0, goal, q_out);
-        // LMA ignores joint limits: bring revolute angles into them by whole turns where
-        // possible; a solution still outside is a failed start.
-        constexpr double two_pi = 6.28318530717958647692;
-        for (int i = 0; i < n; ++i) {
-          if (!in.dh[i].prismatic) {
-            while (q_out(i) > q_max(i) && q_out(i) - two_pi >= q_min(i)) q_out(i) -= two_pi;
-            while (q_out(i) < q_min(i) && q_out(i) + two_pi <= q_max(i)) q_out(i) += two_pi;
+      if (is_lma) {
+        KDL::ChainIkSolverPos_LMA& ik = restart ? lma_start : lma_plain;
+        results.push_back(timed_solve(in, k, restart, [&](const KDL::JntArray& q0, const KDL::Frame& goal,
+                                                           KDL::JntArray& q_out, Clock::time_point) {
+          return wrap_into_limits(in, q_min, q_max, q_out, ik.CartToJnt(q0, goal, q_out));
+        }));
+      } else {
+        const unsigned budget = restart ? per_start : std::numeric_limits<unsigned>::max();
+        results.push_back(timed_solve(in, k, restart, [&](const KDL::JntArray& q0, const KDL::Frame& goal,
+                                                           KDL::JntArray& q_out, Clock::time_point deadline) {
+          KDL::JntArray q = q0;
+          int rc = -1;
+          for (unsigned done = 0; done < budget; done += chunk) {
+            rc = nr_jl.CartToJnt(q, goal, q_out);
+            if (rc >= 0 || Clock::now() >= deadline) break;
+            q = q_out;
           }
-          if (q_out(i) < q_min(i) || q_out(i) > q_max(i)) return rc >= 0 ? -100 : rc;
-        }
-        return rc;
-      }));
+          return rc;
+        }));
+      }
     }
-    write_results(out, "kdl_lma", results);
+    write_results(out, ("kdl_" + name).c_str(), results);
+    std::fflush(out);
   }
   std::fclose(out);
   return 0;
