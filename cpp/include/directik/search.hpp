@@ -55,7 +55,7 @@ struct SolverOptions {
   JointScaling scaling = JointScaling::LeverArm;  ///< per-joint scale factors of the step
   int max_scale_adaptations = 2;   ///< times the scale factors are recomputed at an impasse before giving up
   double resolution = 1e-10;       ///< stop (LocalMinimum) when h falls below it (rad / m)
-  int stall_iterations = 8;        ///< exact-coordinate: window (iterations; x n for SteepestDescent, x 4 for Opportunistic) of the progress test
+  int stall_iterations = 12;       ///< exact-coordinate: window (iterations; x n for SteepestDescent, x 4 for Opportunistic) of the progress test
   double stall_factor = 0.5;       ///< exact-coordinate: restart when the error fell less than this factor in the window
   long max_evaluations = 100000000;  ///< evaluation budget over all starts
   long max_iterations = 100000000;   ///< iteration budget over all starts
