@@ -6,6 +6,7 @@
 
 #include "directik/dh.hpp"
 #include "directik/kinematics.hpp"
+#include "directik/search.hpp"
 
 using namespace directik;
 
@@ -35,6 +36,32 @@ TEST_CASE("forward kinematics, link frames, Jacobian and Jdot*qd allocate nothin
   CHECK(T.p.allFinite());
   CHECK(J.allFinite());
   CHECK(a.allFinite());
+}
+
+TEST_CASE("the direct-search solve loop allocates nothing, for every pattern and decision") {
+  auto m = std::make_shared<const Model>(panda_like());
+  Eigen::VectorXd q_true(7);
+  q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
+  const Transform target = forward_kinematics(*m, q_true);
+  const Eigen::VectorXd seed = m->mid_configuration();
+  for (Pattern pattern : {Pattern::Simple, Pattern::Factorial, Pattern::Exhaustive, Pattern::ExactCoordinate}) {
+    for (Decision decision : {Decision::SteepestDescent, Decision::Opportunistic, Decision::PatternMove}) {
+      SolverOptions options;
+      options.pattern = pattern;
+      options.decision = decision;
+      options.max_evaluations = 20000;
+      options.restarts = 3;
+      Solver solver(m, options);
+      SolveResult result;
+      result.q.resize(7);
+      result.step.resize(7);
+      Eigen::internal::set_is_malloc_allowed(false);
+      solver.solve(target, seed, result);
+      Eigen::internal::set_is_malloc_allowed(true);
+      CHECK(result.q.allFinite());
+      CHECK(result.evaluations > 0);
+    }
+  }
 }
 
 #else
