@@ -7,9 +7,10 @@ Same targets and seeds for every solver (benchmarks/protocol.py: fixed-seed targ
 mid-point seed, then a second run with random seeds), success decided by
 protocol.is_success only, single thread, 5 ms budget. Prints and writes (DIR/peer_protocol.md)
 the table robot x solver -> solve rate, mean µs, median µs, and FK ns per call:
-directik through its batch call (the C++ loop, per configuration) and per call from
-Python, KDL's ChainFkSolverPos_recursive and Pinocchio's forwardKinematics in C++
-(benchmarks/kdl), and Pinocchio per call from Python. Saves DIR/peer_protocol.png: the
+directik in a C++ loop (benchmarks/kdl/directik_fk_bench), through its batch call (per
+configuration) and per call from Python; KDL's ChainFkSolverPos_recursive and Pinocchio's
+forwardKinematics in C++ loops by the same harness (benchmarks/kdl); Pinocchio per call
+from Python. Saves DIR/peer_protocol.png: the
 exploration cost (evaluations per exploration) vs n for the simple / factorial /
 exhaustive patterns beside the source's 2n / 2^n / 3^n - 1 claim, and the solve-time
 distributions per solver.
@@ -90,6 +91,7 @@ def fk_figures(robot, rounds: int = 3) -> dict:
         kdl = peers.run_kdl(robot, robot.fk(qs[:5]), qs[:5], solvers=(), fk_calls=200_000)
         keep("kdl_cpp", kdl.fk_ns if kdl else None)
         keep("pin_cpp", peers.pin_fk_ns_cpp(robot))
+        keep("directik_cpp", peers.cpp_fk_ns("directik_fk_bench", robot))
     return {"dof": robot.dof, **best}
 
 
@@ -172,15 +174,17 @@ def markdown(results, skipped, fk, count, machine) -> str:
     lines.append("**Forward kinematics, ns per call** (each the best of 3 interleaved rounds; "
                  "Pinocchio's Python API has no batch FK, so it is per call)")
     lines.append("")
-    lines.append("| robot | n | directik batch (C++ loop, per config) | directik per call (Python) | "
-                 "Pinocchio C++ | Pinocchio per call (Python) | KDL C++ | directik batch / Pinocchio C++ | "
-                 "directik batch / KDL |")
-    lines.append("|---|---|---|---|---|---|---|---|---|")
+    lines.append("| robot | n | directik C++ loop | directik batch (per config) | directik per call (Python) | "
+                 "Pinocchio C++ | Pinocchio per call (Python) | KDL C++ | directik C++ / Pinocchio C++ | "
+                 "directik C++ / KDL C++ | batch / C++ loop | per call − C++ loop |")
+    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for rb, f in fk.items():
-        pin_cpp, kdl = f.get("pin_cpp", np.nan), f.get("kdl_cpp", np.nan)  # nan: peer not installed
-        lines.append(f"| {rb} | {f['dof']} | {f['directik_batch']:.0f} | {f['directik_py']:.0f} | {pin_cpp:.0f} | "
-                     f"{f.get('pin_py', np.nan):.0f} | {kdl:.0f} | {f['directik_batch'] / pin_cpp:.2f} | "
-                     f"{f['directik_batch'] / kdl:.2f} |")
+        g = {k: f.get(k, np.nan) for k in ("directik_cpp", "directik_batch", "directik_py", "pin_cpp", "pin_py",
+                                           "kdl_cpp")}  # nan: not measured (peer not installed)
+        lines.append(f"| {rb} | {f['dof']} | {g['directik_cpp']:.0f} | {g['directik_batch']:.0f} | "
+                     f"{g['directik_py']:.0f} | {g['pin_cpp']:.0f} | {g['pin_py']:.0f} | {g['kdl_cpp']:.0f} | "
+                     f"{g['directik_cpp'] / g['pin_cpp']:.2f} | {g['directik_cpp'] / g['kdl_cpp']:.2f} | "
+                     f"{g['directik_batch'] / g['directik_cpp']:.2f} | {g['directik_py'] - g['directik_cpp']:.0f} ns |")
     if skipped:
         lines.append("")
         lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))

@@ -328,21 +328,29 @@ def run_kdl(robot, targets: np.ndarray, seeds: np.ndarray, solvers: Sequence[str
     return KdlRun(fk_ns, err, q, el, st)
 
 
-def pin_fk_ns_cpp(robot, fk_calls: int = 200_000):
-    """Pinocchio C++ forwardKinematics ns per call (pin_fk_bench), or Unavailable."""
-    exe = build_program("pin_fk_bench")
+def cpp_fk_ns(program: str, robot, fk_calls: int = 200_000):
+    """ns per FK call of a C++ loop in benchmarks/kdl, on the same chain and inputs:
+    `pin_fk_bench` (Pinocchio forwardKinematics + flange) or `directik_fk_bench`
+    (directik::forward_kinematics). Returns Unavailable when the program cannot be built;
+    raises AssertionError when its FK differs from directik's Python FK by > 1e-10."""
+    exe = build_program(program)
     if not exe:
         return exe
     seeds = check_configurations(robot)
-    with tempfile.TemporaryDirectory(prefix="pin_fk_") as tmp:
+    with tempfile.TemporaryDirectory(prefix="fk_bench_") as tmp:
         inp, out = pathlib.Path(tmp, "input.txt"), pathlib.Path(tmp, "output.txt")
         write_bench_input(inp, dh_chain(robot), robot.fk(seeds), seeds, fk_calls)
         proc = subprocess.run([str(exe), str(inp), str(out)], capture_output=True, text=True)
         if proc.returncode != 0:
-            raise RuntimeError(f"pin_fk_bench failed ({proc.returncode}): {proc.stderr.strip()}")
+            raise RuntimeError(f"{program} failed ({proc.returncode}): {proc.stderr.strip()}")
         fk_ns, err, _, _, _ = _parse_output(out.read_text(), robot, seeds)
-    assert err < FK_CHECK_TOL, f"Pinocchio (C++): FK differs from directik by {err:.3g} on {robot.name}"
+    assert err < FK_CHECK_TOL, f"{program}: FK differs from directik by {err:.3g} on {robot.name}"
     return fk_ns
+
+
+def pin_fk_ns_cpp(robot, fk_calls: int = 200_000):
+    """Pinocchio C++ forwardKinematics ns per call (pin_fk_bench), or Unavailable."""
+    return cpp_fk_ns("pin_fk_bench", robot, fk_calls)
 
 
 # --------------------------------------------------------------------------- Pinocchio

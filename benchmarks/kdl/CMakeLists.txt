@@ -5,9 +5,10 @@
 #   cmake -S benchmarks/kdl -B build/kdl_bench -DCMAKE_BUILD_TYPE=Release
 #   cmake --build build/kdl_bench
 #
-# When Pinocchio's CMake package is found (e.g. the PyPI `pin` wheel's cmeel prefix on
-# CMAKE_PREFIX_PATH) a second program, pin_fk_bench, times Pinocchio's C++
-# forwardKinematics on the same chains.
+# Two more programs time the other C++ FK loops on the same chains and inputs:
+# pin_fk_bench (Pinocchio's forwardKinematics, when its headers are found, e.g. in the PyPI
+# pin wheel: -DPEER_BENCH_PIN_PREFIX=<cmeel.prefix>) and directik_fk_bench (directik's
+# forward_kinematics, built from this source tree with the same flags).
 cmake_minimum_required(VERSION 3.18)
 project(directik_peer_bench LANGUAGES CXX)
 
@@ -64,4 +65,19 @@ if(PEER_BENCH_PINOCCHIO)
   endif()
 else()
   file(APPEND ${status_file} "pin_fk_bench: PEER_BENCH_PINOCCHIO=OFF\n")
+endif()
+
+# directik itself, from this source tree (its C++ library only), for directik_fk_bench.
+set(DIRECTIK_SOURCE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../.." CACHE PATH "directik source tree")
+if(EXISTS "${DIRECTIK_SOURCE_DIR}/CMakeLists.txt" AND EXISTS "${DIRECTIK_SOURCE_DIR}/cpp/include/directik/kinematics.hpp")
+  set(DIRECTIK_BUILD_PYTHON OFF CACHE BOOL "" FORCE)
+  set(DIRECTIK_BUILD_TESTS OFF CACHE BOOL "" FORCE)
+  set(DIRECTIK_INSTALL OFF CACHE BOOL "" FORCE)
+  add_subdirectory(${DIRECTIK_SOURCE_DIR} directik EXCLUDE_FROM_ALL)
+  add_executable(directik_fk_bench EXCLUDE_FROM_ALL directik_fk_bench.cpp bench_input.hpp)
+  target_include_directories(directik_fk_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(directik_fk_bench PRIVATE directik::directik)
+  file(APPEND ${status_file} "directik_fk_bench: ok\n")
+else()
+  file(APPEND ${status_file} "directik_fk_bench: directik source tree not found at ${DIRECTIK_SOURCE_DIR}\n")
 endif()

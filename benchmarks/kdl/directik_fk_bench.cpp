@@ -1,0 +1,89 @@
+// directik C++ forward-kinematics timing on the same chains and inputs as kdl_bench and
+// pin_fk_bench, so the three C++ loops are measured by the same harness (optional; built
+// against the source tree when DIRECTIK_SOURCE_DIR has a CMakeLists.txt). The Python
+// suite times the same function through the batch call; the ratio of the two is the
+// binding overhead.
+//
+//   directik_fk_bench INPUT OUTPUT
+//
+// OUTPUT: fk_check K + K rows of 16 numbers (flange at each seed), then fk_ns VALUE.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <random>
+#include <vector>
+
+#include "bench_input.hpp"
+#include "directik/dh.hpp"
+#include "directik/kinematics.hpp"
+
+namespace {
+
+directik::Transform to_transform(const std::array<double, 16>& m) {
+  directik::Matrix4 T;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) T(r, c) = m[4 * r + c];
+  return directik::Transform::from_matrix(T);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::cerr << "usage: directik_fk_bench INPUT OUTPUT\n";
+    return 2;
+  }
+  peer_bench::Input in;
+  try {
+    in = peer_bench::read_input(argv[1]);
+  } catch (const std::exception& e) {
+    std::cerr << "directik_fk_bench: " << e.what() << "\n";
+    return 2;
+  }
+  const int n = in.dof;
+  std::vector<directik::DHRow> rows;
+  for (const auto& r : in.dh)
+    rows.push_back({r.a, r.alpha, r.d, r.theta_offset,
+                    r.prismatic ? directik::JointType::Prismatic : directik::JointType::Revolute});
+  const Eigen::VectorXd lower = Eigen::Map<const Eigen::VectorXd>(in.lower.data(), n);
+  const Eigen::VectorXd upper = Eigen::Map<const Eigen::VectorXd>(in.upper.data(), n);
+  const directik::Model model = directik::model_from_dh(rows, directik::DHConvention::Modified, lower, upper,
+                                                        to_transform(in.base), to_transform(in.tool));
+
+  std::FILE* out = std::fopen(argv[2], "w");
+  if (!out) return 2;
+  std::fprintf(out, "fk_check %zu\n", in.seeds.size());
+  for (const auto& s : in.seeds) {
+    const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.data(), n);
+    const directik::Matrix4 T = directik::forward_kinematics(model, q).matrix();
+    for (int r = 0; r < 4; ++r)
+      for (int c = 0; c < 4; ++c) std::fprintf(out, "%.17g ", T(r, c));
+    std::fprintf(out, "\n");
+  }
+
+  std::vector<Eigen::VectorXd> qs;
+  std::mt19937_64 rng(12345);
+  for (int k = 0; k < 256; ++k) {
+    Eigen::VectorXd q(n);
+    for (int i = 0; i < n; ++i) {
+      double lo, hi;
+      peer_bench::finite_range(in, i, lo, hi);
+      q(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    qs.push_back(q);
+  }
+  double sink = 0.0;
+  double best = 1e300;
+  const long calls = in.fk_calls > 0 ? in.fk_calls : 100000;
+  for (int rep = 0; rep < 5; ++rep) {  // best of 5: the box is shared
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < calls; ++k) sink += directik::forward_kinematics(model, qs[k & 255]).p(0);
+    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / calls;
+    if (ns < best) best = ns;
+  }
+  if (sink == 1234.5678) std::cerr << "";
+  std::fprintf(out, "fk_ns %.6g\n", best);
+  std::fclose(out);
+  return 0;
+}
