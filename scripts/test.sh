@@ -24,7 +24,7 @@ if [ -n "$missing" ]; then
 fi
 
 step "python packages"
-PIP_PACKAGES="scikit-build-core>=0.10 pybind11>=2.11 numpy pytest pytest-benchmark hypothesis matplotlib"
+PIP_PACKAGES="scikit-build-core>=0.10 pybind11>=2.11 numpy pytest pytest-benchmark hypothesis matplotlib pybind11-stubgen"
 [ -n "${DIRECTIK_SKIP_PEERS:-}" ] || PIP_PACKAGES="$PIP_PACKAGES pin roboticstoolbox-python"
 # shellcheck disable=SC2086
 "$PY" -m pip install -q --disable-pip-version-check $PIP_PACKAGES
@@ -56,6 +56,9 @@ for exe in "$PREFIX"/examples/[0-9][0-9]_*; do echo "--- $(basename "$exe")"; "$
 
 step "Python package (pip install .)"
 "$PY" -m pip install -q --disable-pip-version-check --no-build-isolation .
+
+step "generated stubs are current (python/directik/_core.pyi)"
+PYTHON="$PY" bash scripts/stubs.sh --check
 
 step "Python examples"
 for ex in examples/[0-9][0-9]_*.py; do echo "--- $ex"; "$PY" "$ex" >/dev/null; done

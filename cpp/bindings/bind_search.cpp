@@ -121,7 +121,7 @@ void bind_search(py::module_& m) {
       .def(py::init([](std::shared_ptr<Model> model, const SolverOptions& options) {
              return Solver(std::shared_ptr<const Model>(std::move(model)), options);
            }),
-           py::arg("model"), py::arg("options") = SolverOptions(),
+           py::arg("model"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
            "Parameters\n----------\nmodel : Model\noptions : SolverOptions\n\n"
            "Raises\n------\nInvalidArgumentError\n    Invalid options.")
       .def("solve", &solve_py, py::arg("target"), py::arg("seed") = py::none(),

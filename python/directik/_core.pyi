@@ -1,0 +1,948 @@
+"""
+directik compiled core: model, kinematics, direct-search IK, dynamics and rate-level solutions.
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'Model', 'Pattern', 'RATE_RANK_TOLERANCE', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'solve_batch', 'solve_path']
+class InvalidArgumentError(ValueError):
+    pass
+class MissingDataError(RuntimeError):
+    pass
+class SingularJacobianError(ArithmeticError):
+    pass
+class JointType:
+    """
+    Joint motion about/along the link's local z axis.
+    
+    Members:
+    
+      Revolute : rotation about z by q (rad)
+    
+      Prismatic : translation along z by q (m)
+    """
+    Prismatic: typing.ClassVar[JointType]
+    Revolute: typing.ClassVar[JointType]
+    __members__: typing.ClassVar[dict[str, JointType]]
+    @typing.overload
+    def __eq__(self, other: JointType) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: JointType) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class DHConvention:
+    """
+    Denavit-Hartenberg convention of a table.
+    
+    Members:
+    
+      Modified : Craig's proximal DH: row i = a_{i-1}, alpha_{i-1}, d_i, offset_i
+    
+      Standard : distal DH: row i = a_i, alpha_i, d_i, offset_i
+    """
+    Modified: typing.ClassVar[DHConvention]
+    Standard: typing.ClassVar[DHConvention]
+    __members__: typing.ClassVar[dict[str, DHConvention]]
+    @typing.overload
+    def __eq__(self, other: DHConvention) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: DHConvention) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Link:
+    """
+    One link: a fixed rigid transform followed by one joint motion about/along local z.
+    """
+    def __init__(self, fixed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], type: JointType = JointType.Revolute, joint_name: str = '') -> None:
+        """
+        Parameters
+        ----------
+        fixed : (4, 4) array
+            Rigid transform from the previous link frame.
+        type : JointType
+            Joint motion after the fixed transform.
+        joint_name : str
+            Optional name.
+        """
+    @property
+    def fixed(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (4, 4) fixed transform.
+        """
+    @property
+    def joint_name(self) -> str:
+        """
+        Joint name.
+        """
+    @property
+    def type(self) -> JointType:
+        """
+        Joint type.
+        """
+class Inertia:
+    """
+    Rigid-body inertia of one link in its own frame.
+    """
+    def __init__(self, mass: typing.SupportsFloat | typing.SupportsIndex, com: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], inertia_com: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        """
+        Parameters
+        ----------
+        mass : float
+            kg.
+        com : (3,) array
+            Centre of mass in the link frame (m).
+        inertia_com : (3, 3) array
+            Inertia about the COM, link-frame axes (kg m^2).
+        """
+    @property
+    def com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        ...
+    @property
+    def inertia_com(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
+        ...
+    @property
+    def mass(self) -> float:
+        ...
+class DHRow:
+    """
+    One Denavit-Hartenberg row (meaning depends on the DHConvention).
+    """
+    def __init__(self, a: typing.SupportsFloat | typing.SupportsIndex, alpha: typing.SupportsFloat | typing.SupportsIndex, d: typing.SupportsFloat | typing.SupportsIndex, theta_offset: typing.SupportsFloat | typing.SupportsIndex, type: JointType = JointType.Revolute) -> None:
+        ...
+    @property
+    def a(self) -> float:
+        ...
+    @property
+    def alpha(self) -> float:
+        ...
+    @property
+    def d(self) -> float:
+        ...
+    @property
+    def theta_offset(self) -> float:
+        ...
+    @property
+    def type(self) -> JointType:
+        ...
+class Model:
+    """
+    Immutable serial-chain robot model (shareable across threads).
+    
+    Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.
+    """
+    def __init__(self, links: collections.abc.Sequence[Link], lower: typing.Any = None, upper: typing.Any = None, base: typing.Any = None, tool: typing.Any = None, gravity: typing.Any = None, inertias: collections.abc.Sequence[Inertia] | None = None, name: str = 'robot') -> None:
+        """
+        Parameters
+        ----------
+        links : list[Link]
+            The chain, at least one link.
+        lower, upper : (n,) arrays or None
+            Joint limits (rad or m); None or +-inf means unlimited.
+        base, tool : (4, 4) arrays or None
+            world_T_frame0 and frame_n_T_flange.
+        gravity : (3,) array or None
+            m/s^2 in the world frame, default (0, 0, -9.81).
+        inertias : list[Inertia] or None
+            One per link, in the link frames.
+        name : str
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Empty chain, size mismatch, NaN, lower > upper, non-rigid transform.
+        """
+    def bias(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Bias torque C(q, qd) qd: Coriolis and centripetal terms, no gravity.
+        
+        Parameters
+        ----------
+        q, qd : (n,) arrays
+        
+        Returns
+        -------
+        (n,) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        MissingDataError
+            The robot has no link inertias.
+        """
+    def fk(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Flange pose T_base_flange(q).
+        
+        Parameters
+        ----------
+        q : (n,) or (N, n) array
+            Joint values (rad / m).
+        
+        Returns
+        -------
+        (4, 4) or (N, 4, 4) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        """
+    def forward_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Forward dynamics qdd = M(q)^-1 (tau - C(q, qd) qd - g(q)) (eq. 3.40), through a Cholesky
+        factorisation of M (never an explicit inverse).
+        
+        Parameters
+        ----------
+        q, qd, tau : (n,) arrays
+        
+        Returns
+        -------
+        (n,) array
+            Joint accelerations.
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        MissingDataError
+            The robot has no link inertias.
+            Also raised (InvalidArgumentError) when M(q) is not positive definite.
+        """
+    def gravity_torque(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Gravity torque g(q): the torque that holds the arm still against the robot's gravity.
+        
+        Parameters
+        ----------
+        q : (n,) array
+        
+        Returns
+        -------
+        (n,) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        MissingDataError
+            The robot has no link inertias.
+        """
+    def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Inverse dynamics by recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (eq. 3.39).
+        
+        Parameters
+        ----------
+        q, qd, qdd : (n,) arrays
+            Joint positions (rad | m), velocities and accelerations.
+        
+        Returns
+        -------
+        (n,) array
+            Joint torques / forces (N m | N), rigid body only (no friction, no motor inertia).
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        MissingDataError
+            The robot has no link inertias.
+        """
+    def jacobian(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, n]"]:
+        """
+        Geometric Jacobian of the flange origin, world frame, rows [v; omega].
+        
+        Returns
+        -------
+        (6, n) array
+        """
+    def jdot_qd(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[6, 1]"]:
+        """
+        J̇(q, q̇)·q̇: classical linear acceleration of the flange origin and angular acceleration
+        at q̈ = 0, world frame, rows [a; alpha].
+        
+        Returns
+        -------
+        (6,) array
+        """
+    def link_frames(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        All frames in the world frame.
+        
+        Returns
+        -------
+        (n + 2, 4, 4) array
+            [0] the base frame, [i] the frame of link i after joint i (z = joint axis i; for modified DH
+            this is Craig's frame i), [n + 1] the flange.
+        """
+    def mass_matrix(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Joint-space inertia matrix M(q) (the source's I*) by the composite-rigid-body algorithm.
+        
+        Parameters
+        ----------
+        q : (n,) array
+        
+        Returns
+        -------
+        (n, n) array
+            Symmetric positive definite (kg m^2 | kg).
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        MissingDataError
+            The robot has no link inertias.
+        """
+    def mid_configuration(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        Mid-point of the joint limits (0 for unlimited joints): the default IK seed.
+        """
+    def nonlinear_effects(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        C(q, qd) qd + g(q) in one Newton-Euler pass.
+        
+        Parameters
+        ----------
+        q, qd : (n,) arrays
+        
+        Returns
+        -------
+        (n,) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong shape or non-finite values.
+        MissingDataError
+            The robot has no link inertias.
+        """
+    def within_limits(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
+        """
+        True when lower - tol <= q <= upper + tol.
+        """
+    @property
+    def base(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (4, 4) world_T_frame0.
+        """
+    @property
+    def dof(self) -> int:
+        """
+        Number of joints n.
+        """
+    @property
+    def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) gravity in the world frame (m/s^2).
+        """
+    @property
+    def has_inertias(self) -> bool:
+        """
+        True when link inertias are present.
+        """
+    @property
+    def inertias(self) -> typing.Any:
+        """
+        Link inertias (list[Inertia]) or None.
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        Joint name per joint.
+        """
+    @property
+    def joint_types(self) -> list[JointType]:
+        """
+        Joint type per joint.
+        """
+    @property
+    def links(self) -> list[Link]:
+        """
+        The links of the chain.
+        """
+    @property
+    def lower(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) lower joint limits (-inf for unlimited).
+        """
+    @property
+    def name(self) -> str:
+        """
+        Display name.
+        """
+    @property
+    def tool(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (4, 4) frame_n_T_flange.
+        """
+    @property
+    def upper(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) upper joint limits (+inf for unlimited).
+        """
+class Pattern:
+    """
+    Exploration pattern of the direct search (source §3.2.2).
+    
+    Members:
+    
+      Simple : one joint at a time, +-step: 2n trials
+    
+      Factorial : every joint perturbed, all sign combinations: 2^n trials
+    
+      Exhaustive : all combinations of -, 0, +: 3^n - 1 trials
+    
+      ExactCoordinate : each joint in turn to its exact best value from the one-joint closed form: n trials
+    """
+    ExactCoordinate: typing.ClassVar[Pattern]
+    Exhaustive: typing.ClassVar[Pattern]
+    Factorial: typing.ClassVar[Pattern]
+    Simple: typing.ClassVar[Pattern]
+    __members__: typing.ClassVar[dict[str, Pattern]]
+    @typing.overload
+    def __eq__(self, other: Pattern) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Pattern) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Decision:
+    """
+    Decision rule choosing the next base point (source §3.2.3).
+    
+    Members:
+    
+      SteepestDescent : evaluate all trials, take the best
+    
+      Opportunistic : take the first improving trial
+    
+      PatternMove : Hooke-Jeeves: repeat a successful move while it pays
+    """
+    Opportunistic: typing.ClassVar[Decision]
+    PatternMove: typing.ClassVar[Decision]
+    SteepestDescent: typing.ClassVar[Decision]
+    __members__: typing.ClassVar[dict[str, Decision]]
+    @typing.overload
+    def __eq__(self, other: Decision) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Decision) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class ErrorFunction:
+    """
+    Cartesian error minimised by the search (source eqs. 3.47-3.54).
+    
+    Members:
+    
+      Squared : E_p^2 + (c^2/2) sum (r_ij - r_ijD)^2 (smooth; the default)
+    
+      SumRotationElements : E_p + c E_o, E_o of eq. 3.54
+    
+      SumXYZAngles : E_p + c E_o, E_o of eq. 3.49 / 3.53
+    """
+    Squared: typing.ClassVar[ErrorFunction]
+    SumRotationElements: typing.ClassVar[ErrorFunction]
+    SumXYZAngles: typing.ClassVar[ErrorFunction]
+    __members__: typing.ClassVar[dict[str, ErrorFunction]]
+    @typing.overload
+    def __eq__(self, other: ErrorFunction) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: ErrorFunction) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class JointScaling:
+    """
+    Per-joint scale factors of the step.
+    
+    Members:
+    
+      Uniform : same step on every joint
+    
+      LeverArm : revolute step ~ 1 / lever arm to the flange
+    """
+    LeverArm: typing.ClassVar[JointScaling]
+    Uniform: typing.ClassVar[JointScaling]
+    __members__: typing.ClassVar[dict[str, JointScaling]]
+    @typing.overload
+    def __eq__(self, other: JointScaling) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: JointScaling) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Status:
+    """
+    How a solve ended.
+    
+    Members:
+    
+      Converged : within tolerance
+    
+      LocalMinimum : no better trial at the step resolution, on every start
+    
+      Stalled : progress too slow on every start
+    
+      MaxEvaluations : evaluation budget spent
+    
+      MaxIterations : iteration budget spent
+    
+      TimeLimit : wall-clock budget spent
+    """
+    Converged: typing.ClassVar[Status]
+    LocalMinimum: typing.ClassVar[Status]
+    MaxEvaluations: typing.ClassVar[Status]
+    MaxIterations: typing.ClassVar[Status]
+    Stalled: typing.ClassVar[Status]
+    TimeLimit: typing.ClassVar[Status]
+    __members__: typing.ClassVar[dict[str, Status]]
+    @typing.overload
+    def __eq__(self, other: Status) -> bool:
+        ...
+    @typing.overload
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    @typing.overload
+    def __ne__(self, other: Status) -> bool:
+        ...
+    @typing.overload
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class SolverOptions:
+    """
+    Options of the direct-search solver (see directik.Solver).
+    """
+    decision: Decision
+    error: ErrorFunction
+    pattern: Pattern
+    scaling: JointScaling
+    def __init__(self) -> None:
+        ...
+    @property
+    def contraction(self) -> float:
+        ...
+    @contraction.setter
+    def contraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def expansion(self) -> float:
+        ...
+    @expansion.setter
+    def expansion(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def initial_step(self) -> float:
+        """
+        rad, times the joint scale
+        """
+    @initial_step.setter
+    def initial_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_evaluations(self) -> int:
+        ...
+    @max_evaluations.setter
+    def max_evaluations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_iterations(self) -> int:
+        ...
+    @max_iterations.setter
+    def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_scale_adaptations(self) -> int:
+        ...
+    @max_scale_adaptations.setter
+    def max_scale_adaptations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_time(self) -> float:
+        """
+        s
+        """
+    @max_time.setter
+    def max_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def orientation_scale(self) -> float:
+        """
+        c (m/rad); <= 0: automatic
+        """
+    @orientation_scale.setter
+    def orientation_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def resolution(self) -> float:
+        """
+        rad / m
+        """
+    @resolution.setter
+    def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def restarts(self) -> int:
+        ...
+    @restarts.setter
+    def restarts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def rng_seed(self) -> int:
+        ...
+    @rng_seed.setter
+    def rng_seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stall_factor(self) -> float:
+        ...
+    @stall_factor.setter
+    def stall_factor(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def stall_iterations(self) -> int:
+        ...
+    @stall_iterations.setter
+    def stall_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def tolerance(self) -> float:
+        """
+        m and rad
+        """
+    @tolerance.setter
+    def tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class SolveResult:
+    """
+    Outcome of one solve.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def elapsed(self) -> float:
+        """
+        s
+        """
+    @property
+    def error(self) -> float:
+        """
+        value of the error function driving the search
+        """
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def link_products(self) -> int:
+        ...
+    @property
+    def orientation_error(self) -> float:
+        """
+        rad, angle of R_target^T R
+        """
+    @property
+    def position_error(self) -> float:
+        """
+        m
+        """
+    @property
+    def q(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) best joint vector found (within limits)
+        """
+    @property
+    def restarts(self) -> int:
+        ...
+    @property
+    def status(self) -> Status:
+        ...
+    @property
+    def step(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
+        """
+        (n,) per-joint step of the last exploration (pattern search)
+        """
+    @property
+    def success(self) -> bool:
+        """
+        status == Status.Converged
+        """
+class Solver:
+    """
+    Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:
+    one Solver per thread (the model may be shared).
+    """
+    def __init__(self, model: Model, options: SolverOptions = ...) -> None:
+        """
+        Parameters
+        ----------
+        model : Model
+        options : SolverOptions
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Invalid options.
+        """
+    def error_at(self, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> float:
+        """
+        Value of the error function at q (what the search minimises).
+        """
+    def solve(self, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] | None = None) -> SolveResult:
+        """
+        Solve for a flange pose.
+        
+        Parameters
+        ----------
+        target : (4, 4) array
+            Rigid transform T_base_flange.
+        seed : (n,) array or None
+            Start, within limits; None = mid-point of the limits.
+        
+        Returns
+        -------
+        SolveResult
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Non-rigid or non-finite target, seed of the wrong length, non-finite or outside the limits.
+        """
+    @property
+    def options(self) -> SolverOptions:
+        """
+        SolverOptions in use
+        """
+    @property
+    def orientation_scale(self) -> float:
+        """
+        c in use (m/rad)
+        """
+def links_from_dh(rows: collections.abc.Sequence[DHRow], convention: DHConvention) -> tuple[list[Link], numpy.typing.NDArray[numpy.float64]]:
+    """
+    Convert DH rows to model links.
+    
+    Returns
+    -------
+    (links, tail) : (list[Link], (4, 4) array)
+        tail is the transform that must precede the tool (identity for modified DH).
+    """
+def min_joint_acceleration(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Compiled entry point of directik.rates.min_joint_acceleration; see that function's documentation.
+    """
+def min_joint_speed(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Compiled entry point of directik.rates.min_joint_speed; see that function's documentation.
+    """
+def min_joint_torque(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
+    """
+    Compiled entry point of directik.rates.min_joint_torque; see that function's documentation.
+    """
+def min_kinetic_energy(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    Compiled entry point of directik.rates.min_kinetic_energy; see that function's documentation.
+    """
+def solve_batch(model: Model, options: SolverOptions, targets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> dict:
+    """
+    Core of directik.solve_batch: solves (N, 4, 4) targets on a thread pool; returns a dict of arrays.
+    """
+def solve_path(model: Model, options: SolverOptions, targets: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_joint_step: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+    """
+    Core of directik.solve_path: warm-started solves along (N, 4, 4) targets; returns a dict of arrays.
+    """
+RATE_RANK_TOLERANCE: float = 1e-10
