@@ -10,6 +10,30 @@
 
 namespace directik {
 
+void BatchResult::resize(long N, int n) {
+  const auto count = static_cast<std::size_t>(N);
+  q.resize(N, n);
+  success.assign(count, 0);
+  status.assign(count, Status::LocalMinimum);
+  position_error.resize(N);
+  orientation_error.resize(N);
+  elapsed.resize(N);
+  evaluations.assign(count, 0);
+  restarts.assign(count, 0);
+}
+
+void BatchResult::store(long k, const SolveResult& r) {
+  const auto i = static_cast<std::size_t>(k);
+  q.row(k) = r.q.transpose();
+  success[i] = r.success ? 1 : 0;
+  status[i] = r.status;
+  position_error[k] = r.position_error;
+  orientation_error[k] = r.orientation_error;
+  elapsed[k] = r.elapsed;
+  evaluations[i] = r.evaluations;
+  restarts[i] = r.restarts;
+}
+
 int batch_thread_count(int threads, long jobs) {
   long t = threads > 0 ? threads : static_cast<long>(std::max(1u, std::thread::hardware_concurrency()));
   return static_cast<int>(std::max(1L, std::min(t, jobs)));
@@ -36,14 +60,7 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
   const Eigen::VectorXd mid = model->mid_configuration();
 
   BatchResult out;
-  out.q.resize(N, n);
-  out.success.assign(static_cast<std::size_t>(N), 0);
-  out.status.assign(static_cast<std::size_t>(N), Status::LocalMinimum);
-  out.position_error.resize(N);
-  out.orientation_error.resize(N);
-  out.elapsed.resize(N);
-  out.evaluations.assign(static_cast<std::size_t>(N), 0);
-  out.restarts.assign(static_cast<std::size_t>(N), 0);
+  out.resize(N, n);
 
   std::atomic<long> next{0};
   std::exception_ptr failure;
@@ -57,15 +74,7 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
       for (long k = next.fetch_add(1); k < N; k = next.fetch_add(1)) {
         seed = have_seeds ? Eigen::VectorXd(seeds.row(k).transpose()) : mid;
         solver.solve(targets[static_cast<std::size_t>(k)], seed, r);
-        const auto i = static_cast<std::size_t>(k);
-        out.q.row(k) = r.q.transpose();
-        out.success[i] = r.success ? 1 : 0;
-        out.status[i] = r.status;
-        out.position_error[k] = r.position_error;
-        out.orientation_error[k] = r.orientation_error;
-        out.elapsed[k] = r.elapsed;
-        out.evaluations[i] = r.evaluations;
-        out.restarts[i] = r.restarts;
+        out.store(k, r);
       }
     } catch (...) {
       std::lock_guard<std::mutex> lock(failure_mutex);

@@ -31,15 +31,7 @@ PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOpt
   Solver solver(model, options);
 
   PathResult out;
-  BatchResult& p = out.points;
-  p.q.resize(N, n);
-  p.success.assign(static_cast<std::size_t>(N), 0);
-  p.status.assign(static_cast<std::size_t>(N), Status::LocalMinimum);
-  p.position_error.resize(N);
-  p.orientation_error.resize(N);
-  p.elapsed.resize(N);
-  p.evaluations.assign(static_cast<std::size_t>(N), 0);
-  p.restarts.assign(static_cast<std::size_t>(N), 0);
+  out.points.resize(N, n);
   out.jump.assign(static_cast<std::size_t>(N), 0);
   out.joint_step.resize(N);
 
@@ -50,14 +42,7 @@ PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOpt
   for (long k = 0; k < N; ++k) {
     const auto i = static_cast<std::size_t>(k);
     solver.solve(targets[i], base, r);
-    p.q.row(k) = r.q.transpose();
-    p.success[i] = r.success ? 1 : 0;
-    p.status[i] = r.status;
-    p.position_error[k] = r.position_error;
-    p.orientation_error[k] = r.orientation_error;
-    p.elapsed[k] = r.elapsed;
-    p.evaluations[i] = r.evaluations;
-    p.restarts[i] = r.restarts;
+    out.points.store(k, r);
     double step = 0.0;
     for (int j = 0; j < n; ++j) step = std::max(step, joint_distance(*model, j, r.q[j], previous[j]));
     out.joint_step[k] = step;

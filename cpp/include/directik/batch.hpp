@@ -25,6 +25,11 @@ struct BatchResult {
   Eigen::VectorXd elapsed;             ///< (N) s, per solve
   std::vector<long> evaluations;       ///< (N)
   std::vector<int> restarts;           ///< (N)
+
+  /// Sizes every array for N targets of n joints.
+  void resize(long N, int n);
+  /// Stores the outcome of target k.
+  void store(long k, const SolveResult& r);
 };
 
 /// Solves N targets. seeds: (N, n) or empty (then every solve starts at the mid-point of the
