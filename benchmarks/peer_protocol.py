@@ -49,8 +49,9 @@ PATTERN_CLAIM = {"simple": lambda n: 2 * n, "factorial": lambda n: 2 ** n, "exha
 
 
 # --------------------------------------------------------------------------- FK timing
-def _best_per_call(fn, args_list, repeats: int = 5, loops: int = 20) -> float:
-    """Best-of-`repeats` seconds per call of fn over args_list (cycled `loops` times)."""
+def _best_per_call(fn, args_list, repeats: int = 20, loops: int = 2) -> float:
+    """Best-of-`repeats` seconds per call of fn over args_list (cycled `loops` times per
+    block). Short blocks, best taken, as in the C++ loops (bench_input.hpp)."""
     best = np.inf
     for _ in range(repeats):
         t0 = time.perf_counter()
@@ -61,15 +62,15 @@ def _best_per_call(fn, args_list, repeats: int = 5, loops: int = 20) -> float:
     return best
 
 
-def fk_figures(robot, rounds: int = 3) -> dict:
+def fk_figures(robot, rounds: int = 5) -> dict:
     """FK ns per call/configuration for directik and the peers on this robot.
 
     The implementations are timed back to back, `rounds` times, keeping each one's best:
     on a shared box the load changes between measurements, and interleaving keeps the
-    ratios honest. The C++ programs take their own best of 5 per round."""
+    ratios honest. Every figure is the best of short blocks (~1-5 ms) of calls."""
     qs = peers.check_configurations(robot, 1000, seed=3)
     q_list = list(qs)
-    Q = np.ascontiguousarray(np.tile(qs, (10, 1)))
+    Q = np.ascontiguousarray(np.tile(qs, (5, 1)))
     pm = peers.pin_model(robot)
     pin_fk = peers.pin_fk_call(pm) if pm else None
     best = {}
@@ -80,7 +81,7 @@ def fk_figures(robot, rounds: int = 3) -> dict:
 
     for _ in range(rounds):
         t = np.inf
-        for _ in range(5):
+        for _ in range(10):
             t0 = time.perf_counter()
             robot.fk(Q)
             t = min(t, time.perf_counter() - t0)
@@ -171,7 +172,7 @@ def markdown(results, skipped, fk, count, machine) -> str:
                 cells.append(f"{100 * hit[0].rate:.1f}% / {hit[0].mean_us:.0f} / {hit[0].median_us:.0f}" if hit else "–")
             lines.append(f"| {SOLVER_LABELS.get(s, s)} | " + " | ".join(cells) + " |")
         lines.append("")
-    lines.append("**Forward kinematics, ns per call** (each the best of 3 interleaved rounds; "
+    lines.append("**Forward kinematics, ns per call** (best short block of calls over 5 interleaved rounds; "
                  "Pinocchio's Python API has no batch FK, so it is per call)")
     lines.append("")
     lines.append("| robot | n | directik C++ loop | directik batch (per config) | directik per call (Python) | "

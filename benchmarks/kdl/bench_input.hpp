@@ -15,7 +15,9 @@
 //   K rows: 16 numbers (target pose, row-major) then N numbers (seed)
 #pragma once
 
+#include <algorithm>
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -130,6 +132,23 @@ inline void finite_range(const Input& in, int i, double& lo, double& hi) {
   constexpr double pi = 3.14159265358979323846;
   lo = std::isfinite(in.lower[i]) ? in.lower[i] : -pi;
   hi = std::isfinite(in.upper[i]) ? in.upper[i] : pi;
+}
+
+/// Best ns per call of `call(k)` over short timed blocks of `block` calls, `total` calls in
+/// all (at least 5 blocks). Short blocks, best taken: on a shared box a long block almost
+/// always contains a preemption, so every FK loop (directik, KDL, Pinocchio) uses this.
+template <class Call>
+double best_ns_per_call(long total, Call&& call, long block = 10000) {
+  const long blocks = std::max(5L, total / block);
+  for (long k = 0; k < block; ++k) call(k);  // warm-up
+  double best = 1e300;
+  for (long b = 0; b < blocks; ++b) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (long k = 0; k < block; ++k) call(k);
+    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / block;
+    best = std::min(best, ns);
+  }
+  return best;
 }
 
 }  // namespace peer_bench

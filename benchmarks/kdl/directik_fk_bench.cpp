@@ -74,14 +74,9 @@ int main(int argc, char** argv) {
     qs.push_back(q);
   }
   double sink = 0.0;
-  double best = 1e300;
   const long calls = in.fk_calls > 0 ? in.fk_calls : 100000;
-  for (int rep = 0; rep < 5; ++rep) {  // best of 5: the box is shared
-    const auto t0 = std::chrono::steady_clock::now();
-    for (long k = 0; k < calls; ++k) sink += directik::forward_kinematics(model, qs[k & 255]).p(0);
-    const double ns = std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / calls;
-    if (ns < best) best = ns;
-  }
+  const double best = peer_bench::best_ns_per_call(
+      calls, [&](long k) { sink += directik::forward_kinematics(model, qs[k & 255]).p(0); });
   if (sink == 1234.5678) std::cerr << "";
   std::fprintf(out, "fk_ns %.6g\n", best);
   std::fclose(out);

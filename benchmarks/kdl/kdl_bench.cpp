@@ -89,17 +89,10 @@ double fk_ns(const peer_bench::Input& in, KDL::ChainFkSolverPos_recursive& fk) {
   }
   KDL::Frame f;
   double sink = 0.0;
-  for (int k = 0; k < 1000; ++k) fk.JntToCart(qs[k % qs.size()], f), sink += f.p.x();  // warm-up
-  double best = 1e300;
-  for (int rep = 0; rep < 5; ++rep) {  // best of 5: the box is shared
-    const auto t0 = Clock::now();
-    for (long k = 0; k < in.fk_calls; ++k) {
-      fk.JntToCart(qs[k & 255], f);
-      sink += f.p.x();
-    }
-    const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / in.fk_calls;
-    if (ns < best) best = ns;
-  }
+  const double best = peer_bench::best_ns_per_call(in.fk_calls, [&](long k) {
+    fk.JntToCart(qs[k & 255], f);
+    sink += f.p.x();
+  });
   if (sink == 1234.5678) std::cerr << "";  // keep sink alive
   return best;
 }
