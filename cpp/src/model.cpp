@@ -10,9 +10,18 @@ namespace directik {
 
 namespace {
 
+// Far beyond any robot, and far enough from overflow that chains of them stay finite.
+constexpr double kMaxTranslation = 1e6;  // m
+
 void check_rigid(const Transform& T, const char* what) {
   Matrix4 M = T.matrix();
   Transform::from_matrix(M, what);  // throws on a non-rigid transform
+  const double t = T.p.cwiseAbs().maxCoeff();
+  if (t > kMaxTranslation) {
+    std::ostringstream msg;
+    msg << what << ": expected translations within " << kMaxTranslation << " m, got " << t << " m";
+    throw InvalidArgument(msg.str());
+  }
 }
 
 void check_inertia(const Inertia& I, int i) {

@@ -77,8 +77,15 @@ class PathResult(BatchResult):
     total_time: float = 0.0
 
 
+def _floats(value: Any, what: str) -> np.ndarray:
+    try:
+        return np.ascontiguousarray(np.asarray(value, dtype=float))
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(f"{what}: expected an array of numbers, got {type(value).__name__} ({exc})") from exc
+
+
 def _targets(targets: Any) -> np.ndarray:
-    a = np.asarray(targets, dtype=float)
+    a = _floats(targets, "targets")
     if a.shape == (4, 4):
         a = a[None]
     return np.ascontiguousarray(a)
@@ -126,7 +133,7 @@ def solve_batch(
         raise InvalidArgumentError(f"threads: expected >= 1 or None, got {threads!r}")
     if chunk_size < 1:
         raise InvalidArgumentError(f"chunk_size: expected >= 1, got {chunk_size!r}")
-    S = None if seeds is None else np.ascontiguousarray(np.asarray(seeds, dtype=float))
+    S = None if seeds is None else _floats(seeds, "seeds")
     bar = None
     if progress:
         try:
@@ -182,5 +189,8 @@ def solve_path(
         solution on the seed's branch (a restart may land on another branch: a jump).
     """
     T = _targets(targets)
-    r = _core.solve_path(robot, make_options(**options), T, np.asarray(seed, dtype=float), float(max_joint_step))
+    step = _floats(max_joint_step, "max_joint_step")
+    if step.shape != ():
+        raise InvalidArgumentError(f"max_joint_step: expected a number, got shape {step.shape}")
+    r = _core.solve_path(robot, make_options(**options), T, _floats(seed, "seed"), float(step))
     return PathResult(**r)

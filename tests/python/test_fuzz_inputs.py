@@ -114,3 +114,88 @@ def test_urdf_loader_on_truncated_and_corrupted_xml(cut, junk):
     except DOCUMENTED:
         return
     assert _well_formed_pose(robot.fk(robot.mid_configuration()))
+
+
+DOCUMENTED_NUMERIC = DOCUMENTED + (directik.SingularJacobianError,)
+matrices_any = st.one_of(
+    hnp.arrays(np.float64, st.sampled_from([(4, 4), (3, 3), (4,), (2, 4, 4), (0,)]), elements=floats_any),
+    hnp.arrays(np.float64, (4, 4), elements=st.floats(-2, 2)),
+    st.just(np.eye(4) * 2.0),
+    st.just(np.diag([1.0, 1.0, -1.0, 1.0])),
+    st.just("target"),
+)
+
+
+@SETTINGS
+@given(target=matrices_any, seed=st.none() | arrays_any)
+def test_solve_on_arbitrary_targets_and_seeds(target, seed):
+    try:
+        res = directik.solve(PUMA, target, seed, max_time=0.002)
+    except DOCUMENTED:
+        return
+    assert res.q.shape == (6,) and np.all(np.isfinite(res.q))
+    assert PUMA.within_limits(res.q, 1e-12)
+    assert res.success == (res.status == directik.Status.Converged)
+    assert res.elapsed < 0.5
+
+
+option_values = st.one_of(floats_any, st.integers(-10**12, 10**12), st.text(max_size=6), st.none(), st.booleans())
+
+
+@SETTINGS
+@given(name=st.sampled_from(["tolerance", "max_time", "initial_step", "contraction", "expansion", "restarts",
+                             "max_evaluations", "pattern", "decision", "error", "orientation_scale", "resolution",
+                             "nonsense"]),
+       value=option_values)
+def test_solver_on_arbitrary_options(name, value):
+    try:
+        solver = directik.Solver(PUMA, **{name: value, "max_time": 0.002} if name != "max_time" else {name: value})
+    except DOCUMENTED:
+        return
+    res = solver.solve(PUMA.fk(np.full(6, 0.3)))
+    assert np.all(np.isfinite(res.q)) and res.elapsed < 5.0
+
+
+@SETTINGS
+@given(targets=hnp.arrays(np.float64, st.sampled_from([(3, 4, 4), (2, 3, 3), (5,), (0, 4, 4)]), elements=floats_any),
+       seeds=st.none() | hnp.arrays(np.float64, st.sampled_from([(3, 6), (2, 6), (3, 5)]), elements=floats_any),
+       threads=st.none() | st.integers(-2, 4))
+def test_batch_on_arbitrary_arrays(targets, seeds, threads):
+    try:
+        res = directik.solve_batch(PUMA, targets, seeds, threads=threads, max_time=0.002)
+    except DOCUMENTED:
+        return
+    assert res.q.shape == (len(targets), 6) and np.all(np.isfinite(res.q))
+
+
+@SETTINGS
+@given(targets=hnp.arrays(np.float64, st.sampled_from([(3, 4, 4), (2, 3, 3)]), elements=floats_any),
+       seed=arrays_any, step=floats_any)
+def test_path_on_arbitrary_arrays(targets, seed, step):
+    try:
+        res = directik.solve_path(PUMA, targets, seed, max_joint_step=step, max_time=0.002)
+    except DOCUMENTED:
+        return
+    assert res.q.shape == (len(targets), 6) and np.all(np.isfinite(res.q))
+
+
+@SETTINGS
+@given(q=arrays_any, v=arrays_any, damping=floats_any)
+def test_dynamics_and_rates_on_arbitrary_arrays(q, v, damping):
+    calls = [
+        lambda: PUMA.inverse_dynamics(q, v, v),
+        lambda: PUMA.mass_matrix(q),
+        lambda: PUMA.bias(q, v),
+        lambda: PUMA.gravity_torque(q),
+        lambda: PUMA.forward_dynamics(q, v, v),
+        lambda: directik.rates.min_joint_speed(PUMA, q, v, damping=damping),
+        lambda: directik.rates.min_kinetic_energy(PUMA, q, v, damping=damping),
+        lambda: directik.rates.min_joint_acceleration(PUMA, q, v, v, damping=damping),
+        lambda: directik.rates.min_joint_torque(PUMA, q, v, v, damping=damping),
+    ]
+    for call in calls:
+        try:
+            out = call()
+        except DOCUMENTED_NUMERIC:
+            continue
+        assert all(np.all(np.isfinite(np.asarray(o))) for o in (out if isinstance(out, tuple) else (out,)))

@@ -47,7 +47,7 @@ class Model {
   /// @param gravity  gravity acceleration in the world frame (m/s^2)
   /// @param inertias optional link inertias, size n when given
   /// @param name     display name
-  /// @throws InvalidArgument on an empty chain, size mismatch, NaN, lower > upper,
+  /// @throws InvalidArgument on an empty chain, size mismatch, NaN, lower > upper, a translation over 1e6 m,
   ///         a non-rigid transform, negative mass or a non-symmetric / negative inertia.
   Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper,
         Transform base = Transform::identity(), Transform tool = Transform::identity(),
