@@ -189,8 +189,9 @@ def solve_path(
         solution on the seed's branch (a restart may land on another branch: a jump).
     """
     T = _targets(targets)
-    step = _floats(max_joint_step, "max_joint_step")
-    if step.shape != ():
-        raise InvalidArgumentError(f"max_joint_step: expected a number, got shape {step.shape}")
-    r = _core.solve_path(robot, make_options(**options), T, _floats(seed, "seed"), float(step))
+    try:
+        step = float(max_joint_step)
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(f"max_joint_step: expected a number, got {max_joint_step!r}") from exc
+    r = _core.solve_path(robot, make_options(**options), T, _floats(seed, "seed"), step)
     return PathResult(**r)
