@@ -76,5 +76,8 @@ rc=0
    --benchmark-min-rounds=3 --benchmark-max-time=0.02 --benchmark-warmup=off --benchmark-columns=median,ops,rounds -o testpaths=) || rc=$?
 if [ "$rc" = 5 ]; then echo "no benchmarks collected: that is a failure here" >&2; exit 1; fi
 [ "$rc" = 0 ] || exit "$rc"
+step "peer protocol script (short: 20 targets per robot; table + figure in build/peer_protocol/)"
+"$PY" benchmarks/peer_protocol.py --count 20
+
 echo
 echo "all tests passed"
