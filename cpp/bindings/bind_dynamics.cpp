@@ -17,26 +17,15 @@ DynamicsWorkspace& workspace(const Model& model) {
   return ws;
 }
 
-// Uninitialised C-ordered float64 array of shape (rows,) or (rows, cols), made directly through
-// numpy's C API: pybind11's shape-vector constructor costs about a tenth of a small call.
-py::array_t<double> new_array(py::ssize_t rows, py::ssize_t cols = 0) {
-  auto& api = py::detail::npy_api::get();
-  const Py_intptr_t dims[2] = {rows, cols};
-  PyObject* descr = api.PyArray_DescrFromType_(py::detail::npy_api::NPY_DOUBLE_);
-  PyObject* out = api.PyArray_NewFromDescr_(api.PyArray_Type_, descr, cols ? 2 : 1, dims, nullptr, nullptr, 0, nullptr);
-  if (!out) throw py::error_already_set();
-  return py::reinterpret_steal<py::array_t<double>>(out);
-}
-
 // Fresh (n,) array and a writable Eigen view of it.
 struct OutVector {
-  explicit OutVector(long n) : array(new_array(n)), view(array.mutable_data(), n) {}
+  explicit OutVector(long n) : array(new_array({n})), view(array.mutable_data(), n) {}
   py::array_t<double> array;
   Eigen::Map<Eigen::VectorXd> view;
 };
 
-py::array_t<double> inverse_dynamics_py(const Model& model, const DoubleArray& q, const DoubleArray& qd,
-                                        const DoubleArray& qdd) {
+py::array_t<double> inverse_dynamics_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
+                                        const DoubleArg& qdd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
@@ -46,17 +35,17 @@ py::array_t<double> inverse_dynamics_py(const Model& model, const DoubleArray& q
   return out.array;
 }
 
-py::array_t<double> mass_matrix_py(const Model& model, const DoubleArray& q) {
+py::array_t<double> mass_matrix_py(const Model& model, const DoubleArg& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
-  py::array_t<double> out = new_array(n, n);
+  py::array_t<double> out = new_array({n, n});
   // M is symmetric, so its column-major image is also the row-major (C-order) array.
   Eigen::Map<Eigen::MatrixXd> M(out.mutable_data(), n, n);
   mass_matrix(model, workspace(model), qv, M);
   return out;
 }
 
-py::array_t<double> bias_py(const Model& model, const DoubleArray& q, const DoubleArray& qd) {
+py::array_t<double> bias_py(const Model& model, const DoubleArg& q, const DoubleArg& qd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
@@ -65,7 +54,7 @@ py::array_t<double> bias_py(const Model& model, const DoubleArray& q, const Doub
   return out.array;
 }
 
-py::array_t<double> gravity_torque_py(const Model& model, const DoubleArray& q) {
+py::array_t<double> gravity_torque_py(const Model& model, const DoubleArg& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   OutVector out(n);
@@ -73,7 +62,7 @@ py::array_t<double> gravity_torque_py(const Model& model, const DoubleArray& q) 
   return out.array;
 }
 
-py::array_t<double> nonlinear_effects_py(const Model& model, const DoubleArray& q, const DoubleArray& qd) {
+py::array_t<double> nonlinear_effects_py(const Model& model, const DoubleArg& q, const DoubleArg& qd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
@@ -82,8 +71,8 @@ py::array_t<double> nonlinear_effects_py(const Model& model, const DoubleArray& 
   return out.array;
 }
 
-py::array_t<double> forward_dynamics_py(const Model& model, const DoubleArray& q, const DoubleArray& qd,
-                                        const DoubleArray& tau) {
+py::array_t<double> forward_dynamics_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
+                                        const DoubleArg& tau) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");

@@ -1,6 +1,7 @@
 // Forward kinematics, link frames, Jacobian and J̇q̇ as methods of Model.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
@@ -25,11 +26,11 @@ void check_result(const char* what, const double* data, long count, const double
   }
 }
 
-py::array_t<double> fk(const Model& model, const DoubleArray& q) {
+py::array_t<double> fk(const Model& model, const DoubleArg& q) {
   const long n = model.dof();
   if (q.ndim() == 1) {
     Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, n, "q");
-    py::array_t<double> out({4, 4});
+    py::array_t<double> out = new_array({4, 4});
     write_matrix(forward_kinematics(model, qv), out.mutable_data());
     check_result("fk", out.data(), 16, q.data(), n);
     return out;
@@ -37,7 +38,7 @@ py::array_t<double> fk(const Model& model, const DoubleArray& q) {
   check_shape("q", q, {-1, static_cast<py::ssize_t>(n)});
   const py::ssize_t N = q.shape(0);
   detail::check_finite("q", q.data(), static_cast<long>(N * n));
-  py::array_t<double> out({N, py::ssize_t{4}, py::ssize_t{4}});
+  py::array_t<double> out = new_array({N, 4, 4});
   double* dst = out.mutable_data();
   const double* src = q.data();
   {
@@ -61,14 +62,18 @@ void bind_kinematics(py::module_& m) {
           "Raises\n------\nInvalidArgumentError\n    Wrong shape or non-finite values.");
   cls.def(
       "link_frames",
-      [](const Model& model, const DoubleArray& q) {
+      [](const Model& model, const DoubleArg& q) {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
-        std::vector<Transform> frames(static_cast<std::size_t>(model.dof()) + 2);
-        link_frames(model, qv, frames.data());
-        check_result("link_frames", frames.back().p.data(), 3, qv.data(), model.dof());
-        const py::ssize_t count = static_cast<py::ssize_t>(frames.size());
-        py::array_t<double> out({count, py::ssize_t{4}, py::ssize_t{4}});
-        for (py::ssize_t k = 0; k < count; ++k) write_matrix(frames[static_cast<std::size_t>(k)], out.mutable_data() + 16 * k);
+        const std::size_t count = static_cast<std::size_t>(model.dof()) + 2;
+        // Frames on the stack for common chain lengths; longer chains take the heap.
+        std::array<Transform, 34> local;
+        std::vector<Transform> heap(count > local.size() ? count : 0);
+        Transform* frames = count > local.size() ? heap.data() : local.data();
+        link_frames(model, qv, frames);
+        check_result("link_frames", frames[count - 1].p.data(), 3, qv.data(), model.dof());
+        py::array_t<double> out = new_array({static_cast<py::ssize_t>(count), 4, 4});
+        double* dst = out.mutable_data();
+        for (std::size_t k = 0; k < count; ++k) write_matrix(frames[k], dst + 16 * k);
         return out;
       },
       py::arg("q"),
@@ -77,24 +82,28 @@ void bind_kinematics(py::module_& m) {
       "    this is Craig's frame i), [n + 1] the flange.");
   cls.def(
       "jacobian",
-      [](const Model& model, const DoubleArray& q) {
+      [](const Model& model, const DoubleArg& q) {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
-        Matrix6Xd J(6, model.dof());
+        // Fortran order, as the Eigen caster returned the column-major 6 x n matrix before.
+        py::array_t<double> out = new_array({6, model.dof()}, true);
+        Eigen::Map<Matrix6Xd> J(out.mutable_data(), 6, model.dof());
         jacobian(model, qv, J);
         check_result("jacobian", J.data(), J.size(), qv.data(), model.dof());
-        return J;
+        return ArrayAs<Matrix6Xd>{std::move(out)};
       },
       py::arg("q"),
       "Geometric Jacobian of the flange origin, world frame, rows [v; omega].\n\n"
       "Returns\n-------\n(6, n) array");
   cls.def(
       "jdot_qd",
-      [](const Model& model, const DoubleArray& q, const DoubleArray& qd) {
+      [](const Model& model, const DoubleArg& q, const DoubleArg& qd) {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
         Eigen::Map<const Eigen::VectorXd> qdv = to_vector(qd, model.dof(), "qd");
         const Vector6 a = jdot_qd(model, qv, qdv);
         check_result("jdot_qd", a.data(), 6, qdv.data(), model.dof());
-        return a;
+        py::array_t<double> out = new_array({6});
+        Eigen::Map<Vector6>(out.mutable_data()) = a;
+        return ArrayAs<Vector6>{std::move(out)};
       },
       py::arg("q"), py::arg("qd"),
       "J̇(q, q̇)·q̇: classical linear acceleration of the flange origin and angular acceleration\n"

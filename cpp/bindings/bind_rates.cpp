@@ -20,7 +20,7 @@ RateWorkspace& workspace(const Model& model) {
   return ws;
 }
 
-Eigen::Map<const Eigen::VectorXd> task_vector(const DoubleArray& a, const char* what) {
+Eigen::Map<const Eigen::VectorXd> task_vector(const DoubleArg& a, const char* what) {
   if (a.ndim() != 1 || (a.shape(0) != 3 && a.shape(0) != 6)) {
     throw InvalidArgument(std::string(what) + ": expected shape (3,) or (6,), got " + shape_string(a));
   }
@@ -37,48 +37,48 @@ void raise_if_singular(const RateInfo& info, const char* function) {
   throw SingularJacobianError(buffer);
 }
 
-py::array_t<double> min_joint_speed_py(const Model& model, const DoubleArray& q, const DoubleArray& xd,
+py::array_t<double> min_joint_speed_py(const Model& model, const DoubleArg& q, const DoubleArg& xd,
                                        double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto xv = task_vector(xd, "xd");
-  py::array_t<double> out(static_cast<py::ssize_t>(n));
+  py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qd(out.mutable_data(), n);
   raise_if_singular(min_joint_speed(model, workspace(model), qv, xv, damping, qd), "min_joint_speed");
   return out;
 }
 
-py::array_t<double> min_kinetic_energy_py(const Model& model, const DoubleArray& q, const DoubleArray& xd,
+py::array_t<double> min_kinetic_energy_py(const Model& model, const DoubleArg& q, const DoubleArg& xd,
                                           double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto xv = task_vector(xd, "xd");
-  py::array_t<double> out(static_cast<py::ssize_t>(n));
+  py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qd(out.mutable_data(), n);
   raise_if_singular(min_kinetic_energy(model, workspace(model), qv, xv, damping, qd), "min_kinetic_energy");
   return out;
 }
 
-py::array_t<double> min_joint_acceleration_py(const Model& model, const DoubleArray& q, const DoubleArray& qd,
-                                              const DoubleArray& xdd, double damping) {
+py::array_t<double> min_joint_acceleration_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
+                                              const DoubleArg& xdd, double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto xv = task_vector(xdd, "xdd");
-  py::array_t<double> out(static_cast<py::ssize_t>(n));
+  py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qdd(out.mutable_data(), n);
   raise_if_singular(min_joint_acceleration(model, workspace(model), qv, qdv, xv, damping, qdd),
                     "min_joint_acceleration");
   return out;
 }
 
-py::tuple min_joint_torque_py(const Model& model, const DoubleArray& q, const DoubleArray& qd, const DoubleArray& xdd,
+py::tuple min_joint_torque_py(const Model& model, const DoubleArg& q, const DoubleArg& qd, const DoubleArg& xdd,
                               double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto xv = task_vector(xdd, "xdd");
-  py::array_t<double> tau_out(static_cast<py::ssize_t>(n)), qdd_out(static_cast<py::ssize_t>(n));
+  py::array_t<double> tau_out = new_array({n}), qdd_out = new_array({n});
   Eigen::Map<Eigen::VectorXd> tau(tau_out.mutable_data(), n), qdd(qdd_out.mutable_data(), n);
   raise_if_singular(min_joint_torque(model, workspace(model), qv, qdv, xv, damping, tau, qdd), "min_joint_torque");
   return py::make_tuple(tau_out, qdd_out);

@@ -18,11 +18,63 @@ namespace py = pybind11;
 /// C-contiguous float64 array; lists and integer arrays are converted, anything else raises TypeError.
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
-/// "(4, 4)" style shape string for messages.
-std::string shape_string(const py::array& a);
+/// A float64 array argument with the conversions of DoubleArray and a fast path for the common
+/// case. An exact numpy.ndarray that is already float64, native-endian, C-contiguous and aligned is
+/// held as is (one reference); anything else (lists, integer arrays, strided views, subclasses)
+/// goes through DoubleArray's conversion, with the same TypeError when that fails, and shows the
+/// same signature. Two costs of a DoubleArray parameter are avoided: numpy's PyArray_FromAny on an
+/// array that needs no conversion, and the empty placeholder array pybind11 default-constructs in
+/// every argument caster before loading it (DoubleArg's default state owns nothing).
+class DoubleArg {
+ public:
+  DoubleArg() = default;
+  /// Loads src; false (pybind11 then tries the next overload / raises TypeError) when src cannot
+  /// be converted to a float64 array, or needs a conversion and convert is false.
+  bool load(py::handle src, bool convert);
 
-/// Throws InvalidArgument unless a has exactly the given shape (-1 = any extent).
-void check_shape(const char* what, const py::array& a, std::initializer_list<py::ssize_t> shape);
+  const double* data() const { return data_; }
+  py::ssize_t ndim() const { return ndim_; }
+  py::ssize_t shape(py::ssize_t i) const { return dims_[i]; }
+  const py::ssize_t* dims() const { return dims_; }
+  py::ssize_t size() const {
+    py::ssize_t count = 1;
+    for (py::ssize_t i = 0; i < ndim_; ++i) count *= dims_[i];
+    return count;
+  }
+
+ private:
+  py::object owner_;  // the array data_ points into (the argument itself or its converted copy)
+  const double* data_ = nullptr;
+  const py::ssize_t* dims_ = nullptr;
+  py::ssize_t ndim_ = 0;
+};
+
+/// "(4, 4)" style shape string for messages.
+std::string shape_string(py::ssize_t ndim, const py::ssize_t* dims);
+inline std::string shape_string(const py::array& a) { return shape_string(a.ndim(), a.shape()); }
+inline std::string shape_string(const DoubleArg& a) { return shape_string(a.ndim(), a.dims()); }
+
+/// Throws InvalidArgument unless the array has exactly the given shape (-1 = any extent).
+/// Builds no string unless it throws.
+void check_shape(const char* what, py::ssize_t ndim, const py::ssize_t* dims, std::initializer_list<py::ssize_t> shape);
+inline void check_shape(const char* what, const py::array& a, std::initializer_list<py::ssize_t> shape) {
+  check_shape(what, a.ndim(), a.shape(), shape);
+}
+inline void check_shape(const char* what, const DoubleArg& a, std::initializer_list<py::ssize_t> shape) {
+  check_shape(what, a.ndim(), a.dims(), shape);
+}
+
+/// Uninitialised float64 array of shape dims (1 to 3 entries), C order, or Fortran order when
+/// fortran is true, made directly through numpy's C API: pybind11's shape-vector constructor
+/// costs about a tenth of a small call.
+py::array_t<double> new_array(std::initializer_list<py::ssize_t> dims, bool fortran = false);
+
+/// A result array filled in place, returned under the signature pybind11 gives the Eigen type E
+/// (e.g. "[6, n]"), so replacing a by-value Eigen return keeps the generated stubs unchanged.
+template <typename E>
+struct ArrayAs {
+  py::array_t<double> array;
+};
 
 /// A 4x4 homogeneous matrix -> Transform (validated: finite, last row, orthonormal, det +1).
 Transform to_transform(const DoubleArray& a, const char* what);
@@ -46,5 +98,25 @@ inline void write_matrix(const Transform& T, double* out) {
 
 /// 1-D array of length n as an Eigen map (no copy), validated for size and finiteness.
 Eigen::Map<const Eigen::VectorXd> to_vector(const DoubleArray& a, long n, const char* what);
+Eigen::Map<const Eigen::VectorXd> to_vector(const DoubleArg& a, long n, const char* what);
 
 }  // namespace directik::bindings
+
+namespace pybind11::detail {
+/// DoubleArg converts like DoubleArray and keeps its signature text.
+template <>
+struct type_caster<directik::bindings::DoubleArg> {
+  PYBIND11_TYPE_CASTER(directik::bindings::DoubleArg, make_caster<directik::bindings::DoubleArray>::name);
+  bool load(handle src, bool convert) { return value.load(src, convert); }
+};
+
+/// ArrayAs<E> hands its array to Python under E's signature text.
+template <typename E>
+struct type_caster<directik::bindings::ArrayAs<E>> {
+  PYBIND11_TYPE_CASTER(directik::bindings::ArrayAs<E>, make_caster<E>::name);
+  bool load(handle, bool) { return false; }
+  static handle cast(const directik::bindings::ArrayAs<E>& src, return_value_policy, handle) {
+    return src.array.inc_ref();
+  }
+};
+}  // namespace pybind11::detail
