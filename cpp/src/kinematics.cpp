@@ -5,22 +5,32 @@
 
 namespace directik {
 
+// Every chain walk goes through detail::apply_link, which uses the model's cached DH form of
+// each fixed transform (Model::link_forms) where there is one.
+
 Transform forward_kinematics(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const auto& links = model.links();
-  Transform T = model.base();
-  for (std::size_t i = 0; i < links.size(); ++i) {
-    T = T * links[i].fixed;
-    apply_joint_motion(T, links[i].type, q[static_cast<Eigen::Index>(i)]);
+  const auto& forms = model.link_forms();
+  Transform T;
+  std::size_t i = 0;
+  if (model.base_is_identity()) {
+    detail::link_transform(T, links[0], forms[0], q[0]);
+    i = 1;
+  } else {
+    T = model.base();
   }
+  for (; i < links.size(); ++i) detail::apply_link(T, links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
+  if (model.tool_is_identity()) return T;
   return T * model.tool();
 }
 
 void link_frames(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) {
   const auto& links = model.links();
+  const auto& forms = model.link_forms();
   frames[0] = model.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
-    frames[i + 1] = frames[i] * links[i].fixed;
-    apply_joint_motion(frames[i + 1], links[i].type, q[static_cast<Eigen::Index>(i)]);
+    frames[i + 1] = frames[i];
+    detail::apply_link(frames[i + 1], links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
   }
   frames[links.size() + 1] = frames[links.size()] * model.tool();
 }
@@ -29,10 +39,10 @@ void jacobian(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Ei
   const auto& links = model.links();
   // First pass stores joint origins in the top rows and axes in the bottom rows; once the
   // flange origin is known the top rows become z x (p_e - p_i). No scratch storage needed.
+  const auto& forms = model.link_forms();
   Transform T = model.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
-    T = T * links[i].fixed;
-    apply_joint_motion(T, links[i].type, q[static_cast<Eigen::Index>(i)]);
+    detail::apply_link(T, links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
     J.block<3, 1>(0, static_cast<Eigen::Index>(i)) = T.p;
     J.block<3, 1>(3, static_cast<Eigen::Index>(i)) = T.R.col(2);
   }

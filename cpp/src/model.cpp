@@ -1,5 +1,6 @@
 #include "directik/model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -43,6 +44,27 @@ void check_inertia(const Inertia& I, int i) {
   }
 }
 
+// The DH form of a fixed transform when it has one: R = RotX(alpha) RotZ(theta0) and
+// p = (a, -sin(alpha) d, cos(alpha) d), reconstructed to within 1e-15 (relative for p).
+detail::LinkForm link_form(const Transform& T) {
+  detail::LinkForm f;
+  f.cos_alpha = T.R(2, 2);
+  f.sin_alpha = -T.R(1, 2);
+  f.cos_theta0 = T.R(0, 0);
+  f.sin_theta0 = -T.R(0, 1);
+  f.a = T.p.x();
+  f.d = f.cos_alpha * T.p.z() - f.sin_alpha * T.p.y();
+  Matrix3 R;
+  R << f.cos_theta0, -f.sin_theta0, 0.0,                                              //
+      f.cos_alpha * f.sin_theta0, f.cos_alpha * f.cos_theta0, -f.sin_alpha,           //
+      f.sin_alpha * f.sin_theta0, f.sin_alpha * f.cos_theta0, f.cos_alpha;
+  const Vector3 p(f.a, -f.sin_alpha * f.d, f.cos_alpha * f.d);
+  constexpr double tol = 1e-15;
+  f.dh = (R - T.R).cwiseAbs().maxCoeff() <= tol &&
+         (p - T.p).cwiseAbs().maxCoeff() <= tol * std::max(1.0, T.p.cwiseAbs().maxCoeff());
+  return f;
+}
+
 }  // namespace
 
 Model::Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
@@ -82,6 +104,10 @@ Model::Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
   }
   check_rigid(base_, "base transform");
   check_rigid(tool_, "tool transform");
+  forms_.reserve(links_.size());
+  for (const Link& link : links_) forms_.push_back(link_form(link.fixed));
+  base_identity_ = base_.R == Matrix3::Identity() && base_.p == Vector3::Zero();
+  tool_identity_ = tool_.R == Matrix3::Identity() && tool_.p == Vector3::Zero();
   detail::check_finite("gravity", gravity_.data(), 3);
   if (inertias_) {
     detail::check_size("inertias", n, static_cast<long>(inertias_->size()));

@@ -28,6 +28,59 @@ inline void apply_joint_motion(Transform& T, JointType type, double q) {
   }
 }
 
+namespace detail {
+
+/// cos and sin of a joint angle of link f: RotZ(theta0) RotZ(q) as one rotation (c, s).
+inline void dh_angle(const LinkForm& f, double q, double& c, double& s) {
+  const double cq = std::cos(q), sq = std::sin(q);
+  c = f.cos_theta0 * cq - f.sin_theta0 * sq;
+  s = f.sin_theta0 * cq + f.cos_theta0 * sq;
+}
+
+/// T <- T * link.fixed * Motion(q), through the model's cached DH form f when it has one
+/// (same result to rounding). With R' = R RotX(alpha) the new frame is
+/// R' RotZ(theta0 + q) (revolute) and the origin moves by a R'e_x + d R'e_z.
+inline void apply_link(Transform& T, const Link& link, const LinkForm& f, double q) {
+  if (!f.dh) {
+    T = T * link.fixed;
+    apply_joint_motion(T, link.type, q);
+    return;
+  }
+  const Vector3 r0 = T.R.col(0);
+  const Vector3 r1 = f.cos_alpha * T.R.col(1) + f.sin_alpha * T.R.col(2);
+  const Vector3 r2 = f.cos_alpha * T.R.col(2) - f.sin_alpha * T.R.col(1);
+  double c = f.cos_theta0, s = f.sin_theta0, d = f.d;
+  if (link.type == JointType::Revolute) {
+    dh_angle(f, q, c, s);
+  } else {
+    d += q;
+  }
+  T.p += f.a * r0 + d * r2;
+  T.R.col(0) = c * r0 + s * r1;
+  T.R.col(1) = c * r1 - s * r0;
+  T.R.col(2) = r2;
+}
+
+/// X = link.fixed * Motion(q) (frame i in frame i-1), through the cached DH form when it has one.
+inline void link_transform(Transform& X, const Link& link, const LinkForm& f, double q) {
+  if (!f.dh) {
+    X = link.fixed;
+    apply_joint_motion(X, link.type, q);
+    return;
+  }
+  double c = f.cos_theta0, s = f.sin_theta0, d = f.d;
+  if (link.type == JointType::Revolute) {
+    dh_angle(f, q, c, s);
+  } else {
+    d += q;
+  }
+  const double ca = f.cos_alpha, sa = f.sin_alpha;
+  X.R << c, -s, 0.0, ca * s, ca * c, -sa, sa * s, sa * c, ca;
+  X.p = Vector3(f.a, -sa * d, ca * d);
+}
+
+}  // namespace detail
+
 /// Flange pose T_base_flange(q) (world frame = the frame base is expressed in).
 /// Does not validate q (callers at the API edge do); q must have dof() entries.
 Transform forward_kinematics(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q);

@@ -32,6 +32,21 @@ struct Inertia {
   Matrix3 inertia_com = Matrix3::Zero();          ///< 3x3 inertia about the COM, axes of frame i (kg m^2)
 };
 
+namespace detail {
+/// Private cached form of one link's fixed transform, derived once by the Model constructor.
+/// links() stays the one representation; this is only a faster way to apply it. When the fixed
+/// transform has the DH structure RotX(alpha) TransX(a) RotZ(theta0) TransZ(d) (within 1e-15:
+/// every modified- and standard-DH link, and URDF joints whose axes line up that way), the
+/// kinematics compose it from these six numbers without the zero terms of a general product;
+/// otherwise (dh == false) they use Link::fixed as a general rigid transform.
+struct LinkForm {
+  bool dh = false;
+  double cos_alpha = 1.0, sin_alpha = 0.0;    ///< RotX(alpha)
+  double cos_theta0 = 1.0, sin_theta0 = 0.0;  ///< RotZ(theta0), the joint offset
+  double a = 0.0, d = 0.0;                    ///< TransX(a), TransZ(d) (m)
+};
+}  // namespace detail
+
 /// Immutable robot model, shareable across threads.
 ///
 /// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(q_i)) * tool.
@@ -75,6 +90,12 @@ class Model {
   /// True when every q_i lies in [lower_i - tol, upper_i + tol].
   bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol = 0.0) const;
 
+  /// Internal (kinematics and dynamics): the cached DH form of each link's fixed transform.
+  const std::vector<detail::LinkForm>& link_forms() const { return forms_; }
+  /// Internal: true when the base / tool transform is exactly the identity (FK skips the product).
+  bool base_is_identity() const { return base_identity_; }
+  bool tool_is_identity() const { return tool_identity_; }
+
  private:
   std::vector<Link> links_;
   Eigen::VectorXd lower_, upper_;
@@ -82,6 +103,8 @@ class Model {
   Vector3 gravity_;
   std::optional<std::vector<Inertia>> inertias_;
   std::string name_;
+  std::vector<detail::LinkForm> forms_;  // cached from links_ (see detail::LinkForm)
+  bool base_identity_ = false, tool_identity_ = false;
 };
 
 }  // namespace directik
