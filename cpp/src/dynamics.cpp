@@ -50,10 +50,10 @@ void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& v
 // X[i] = fixed_i · Motion(q_i): frame i expressed in frame i−1.
 void joint_transforms(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const auto& links = model.links();
+  const auto& forms = model.link_forms();
   for (int i = 0; i < ws.n; ++i) {
-    Transform& X = ws.X[static_cast<std::size_t>(i)];
-    X = links[static_cast<std::size_t>(i)].fixed;
-    apply_joint_motion(X, links[static_cast<std::size_t>(i)].type, q[i]);
+    const std::size_t k = static_cast<std::size_t>(i);
+    link_transform(ws.X[k], links[k], forms[k], q[i]);
   }
 }
 
