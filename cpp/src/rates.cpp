@@ -22,6 +22,11 @@ void RateWorkspace::resize(int n) {
     t->svd = Eigen::JacobiSVD<Eigen::MatrixXd>(m, n, Eigen::ComputeThinU | Eigen::ComputeThinV);
     t->b.setZero(m);
     t->coeff.setZero(std::min(m, n));
+    t->qr = Eigen::HouseholderQR<Eigen::MatrixXd>(n, m);
+    t->R.setZero(m, m);
+    t->RtR.setZero(m, m);
+    t->eig = Eigen::SelfAdjointEigenSolver<SmallMatrix>(m);
+    t->z.setZero(n);
   }
 }
 
@@ -56,11 +61,56 @@ void check_damping(double damping) {
 
 RateWorkspace::Task& task_for(RateWorkspace& ws, int m) { return m == 3 ? ws.task3 : ws.task6; }
 
-// y = A⁺ b (undamped, full rank) or Aᵀ(AAᵀ + λ²I)⁻¹ b (damped), from the SVD of t.A.
-RateInfo solve_task(RateWorkspace::Task& t, double damping, Eigen::Ref<Eigen::VectorXd> y) {
+// Undamped y = A⁺ b through Aᵀ = QR when A is well conditioned (see rates.hpp); false, with
+// nothing written, when the SVD must decide.
+bool solve_task_qr(RateWorkspace::Task& t, RateInfo& info, Eigen::Ref<Eigen::VectorXd> y) {
+  const int m = static_cast<int>(t.A.rows()), n = static_cast<int>(t.A.cols());
+  if (n < m) return false;
+  t.At = t.A.transpose();
+  t.qr.compute(t.At);
+  // σ_max ≥ max|R_ii| and σ_min ≤ min|R_ii|: a spread of the diagonal beyond the bound already
+  // proves the SVD is needed, before the eigenvalues are paid for.
+  const auto diag = t.qr.matrixQR().diagonal().cwiseAbs();
+  if (!(diag.minCoeff() >= kFastPathMinRatio * diag.maxCoeff())) return false;
+  t.R = t.qr.matrixQR().topRows(m).triangularView<Eigen::Upper>();
+  t.RtR.noalias() = t.R.transpose() * t.R;
+  t.eig.compute(t.RtR, Eigen::EigenvaluesOnly);
+  if (t.eig.info() != Eigen::Success) return false;
+  const double lambda_min = t.eig.eigenvalues()[0], lambda_max = t.eig.eigenvalues()[m - 1];
+  if (!(lambda_max > 0.0) || !(lambda_min >= kFastPathMinRatio * kFastPathMinRatio * lambda_max)) return false;
+  info.sigma_max = std::sqrt(lambda_max);
+  info.sigma_min = std::sqrt(lambda_min);
+  info.rank = m;
+  t.z.setZero();
+  t.z.head(m) = t.b;
+  t.R.triangularView<Eigen::Upper>().transpose().solveInPlace(t.z.head(m));
+  // z <- Q z = H_0 ... H_{m-1} z, H_k = I - h_k v_k v_kᵀ, v_k = [0; 1; essential part in column k]
+  // (written out: Eigen's HouseholderSequence applied to a vector allocates a temporary).
+  const Eigen::MatrixXd& QR = t.qr.matrixQR();
+  const Eigen::VectorXd& h = t.qr.hCoeffs();
+  for (int k = m - 1; k >= 0; --k) {
+    const int len = n - k - 1;
+    const double w = h[k] * (t.z[k] + QR.col(k).tail(len).dot(t.z.tail(len)));
+    t.z[k] -= w;
+    t.z.tail(len) -= w * QR.col(k).tail(len);
+  }
+  y = t.z;
+  return true;
+}
+
+// Whether an undamped solve tries the QR route first. A = J M⁻¹ (minimum torque) carries the
+// spread of the inertias squared: cond(A) is 1e3-1e5 on the bundled arms (PUMA 560 median
+// 1.8e5), so the attempt would nearly always fall through to the SVD and only add its cost.
+enum class Route { QrFirst, SvdOnly };
+
+// y = A⁺ b (undamped, full rank) or Aᵀ(AAᵀ + λ²I)⁻¹ b (damped), from the SVD of t.A, or from
+// the QR route when allowed and A is well conditioned.
+RateInfo solve_task(RateWorkspace::Task& t, double damping, Eigen::Ref<Eigen::VectorXd> y,
+                    Route route = Route::QrFirst) {
   RateInfo info;
   const int m = static_cast<int>(t.A.rows());
   info.task_dim = m;
+  if (damping == 0.0 && route == Route::QrFirst && solve_task_qr(t, info, y)) return info;
   t.svd.compute(t.A);
   const auto& s = t.svd.singularValues();
   const int k = static_cast<int>(s.size());
@@ -180,7 +230,7 @@ RateInfo min_joint_torque(const Model& model, RateWorkspace& ws, const Eigen::Re
   t.A = t.At.transpose();
   t.b = xdd - jdqd.head(m);
   t.b.noalias() += t.A * ws.h;
-  const RateInfo info = solve_task(t, damping, tau);
+  const RateInfo info = solve_task(t, damping, tau, Route::SvdOnly);
   if (info.status != RateStatus::Ok) {
     fill_nan(qdd);
     return info;

@@ -18,7 +18,12 @@
 /// Every solution is a minimum-norm solution y = A⁺ b of a weighted problem: A = J (3.18, 3.37),
 /// A = J L⁻ᵀ with M = LLᵀ and q̇ = L⁻ᵀ y (3.27), A = J M⁻¹ (3.46). A is decomposed by an SVD
 /// A = U Σ Vᵀ, which gives both the rank and the solution y = V Σ⁻¹ Uᵀ b (accurate to cond(A)·ε,
-/// where forming (AAᵀ)⁻¹ would lose cond(A)²·ε).
+/// where forming (AAᵀ)⁻¹ would lose cond(A)²·ε). Undamped calls of eqs. 3.18, 3.27 and 3.37
+/// (not 3.46, whose A = J M⁻¹ is rarely that well conditioned) first try a cheaper route with
+/// the same accuracy where it is safe: a Householder QR Aᵀ = QR gives y = Q R⁻ᵀ b (also
+/// cond(A)·ε), and the eigenvalues of RᵀR = AAᵀ give σ_max, σ_min; when σ_min/σ_max < 1e-3
+/// (kFastPathMinRatio, far above the rank tolerance) the call uses the SVD instead, so every
+/// rank-deficient or ill-conditioned task, and every singular report, comes from the SVD.
 ///
 /// Rank: the number of singular values above kRankTolerance · σ_max (σ_max the largest). A task
 /// with rank < task dimension is singular: with damping λ = 0 the call returns
@@ -32,6 +37,8 @@
 /// Inputs are validated once at entry; afterwards nothing allocates (all buffers in RateWorkspace).
 
 #include <Eigen/Core>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <Eigen/SVD>
 
 #include "directik/dynamics.hpp"
@@ -42,6 +49,8 @@ namespace directik {
 /// Relative singular-value threshold for the rank decision: σ_i counts when σ_i > 1e-10 · σ_max.
 /// Below it cond(A) > 1e10 and an undamped solution would amplify rounding beyond ~1e-6 relative.
 inline constexpr double kRankTolerance = 1e-10;
+/// Smallest σ_min/σ_max for which an undamped solve uses the QR route instead of the SVD.
+inline constexpr double kFastPathMinRatio = 1e-3;
 
 /// Outcome of a rate-level solve.
 enum class RateStatus {
@@ -68,6 +77,9 @@ struct RateWorkspace {
   void resize(int n);
   int dof() const { return dyn.n; }
 
+  /// m x m matrices of the undamped fast path (m <= 6, no heap).
+  using SmallMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, 6, 6>;
+
   /// Per task dimension m: A (m x n), its SVD and m-vectors.
   struct Task {
     Eigen::MatrixXd A;                        ///< weighted task Jacobian, m x n
@@ -75,6 +87,12 @@ struct RateWorkspace {
     Eigen::JacobiSVD<Eigen::MatrixXd> svd;    ///< thin SVD of A
     Eigen::VectorXd b;                        ///< right-hand side (m)
     Eigen::VectorXd coeff;                    ///< Uᵀb scaled by the (damped) inverse singular values
+    // Undamped, well-conditioned fast path: Aᵀ = QR, eigenvalues of RᵀR = AAᵀ for the
+    // singular values and the conditioning test, y = Q R⁻ᵀ b.
+    Eigen::HouseholderQR<Eigen::MatrixXd> qr;            ///< QR of Aᵀ (n x m)
+    SmallMatrix R, RtR;                                  ///< R (m x m) and RᵀR
+    Eigen::SelfAdjointEigenSolver<SmallMatrix> eig;      ///< eigenvalues of RᵀR
+    Eigen::VectorXd z;                                   ///< scratch solution (n)
   };
   DynamicsWorkspace dyn;
   Matrix6Xd J;              ///< geometric Jacobian, world frame, 6 x n
