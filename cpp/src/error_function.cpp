@@ -36,8 +36,13 @@ double xyz_orientation_error(const Matrix3& R, const Matrix3& R_target) {
   const bool degenerate = std::abs(std::abs(t[1]) - M_PI / 2) < 1e-9 || std::abs(std::abs(d[1]) - M_PI / 2) < 1e-9;
   const double ey = detail::wrap_angle(t[1] - d[1]);
   if (degenerate) {
-    // eq. 3.53: at the angle-set singularity only the sum of the X and Z angles is defined.
-    const double exz = detail::wrap_angle((t[0] + t[2]) - (d[0] + d[2]));
+    // eq. 3.53: at the angle-set singularity the X and Z axes are collinear and only one
+    // combination of the two angles is defined. With R = RotZ(a) RotY(b) RotX(g) that is
+    // g + a at b = -90 deg (the source's "sum") but g - a at b = +90 deg, so the sign of b
+    // (the target's when it is the degenerate one) picks the combination.
+    const double b = std::abs(std::abs(d[1]) - M_PI / 2) < 1e-9 ? d[1] : t[1];
+    const double s = b > 0 ? -1.0 : 1.0;
+    const double exz = detail::wrap_angle((t[0] + s * t[2]) - (d[0] + s * d[2]));
     return std::sqrt(exz * exz + ey * ey);
   }
   const double ex = detail::wrap_angle(t[0] - d[0]), ez = detail::wrap_angle(t[2] - d[2]);

@@ -124,7 +124,20 @@ const std::vector<Inertia>& Model::inertias() const {
   return *inertias_;
 }
 
-bool Model::is_continuous(int i) const { return !std::isfinite(lower_[i]) && !std::isfinite(upper_[i]); }
+bool Model::is_continuous(int i) const {
+  return links_[static_cast<std::size_t>(i)].type == JointType::Revolute && !std::isfinite(lower_[i]) &&
+         !std::isfinite(upper_[i]);
+}
+
+std::pair<double, double> Model::sample_interval(int i) const {
+  const double lo = lower_[i], hi = upper_[i];
+  if (std::isfinite(lo) && std::isfinite(hi)) return {lo, hi};
+  // Unlimited sides: one turn for a revolute joint, one metre for a prismatic one.
+  const double span = links_[static_cast<std::size_t>(i)].type == JointType::Revolute ? 2.0 * M_PI : 1.0;
+  if (std::isfinite(lo)) return {lo, lo + span};
+  if (std::isfinite(hi)) return {hi - span, hi};
+  return {-0.5 * span, 0.5 * span};
+}
 
 Eigen::VectorXd Model::mid_configuration() const {
   Eigen::VectorXd q(dof());

@@ -152,8 +152,10 @@ void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::Vector
   }
   detail::check_finite("target", target.R.data(), 9);
   detail::check_finite("target", target.p.data(), 3);
-  require(result.q.size() == n && result.step.size() == n,
-          "result: expected q and step of size " + std::to_string(n));
+  if (result.q.size() != n || result.step.size() != n) {  // no message built on the allocation-free path
+    throw InvalidArgument("result: expected q and step of size " + std::to_string(n) + ", got " +
+                          std::to_string(result.q.size()) + " and " + std::to_string(result.step.size()));
+  }
 
   Attempt a;
   a.start = Clock::now();
@@ -190,8 +192,7 @@ void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::Vector
     }
     ++restarts;
     for (int i = 0; i < n; ++i) {
-      const double lo = ws_.continuous[static_cast<std::size_t>(i)] ? -M_PI : model.lower()[i];
-      const double hi = ws_.continuous[static_cast<std::size_t>(i)] ? M_PI : model.upper()[i];
+      const auto [lo, hi] = model.sample_interval(i);
       q_[i] = lo + (hi - lo) * uniform01(rng_);
     }
   }

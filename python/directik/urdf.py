@@ -164,6 +164,8 @@ def chain_from_urdf(path_or_xml, base_link: str, tip_link: str) -> dict:
     path = []
     link = tip_link
     while link != base_link:
+        if len(path) > len(joint_to_child):
+            raise InvalidArgumentError(f"URDF: expected a tree of links, got a cycle of joints through {link!r}")
         j = joint_to_child.get(link)
         if j is None:
             raise InvalidArgumentError(

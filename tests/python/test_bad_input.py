@@ -164,6 +164,15 @@ def test_urdf_not_a_chain():
         directik.Robot.from_urdf(URDF_TWO_LINKS.format(kind="revolute"), "b", "a")
 
 
+def test_urdf_cycle_is_an_error_not_a_hang():
+    cyclic = """<robot name="c"><link name="base"/><link name="a"/><link name="b"/>
+      <joint name="ab" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="1"/></joint>
+      <joint name="ba" type="revolute"><parent link="b"/><child link="a"/><limit lower="-1" upper="1"/></joint>
+    </robot>"""
+    with pytest.raises(InvalidArgumentError, match="got a cycle of joints"):
+        directik.Robot.from_urdf(cyclic, "base", "b")
+
+
 def test_urdf_unsupported_joint_type():
     with pytest.raises(InvalidArgumentError, match="got 'floating'"):
         directik.Robot.from_urdf(URDF_TWO_LINKS.format(kind="floating"), "a", "b")

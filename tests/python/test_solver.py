@@ -83,19 +83,27 @@ def test_source_error_forms_solve(error):
     assert ok >= 2
 
 
-def test_xyz_angle_error_degenerate_case():
-    # beta = 90 deg: eq. 3.53 (only X + Z sum) must give 0 for the same rotation, > 0 otherwise.
-    robot = directik.robots.load("puma560")
+def _rot_y(angle):
+    c, s = np.cos(angle), np.sin(angle)
+    T = np.eye(4)
+    T[:3, :3] = [[c, 0, s], [0, 1, 0], [-s, 0, c]]
+    return T
+
+
+@pytest.mark.parametrize("beta", [np.pi / 2, -np.pi / 2])
+def test_xyz_angle_error_degenerate_case(beta):
+    # A one-joint arm whose flange is RotY(beta) RotZ(q): at q = 0 the XYZ fixed angles are at
+    # their singularity (eq. 3.53), and q = 1e-7 is a regular pose 1e-7 rad away.
+    robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], base=_rot_y(beta))
     solver = directik.Solver(robot, pattern="simple", error="sum_xyz_angles", orientation_scale=1.0)
-    q = np.zeros(6)
-    T = robot.fk(q)
-    Ry = np.array([[0, 0, 1], [0, 1, 0], [-1, 0, 0]], dtype=float)
-    T_deg = T.copy()
-    T_deg[:3, :3] = Ry
-    q_deg = None
-    assert solver.error_at(T, q) == pytest.approx(0.0, abs=1e-12)
-    assert solver.error_at(T_deg, q) > 0.1
-    del q_deg
+    T_deg = robot.fk(np.zeros(1))
+    assert solver.error_at(T_deg, np.zeros(1)) == pytest.approx(0.0, abs=1e-12)
+    for dq in (1e-7, -1e-7, 1e-4):
+        # The error is continuous across the singularity: about the rotation angle.
+        assert solver.error_at(T_deg, np.array([dq])) == pytest.approx(abs(dq), rel=1e-3, abs=1e-9)
+        # ... seen from either side (the regular pose as target).
+        assert solver.error_at(robot.fk(np.array([dq])), np.zeros(1)) == pytest.approx(abs(dq), rel=1e-3, abs=1e-9)
+    assert solver.error_at(T_deg, np.array([0.3])) == pytest.approx(0.3, rel=1e-6)
 
 
 # ---------------------------------------------------------------- singular targets
@@ -312,3 +320,30 @@ def test_enums_and_strings_are_equivalent():
     b = directik.Solver(robot, pattern="exhaustive", decision="pattern_move")
     assert a.options.pattern == b.options.pattern == Pattern.Exhaustive
     assert a.options.decision == b.options.decision == Decision.PatternMove
+
+
+# ---------------------------------------------------------------- unlimited and one-sided joints
+@pytest.mark.parametrize("pattern", ["simple", "exact_coordinate"])
+def test_unlimited_prismatic_joint_is_not_wrapped(pattern):
+    # Revolute base joint, then a prismatic joint along z with no limits: d = 5 m must be reached.
+    robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (0.3, np.pi / 2, 0, 0, "P")])
+    assert np.isinf(robot.lower).all()
+    q_true = np.array([0.4, 5.0])
+    T = robot.fk(q_true)
+    res = directik.solve(robot, T, np.array([0.0, 4.0]), pattern=pattern, tolerance=1e-8, max_time=0.5)
+    assert res.success, res.status
+    assert res.q[1] == pytest.approx(5.0, abs=1e-6)
+
+
+def test_one_sided_limits_restart_from_finite_points():
+    lower, upper = np.array([-np.inf, -2.0, -2.0]), np.array([3.0, 2.0, np.inf])
+    robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (1.0, 0, 0, 0, "R"), (0.8, 0, 0, 0, "R")], lower, upper)
+    solver = directik.Solver(robot, pattern="simple", restarts=50, max_time=0.5, rng_seed=3)
+    rng = np.random.default_rng(5)
+    solved = 0
+    for _ in range(10):
+        q = rng.uniform([-2.5, -1.9, -1.5], [2.5, 1.9, 1.5])
+        res = solver.solve(robot.fk(q))
+        assert np.all(np.isfinite(res.q)) and robot.within_limits(res.q)
+        solved += res.success
+    assert solved >= 9

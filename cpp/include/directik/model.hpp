@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "directik/transform.hpp"
@@ -81,8 +82,12 @@ class Model {
   /// Link inertias; throws MissingData when the model has none.
   const std::vector<Inertia>& inertias() const;
   const std::string& name() const { return name_; }
-  /// True when joint i has no finite limits (it may wrap).
+  /// True when joint i is revolute with no finite limits (it wraps to (-pi, pi]).
   bool is_continuous(int i) const;
+  /// Finite interval that random restarts draw joint i from: its limits where both are
+  /// finite, otherwise one turn (revolute) or one metre (prismatic) next to the finite limit,
+  /// or centred on 0 when the joint has none.
+  std::pair<double, double> sample_interval(int i) const;
   /// Mid-point of the limits (0 for a continuous joint) — the default IK seed.
   Eigen::VectorXd mid_configuration() const;
   /// Throws InvalidArgument if q has the wrong size or is not finite.

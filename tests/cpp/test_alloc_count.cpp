@@ -1,0 +1,119 @@
+// Counts every global operator new while the hot paths run: zero heap allocations in FK,
+// the Jacobian, J̇q̇, the solve loop, dynamics and the rate solutions once their workspaces
+// exist. Complements test_no_malloc.cpp (Eigen's own allocator, which does not go through
+// operator new). Not built under AddressSanitizer, which owns operator new itself.
+
+#include <doctest/doctest.h>
+
+#if !defined(__SANITIZE_ADDRESS__)
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "directik/dh.hpp"
+#include "directik/dynamics.hpp"
+#include "directik/kinematics.hpp"
+#include "directik/rates.hpp"
+#include "directik/search.hpp"
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<long> allocations{0};
+
+void* counted_alloc(std::size_t size) {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+  if (void* p = std::malloc(size ? size : 1)) return p;
+  throw std::bad_alloc();
+}
+
+struct CountAllocations {
+  CountAllocations() {
+    allocations = 0;
+    counting = true;
+  }
+  ~CountAllocations() { counting = false; }
+};
+}  // namespace
+
+void* operator new(std::size_t size) { return counted_alloc(size); }
+void* operator new[](std::size_t size) { return counted_alloc(size); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+using namespace directik;
+
+namespace {
+Model arm7() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0, -h, 0, 0},           {0, h, 0.316, 0},   {0.0825, h, 0, 0},
+                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.1, 0, JointType::Prismatic}};
+  std::vector<Inertia> inertias(7);
+  for (int i = 0; i < 7; ++i) {
+    inertias[static_cast<std::size_t>(i)].mass = 1.0 + i;
+    inertias[static_cast<std::size_t>(i)].com = Vector3(0.01 * i, -0.02, 0.05);
+    inertias[static_cast<std::size_t>(i)].inertia_com = Matrix3::Identity() * 0.01 * (i + 1);
+  }
+  return model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(7, -2.5),
+                       Eigen::VectorXd::Constant(7, 2.5), Transform::identity(), Transform::identity(),
+                       Vector3(0, 0, -9.81), inertias);
+}
+}  // namespace
+
+TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
+  auto m = std::make_shared<const Model>(arm7());
+  const int n = m->dof();
+  Eigen::VectorXd q(n), qd = Eigen::VectorXd::Constant(n, 0.7), tau(n), qdd(n), out(n);
+  q << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, 0.2;
+  Matrix6Xd J(6, n);
+  Eigen::MatrixXd M(n, n);
+  std::vector<Transform> frames(static_cast<std::size_t>(n) + 2);
+  DynamicsWorkspace dws(*m);
+  RateWorkspace rws(*m);
+  const Eigen::VectorXd x6 = Eigen::VectorXd::Constant(6, 0.1);
+  const Transform target = forward_kinematics(*m, q);
+  const Eigen::VectorXd seed = m->mid_configuration();
+  Solver solver(m);
+  SolveResult result;
+  result.q.resize(n);
+  result.step.resize(n);
+
+  {
+    CountAllocations guard;
+    const Transform T = forward_kinematics(*m, q);
+    link_frames(*m, q, frames.data());
+    jacobian(*m, q, J);
+    const Vector6 a = jdot_qd(*m, q, qd);
+    CHECK(T.p.allFinite());
+    CHECK(a.allFinite());
+  }
+  CHECK(allocations == 0);
+  {
+    CountAllocations guard;
+    solver.solve(target, seed, result);
+  }
+  CHECK(allocations == 0);
+  CHECK(result.success);
+  {
+    CountAllocations guard;
+    inverse_dynamics(*m, dws, q, qd, qd, tau);
+    mass_matrix(*m, dws, q, M);
+    forward_dynamics(*m, dws, q, qd, tau, qdd);
+    min_joint_speed(*m, rws, q, x6, 0.0, out);
+    min_kinetic_energy(*m, rws, q, x6, 0.0, out);
+    min_joint_acceleration(*m, rws, q, qd, x6, 0.0, out);
+    min_joint_torque(*m, rws, q, qd, x6, 0.0, tau, qdd);
+  }
+  CHECK(allocations == 0);
+  {
+    // The counter itself works: a std::vector allocates.
+    CountAllocations guard;
+    std::vector<double> v(10);
+    CHECK(v.size() == 10);
+  }
+  CHECK(allocations > 0);
+}
+
+#endif
