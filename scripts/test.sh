@@ -13,7 +13,7 @@ PY="${PYTHON:-python3}"
 step() { printf '\n=== %s ===\n' "$*"; }
 
 step "system packages"
-APT_PACKAGES="libeigen3-dev doctest-dev cmake ninja-build g++"
+APT_PACKAGES="libeigen3-dev doctest-dev cmake ninja-build g++ python3-venv python3-dev"
 [ -n "${DIRECTIK_SKIP_PEERS:-}" ] || APT_PACKAGES="$APT_PACKAGES liborocos-kdl-dev"
 missing=""
 for p in $APT_PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done
@@ -23,8 +23,19 @@ if [ -n "$missing" ]; then
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq $missing
 fi
 
+step "python environment"
+# A Python whose pip refuses system-wide installs (PEP 668: Debian 12, Ubuntu 24.04) gets a
+# virtual environment in build/venv; a venv already active, or a Python of one's own
+# (pyenv, conda), is used as it is.
+if "$PY" -c 'import sys, sysconfig, os; sys.exit(0 if sys.prefix == sys.base_prefix and os.path.exists(os.path.join(sysconfig.get_path("stdlib"), "EXTERNALLY-MANAGED")) else 1)'; then
+  [ -x build/venv/bin/python ] || "$PY" -m venv build/venv
+  PY="$PWD/build/venv/bin/python"
+fi
+echo "using $PY ($("$PY" --version))"
+
 step "python packages"
-PIP_PACKAGES="scikit-build-core>=0.10 pybind11>=2.11 numpy pytest pytest-benchmark hypothesis matplotlib pybind11-stubgen"
+# pybind11 and pybind11-stubgen pinned: the committed _core.pyi is checked against their output.
+PIP_PACKAGES="scikit-build-core>=0.10 pybind11==3.1.0 pybind11-stubgen==3.0.0 numpy pytest pytest-benchmark hypothesis matplotlib"
 [ -n "${DIRECTIK_SKIP_PEERS:-}" ] || PIP_PACKAGES="$PIP_PACKAGES pin roboticstoolbox-python"
 # shellcheck disable=SC2086
 "$PY" -m pip install -q --disable-pip-version-check $PIP_PACKAGES
@@ -71,6 +82,8 @@ if [ "$rc" = 5 ]; then echo "pytest collected no tests: that is a failure here" 
 [ "$rc" = 0 ] || exit "$rc"
 
 step "benchmarks (short mode: few rounds, fewer targets)"
+# The peers were installed above, so a skipped peer row means it rotted: fail on it.
+[ -n "${DIRECTIK_SKIP_PEERS:-}" ] || export DIRECTIK_REQUIRE_PEERS=1
 rc=0
 (cd benchmarks && "$PY" -m pytest -c ../pyproject.toml --rootdir .. -p no:cacheprovider . \
    --benchmark-min-rounds=3 --benchmark-max-time=0.02 --benchmark-warmup=off --benchmark-columns=median,ops,rounds -o testpaths=) || rc=$?

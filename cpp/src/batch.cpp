@@ -35,7 +35,9 @@ void BatchResult::store(long k, const SolveResult& r) {
 }
 
 int batch_thread_count(int threads, long jobs) {
-  long t = threads > 0 ? threads : static_cast<long>(std::max(1u, std::thread::hardware_concurrency()));
+  const long cores = static_cast<long>(std::max(1u, std::thread::hardware_concurrency()));
+  // More threads than a few per core only cost memory (a workspace each) and start-up time.
+  const long t = threads > 0 ? std::min<long>(threads, 4 * cores) : cores;
   return static_cast<int>(std::max(1L, std::min(t, jobs)));
 }
 
@@ -65,6 +67,11 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
   std::atomic<long> next{0};
   std::exception_ptr failure;
   std::mutex failure_mutex;
+  auto fail = [&] {
+    std::lock_guard<std::mutex> lock(failure_mutex);
+    if (!failure) failure = std::current_exception();
+    next.store(N);
+  };
   auto work = [&](Solver& solver) {
     try {
       SolveResult r;
@@ -77,9 +84,7 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
         out.store(k, r);
       }
     } catch (...) {
-      std::lock_guard<std::mutex> lock(failure_mutex);
-      if (!failure) failure = std::current_exception();
-      next.store(N);
+      fail();
     }
   };
 
@@ -89,11 +94,19 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
   } else {
     std::vector<std::thread> pool;
     pool.reserve(static_cast<std::size_t>(T - 1));
-    for (int t = 1; t < T; ++t) {
-      pool.emplace_back([&] {
-        Solver solver(model, options);
-        work(solver);
-      });
+    try {
+      for (int t = 1; t < T; ++t) {
+        pool.emplace_back([&] {
+          try {
+            Solver solver(model, options);
+            work(solver);
+          } catch (...) {
+            fail();
+          }
+        });
+      }
+    } catch (...) {
+      fail();  // a thread could not be started: the ones running stop, none is left joinable
     }
     work(probe);
     for (std::thread& th : pool) th.join();

@@ -1,6 +1,8 @@
 #include "directik/model.hpp"
 
 #include <algorithm>
+#include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -37,11 +39,16 @@ void check_inertia(const Inertia& I, int i) {
   if (asym > 1e-9 * (1.0 + I.inertia_com.cwiseAbs().maxCoeff())) {
     throw InvalidArgument(what + ": expected a symmetric 3x3 inertia, got asymmetry " + std::to_string(asym));
   }
-  const double min_diag = I.inertia_com.diagonal().minCoeff();
-  if (min_diag < -1e-12) {
-    throw InvalidArgument(what + ": expected non-negative principal moments, got diagonal entry " +
-                          std::to_string(min_diag));
+  // Principal moments must be >= 0. The triangle inequality is not enforced: published
+  // data sets use axis-only inertias (the PUMA's link 1 is Izz = 0.35 alone).
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Matrix3>(I.inertia_com, Eigen::EigenvaluesOnly).eigenvalues();
+  const double tol = 1e-9 * std::max(1e-12, m.cwiseAbs().maxCoeff());
+  if (m.minCoeff() < -tol) {
+    std::ostringstream msg;
+    msg << what << ": expected non-negative principal moments, got " << m.transpose();
+    throw InvalidArgument(msg.str());
   }
+
 }
 
 // The DH form of a fixed transform when it has one: R = RotX(alpha) RotZ(theta0) and

@@ -115,7 +115,7 @@ def solve_batch(
     seeds : (N, n) array, optional
         Start per target (within limits); default the mid-point of the limits.
     threads : int, optional
-        Worker threads; default all cores.
+        Worker threads; default all cores (at most 4 per core and one per target are started).
     progress : bool
         Show a tqdm progress bar (only if tqdm is installed), solving in chunks of `chunk_size`.
     **options
@@ -143,7 +143,7 @@ def solve_batch(
         if tqdm is not None:
             bar = tqdm(total=len(T), unit="target")
     parts = []
-    step = len(T) if bar is None else chunk_size
+    step = chunk_size if progress else len(T)
     for start in range(0, max(len(T), 1), max(step, 1)):
         stop = min(start + step, len(T))
         if S is not None and S.ndim == 2 and S.shape[0] == len(T):

@@ -96,6 +96,13 @@ def test_nan_limit():
         directik.Robot.from_modified_dh(PUMA_ROWS, lower, np.ones(6))
 
 
+def test_non_physical_inertia():
+    # Symmetric, positive diagonal, but one principal moment is negative.
+    bad = directik.Inertia(1.0, np.zeros(3), np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 3.0]]))
+    with pytest.raises(InvalidArgumentError, match="inertia of link 1: expected non-negative principal moments"):
+        directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], inertias=[bad])
+
+
 def test_empty_chain():
     with pytest.raises(InvalidArgumentError, match="expected at least 1 row, got 0"):
         directik.Robot.from_modified_dh([])

@@ -37,8 +37,18 @@ def test_urdf_chain_matches_dh_table(name, urdf, base_link, tip_link, world_from
 
 
 def test_urdf_inertials_are_read():
+    import xml.etree.ElementTree as ET
+
     ur = directik.Robot.from_urdf(DATA / "urdf" / "panda.urdf", "panda_link0", "panda_link8")
-    assert ur.has_inertias == any(m.mass > 0 for m in (ur.inertias or []))
+    assert ur.has_inertias
+    # Every link after the base (moving or fixed to a moving one) contributes its mass once.
+    root = ET.parse(DATA / "urdf" / "panda.urdf").getroot()
+    chain = [f"panda_link{i}" for i in range(1, 9)]
+    masses = {l.get("name"): float(l.find("inertial/mass").get("value")) for l in root.findall("link")
+              if l.find("inertial") is not None}
+    expected = sum(masses.get(name, 0.0) for name in chain)
+    assert expected > 0
+    assert sum(I.mass for I in ur.inertias) == pytest.approx(expected, rel=1e-12)
 
 
 def _skew_to_vec(W):

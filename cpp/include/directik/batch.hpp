@@ -33,14 +33,16 @@ struct BatchResult {
 };
 
 /// Solves N targets. seeds: (N, n) or empty (then every solve starts at the mid-point of the
-/// limits). threads <= 0 means std::thread::hardware_concurrency().
+/// limits). threads <= 0 means std::thread::hardware_concurrency(); at most 4 per core and one per
+/// target are started.
 /// @throws InvalidArgument on invalid options, a wrong-shaped seed matrix or a seed that is
 ///         non-finite or outside the limits (all checked before any thread starts).
 BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverOptions& options,
                         const std::vector<Transform>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads = 0);
 
-/// Number of threads solve_batch uses for a request (threads <= 0 -> all cores, at most N).
+/// Number of threads solve_batch uses for a request (threads <= 0 -> all cores; at most 4 per core
+/// and at most one per job).
 int batch_thread_count(int threads, long jobs);
 
 }  // namespace directik
