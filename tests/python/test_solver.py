@@ -158,7 +158,7 @@ SINGULAR = {
 
 
 @pytest.mark.parametrize("case", list(SINGULAR))
-def test_singular_targets_direct_search_vs_newton(case):
+def test_singular_targets_direct_search_vs_newton_convergence(case):
     name, make_q = SINGULAR[case]
     robot = directik.robots.load(name)
     q_true = make_q()
@@ -172,7 +172,10 @@ def test_singular_targets_direct_search_vs_newton(case):
     res = directik.solve(robot, T, seed, tolerance=1e-9, max_time=0.5, stall_iterations=20, stall_factor=0.9)
     assert res.success and res.position_error <= 1e-9 and res.orientation_error <= 1e-9
 
-    # Newton from the same seed, the same number of iterations as a regular target needs.
+    # Newton from the same seed, the same number of iterations as a regular target needs. At a
+    # singular target it still converges, but only linearly (it reaches 1e-9 after ~14
+    # iterations where a regular target is at 1e-12 after 8): slower, not stalled. The stall
+    # is shown from a singular seed below.
     regular = np.array([0.4, -0.3, 0.7, 0.5, 0.8, -0.6])[: robot.dof]
     assert np.linalg.svd(robot.jacobian(regular), compute_uv=False)[-1] > 1e-2
     h_regular = newton_pinv(robot, robot.fk(regular), regular + 0.2 * np.array([1, -1, 1, -1, 1, -1])[: robot.dof], 8)
@@ -189,6 +192,53 @@ def test_singular_targets_direct_search_vs_newton(case):
         assert h_singular[-1] > 1e-7
         ratios = h_singular[4:8] / h_singular[3:7]
         assert np.all(ratios > 0.1), ratios
+
+
+def _expm_so3(w):
+    theta = np.linalg.norm(w)
+    if theta < 1e-15:
+        return np.eye(3)
+    k = w / theta
+    K = np.array([[0, -k[2], k[1]], [k[2], 0, -k[0]], [-k[1], k[0], 0]])
+    return np.eye(3) + np.sin(theta) * K + (1 - np.cos(theta)) * K @ K
+
+
+def _target_outside_jacobian_range(robot, q, eps=0.05):
+    """The pose eps away from fk(q) along the task direction J(q) cannot produce (its left
+    null vector), signed towards the base where it translates (inside the workspace)."""
+    J, T = robot.jacobian(q), robot.fk(q)
+    rows = np.flatnonzero(np.abs(J).max(axis=1) > 1e-12)  # a planar arm has rows of zeros
+    U, S, _ = np.linalg.svd(J[rows])
+    assert S[-1] < 1e-9 * S[0], "the seed is singular"
+    u = np.zeros(6)
+    u[rows] = U[:, -1]
+    if np.linalg.norm(u[:3]) > 1e-6:
+        if u[:3] @ (T[:3, 3] - robot.base[:3, 3]) > 0:
+            u = -u
+    elif u[3 + np.argmax(np.abs(u[3:]))] < 0:
+        u = -u
+    out = T.copy()
+    out[:3, 3] += eps * u[:3]
+    out[:3, :3] = _expm_so3(eps * u[3:]) @ T[:3, :3]
+    return out
+
+
+@pytest.mark.parametrize("case", ["planar3r stretched", "ur5 elbow stretched", "puma560 wrist q5=0"])
+def test_from_a_singular_seed_newton_stalls_where_direct_search_solves(case):
+    # The robot sits exactly at the singularity (the text's base point is its current
+    # configuration) and the target lies along the one direction its Jacobian cannot move:
+    # the pseudo-inverse step is zero and Newton never leaves the seed.
+    name, make_q = SINGULAR[case]
+    robot = directik.robots.load(name)
+    q_singular = make_q()
+    T = _target_outside_jacobian_range(robot, q_singular)
+    history = newton_pinv(robot, T, q_singular.copy(), 50)
+    assert history[0] > 0.03
+    assert history[-1] > 0.999 * history[0], "Newton stalls at the singular seed"
+    res = directik.solve(robot, T, q_singular, tolerance=1e-9, max_time=0.5)
+    assert res.success, res.status
+    assert res.position_error <= 1e-9 and res.orientation_error <= 1e-9
+    assert robot.within_limits(res.q)
 
 
 # ---------------------------------------------------------------- exhaustive local minimum
