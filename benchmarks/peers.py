@@ -224,17 +224,17 @@ def build_program(program: str = "kdl_bench", build_dir: Optional[os.PathLike] =
         _PROGRAMS[key] = conf
         return conf
     exe = build / program
-    sources = list(KDL_SOURCE.iterdir())
-    if not (exe.is_file() and all(exe.stat().st_mtime >= src.stat().st_mtime for src in sources)):
-        proc = subprocess.run([shutil.which("cmake"), "--build", str(build), "--target", program, "-j", str(jobs)],
-                              capture_output=True, text=True)
-        if proc.returncode != 0 or not exe.is_file():
-            reason = _skip_reason(build, program)
-            if reason is None:
-                tail = (proc.stdout + proc.stderr).strip().splitlines()[-6:]
-                reason = f"building {program} failed: " + " | ".join(tail)
-            _PROGRAMS[key] = Unavailable(reason)
-            return _PROGRAMS[key]
+    # Always ask the build tool: a no-op when current, and directik_fk_bench also depends on
+    # directik's own sources, which no timestamp check here could see.
+    proc = subprocess.run([shutil.which("cmake"), "--build", str(build), "--target", program, "-j", str(jobs)],
+                          capture_output=True, text=True)
+    if proc.returncode != 0 or not exe.is_file():
+        reason = _skip_reason(build, program)
+        if reason is None:
+            tail = (proc.stdout + proc.stderr).strip().splitlines()[-6:]
+            reason = f"building {program} failed: " + " | ".join(tail)
+        _PROGRAMS[key] = Unavailable(reason)
+        return _PROGRAMS[key]
     _PROGRAMS[key] = exe
     return exe
 
