@@ -117,9 +117,9 @@ void bind_search(py::module_& m) {
 
   py::class_<Solver>(m, "Solver",
                      "Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:\n"
-                     "one Solver per thread (the model may be shared).")
+                     "one Solver per thread (the model may be shared); an overlapping second solve raises.")
       .def(py::init([](std::shared_ptr<Model> model, const SolverOptions& options) {
-             return Solver(std::shared_ptr<const Model>(std::move(model)), options);
+             return std::make_unique<Solver>(std::shared_ptr<const Model>(std::move(model)), options);
            }),
            py::arg("model"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
            "Parameters\n----------\nmodel : Model\noptions : SolverOptions\n\n"

@@ -864,7 +864,7 @@ class SolveResult:
 class Solver:
     """
     Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:
-    one Solver per thread (the model may be shared).
+    one Solver per thread (the model may be shared); an overlapping second solve raises.
     """
     def __init__(self, model: Model, options: SolverOptions = ...) -> None:
         """

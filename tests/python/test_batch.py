@@ -79,6 +79,28 @@ def test_python_threads_sharing_one_robot(ur5, targets):
         np.testing.assert_array_equal(e, g)
 
 
+def test_one_solver_shared_by_two_threads_raises_instead_of_racing(ur5):
+    solver = directik.Solver(ur5, max_time=0.5, restarts=10**9)
+    far = np.eye(4)
+    far[:3, 3] = (5.0, 0.0, 0.0)  # unreachable: the first solve runs for its whole budget
+    started = threading.Event()
+
+    def long_solve():
+        started.set()
+        solver.solve(far)
+
+    t = threading.Thread(target=long_solve)
+    t.start()
+    started.wait()
+    import time
+
+    time.sleep(0.1)
+    with pytest.raises(InvalidArgumentError, match="expected one thread at a time"):
+        solver.solve(far)
+    t.join()
+    assert solver.solve(ur5.fk(PATH_CASES["ur5"])).success  # usable again afterwards
+
+
 def _rot_z(a):
     c, s = np.cos(a), np.sin(a)
     return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])

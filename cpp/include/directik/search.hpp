@@ -5,6 +5,7 @@
 /// error values of trial points: no Jacobian, no finite differences, no matrix inversion.
 
 #include <Eigen/Core>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <random>
@@ -81,8 +82,9 @@ struct SolveResult {
 };
 
 /// Direct-search IK solver for one model. Owns its workspace (allocated in the constructor);
-/// solve() allocates nothing except in the by-value overload's result. Not thread-safe:
-/// use one Solver per thread (the Model may be shared).
+/// solve() allocates nothing except in the by-value overload's result. Not thread-safe: use
+/// one Solver per thread (the Model may be shared); a solve that overlaps another on the same
+/// Solver throws InvalidArgument instead of racing on the workspace.
 class Solver {
  public:
   /// @throws InvalidArgument on invalid options (non-positive tolerance, contraction outside (0, 1),
@@ -123,6 +125,7 @@ class Solver {
   Eigen::VectorXd q_, best_q_, best_step_, mid_;
   std::vector<double> history_;
   std::mt19937_64 rng_;
+  std::atomic<bool> busy_{false};  ///< set while a solve runs: a second thread gets an error, not a data race
 };
 
 }  // namespace directik
