@@ -5,6 +5,7 @@ hangs or returns garbage."""
 import json
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -199,3 +200,38 @@ def test_dynamics_and_rates_on_arbitrary_arrays(q, v, damping):
         except DOCUMENTED_NUMERIC:
             continue
         assert all(np.all(np.isfinite(np.asarray(o))) for o in (out if isinstance(out, tuple) else (out,)))
+
+
+def _rigid(quat, translation):
+    x, y, z, w = np.asarray(quat) / np.linalg.norm(quat)
+    T = np.eye(4)
+    T[:3, :3] = [
+        [1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)],
+        [2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)],
+        [2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)],
+    ]
+    T[:3, 3] = translation
+    return T
+
+
+rigid_targets = st.builds(
+    _rigid,
+    hnp.arrays(np.float64, 4, elements=st.floats(-1, 1)).filter(lambda v: np.linalg.norm(v) > 0.1),
+    hnp.arrays(np.float64, 3, elements=st.floats(-1e7, 1e7) | st.floats(-2, 2)),
+)
+
+
+@SETTINGS
+@given(target=rigid_targets, seed=st.integers(0, 2**32 - 1))
+def test_solve_on_valid_rigid_targets_reachable_or_not(target, seed):
+    # Valid input always gets an answer within budget: a solution, or a failure status with
+    # the best configuration found (finite, within limits) and honest errors.
+    res = directik.solve(PUMA, target, max_time=0.003, rng_seed=seed)
+    assert np.all(np.isfinite(res.q)) and PUMA.within_limits(res.q, 1e-12)
+    assert res.elapsed < 0.5
+    F = PUMA.fk(res.q)
+    assert res.position_error == pytest.approx(np.linalg.norm(F[:3, 3] - target[:3, 3]), rel=1e-9, abs=1e-12)
+    if np.linalg.norm(target[:3, 3]) > 10.0:
+        assert not res.success and res.status != directik.Status.Converged
+    batch = directik.solve_batch(PUMA, target[None], max_time=0.003, rng_seed=seed)
+    assert np.all(np.isfinite(batch.q))
