@@ -80,7 +80,7 @@ def test_python_threads_sharing_one_robot(ur5, targets):
 
 
 def test_one_solver_shared_by_two_threads_raises_instead_of_racing(ur5):
-    solver = directik.Solver(ur5, max_time=0.5, restarts=10**9)
+    solver = directik.Solver(ur5, max_time=1.5, restarts=10**9)
     far = np.eye(4)
     far[:3, 3] = (5.0, 0.0, 0.0)  # unreachable: the first solve runs for its whole budget
     started = threading.Event()
@@ -94,7 +94,7 @@ def test_one_solver_shared_by_two_threads_raises_instead_of_racing(ur5):
     started.wait()
     import time
 
-    time.sleep(0.1)
+    time.sleep(0.3)  # well inside the first solve's 1.5 s budget
     with pytest.raises(InvalidArgumentError, match="expected one thread at a time"):
         solver.solve(far)
     t.join()
