@@ -89,6 +89,15 @@ void bind_model(py::module_& m) {
       "Convert DH rows to model links.\n\nReturns\n-------\n(links, tail) : (list[Link], (4, 4) array)\n"
       "    tail is the transform that must precede the tool (identity for modified DH).");
 
+  m.def(
+      "inertias_to_link_frames",
+      [](const std::vector<DHRow>& rows, DHConvention convention, std::vector<Inertia> inertias) {
+        inertias_to_link_frames(rows, convention, inertias);
+        return inertias;
+      },
+      py::arg("rows"), py::arg("convention"), py::arg("inertias"),
+      "Link inertias given in the convention's DH frames, re-expressed in the model's link frames.");
+
   py::class_<Model, std::shared_ptr<Model>>(
       m, "Model",
       "Immutable serial-chain robot model (shareable across threads).\n\n"

@@ -32,26 +32,25 @@ std::vector<Link> links_from_dh(const std::vector<DHRow>& rows, DHConvention con
   return links;
 }
 
+void inertias_to_link_frames(const std::vector<DHRow>& rows, DHConvention convention,
+                             std::vector<Inertia>& inertias) {
+  detail::check_size("inertias", static_cast<long>(rows.size()), static_cast<long>(inertias.size()));
+  if (convention == DHConvention::Modified) return;  // Craig's frame i is the model's link frame i
+  // Standard-DH frame i = model frame i * TransX(a_i) RotX(alpha_i): move each inertia over.
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Transform X = Transform::translation(rows[i].a, 0, 0) * Transform::rot_x(rows[i].alpha);
+    Inertia& I = inertias[i];
+    I.com = X.R * I.com + X.p;
+    I.inertia_com = X.R * I.inertia_com * X.R.transpose();
+  }
+}
+
 Model model_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
                     Eigen::VectorXd upper, Transform base, Transform tool, Vector3 gravity,
                     std::optional<std::vector<Inertia>> inertias, std::string name) {
   Transform tail;
   std::vector<Link> links = links_from_dh(rows, convention, tail);
-  if (inertias && convention == DHConvention::Standard) {
-    // Standard-DH inertias are given in distal frame i = model frame i * tail_i; the model
-    // keeps them in its own link frames, so move them over.
-    std::vector<Transform> tails(rows.size());
-    for (std::size_t i = 0; i < rows.size(); ++i) {
-      tails[i] = Transform::translation(rows[i].a, 0, 0) * Transform::rot_x(rows[i].alpha);
-    }
-    if (inertias->size() == rows.size()) {
-      for (std::size_t i = 0; i < rows.size(); ++i) {
-        Inertia& I = (*inertias)[i];
-        I.com = tails[i].R * I.com + tails[i].p;
-        I.inertia_com = tails[i].R * I.inertia_com * tails[i].R.transpose();
-      }
-    }
-  }
+  if (inertias) inertias_to_link_frames(rows, convention, *inertias);
   return Model(std::move(links), std::move(lower), std::move(upper), base, tail * tool, gravity,
                std::move(inertias), std::move(name));
 }

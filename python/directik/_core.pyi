@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'Model', 'Pattern', 'RATE_RANK_TOLERANCE', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'solve_batch', 'solve_path']
+__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'Model', 'Pattern', 'RATE_RANK_TOLERANCE', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'solve_batch', 'solve_path']
 class InvalidArgumentError(ValueError):
     pass
 class MissingDataError(RuntimeError):
@@ -912,6 +912,10 @@ class Solver:
         """
         c in use (m/rad)
         """
+def inertias_to_link_frames(rows: collections.abc.Sequence[DHRow], convention: DHConvention, inertias: collections.abc.Sequence[Inertia]) -> list[Inertia]:
+    """
+    Link inertias given in the convention's DH frames, re-expressed in the model's link frames.
+    """
 def links_from_dh(rows: collections.abc.Sequence[DHRow], convention: DHConvention) -> tuple[list[Link], numpy.typing.NDArray[numpy.float64]]:
     """
     Convert DH rows to model links.

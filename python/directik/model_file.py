@@ -71,11 +71,7 @@ def parse_model(data: Any, source: str = "model file") -> dict:
             inertia = _array(_require(e, "inertia_com", where), (3, 3), f"{where}.inertia_com")
             inertias.append(Inertia(float(mass), com, inertia))
     kwargs = dict(rows=rows, lower=lower, upper=upper, base=base, tool=tool,
-                  name=str(data.get("key") or data.get("name") or "robot"), gravity=gravity)
-    if CONVENTIONS[convention] == "modified":
-        kwargs["inertias"] = inertias
-    elif inertias is not None:
-        raise InvalidArgumentError(f"{source} 'inertial': supported with convention craig_modified_dh only, got {convention!r}")
+                  name=str(data.get("key") or data.get("name") or "robot"), gravity=gravity, inertias=inertias)
     return CONVENTIONS[convention], kwargs
 
 

@@ -12,7 +12,7 @@ from typing import Iterable, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import DHConvention, DHRow, InvalidArgumentError, JointType, Model, links_from_dh
+from ._core import DHConvention, DHRow, InvalidArgumentError, JointType, Model, inertias_to_link_frames, links_from_dh
 
 PathOrStr = Union[str, "os.PathLike[str]"]
 
@@ -63,7 +63,10 @@ class Robot(Model):
 
     @classmethod
     def _from_dh(cls, rows, convention, lower, upper, base, tool, name, gravity, inertias):
-        links, tail = links_from_dh(_dh_rows(rows), convention)
+        dh_rows = _dh_rows(rows)
+        links, tail = links_from_dh(dh_rows, convention)
+        if inertias is not None:
+            inertias = inertias_to_link_frames(dh_rows, convention, list(inertias))
         tool_m = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
         if tool_m.shape != (4, 4):
             raise InvalidArgumentError(f"tool transform: expected shape (4, 4), got {tool_m.shape}")
@@ -127,6 +130,7 @@ class Robot(Model):
         name: Optional[str] = None,
         *,
         gravity: Optional[Sequence[float]] = None,
+        inertias: Optional[list] = None,
     ) -> "Robot":
         """Robot from a standard (distal) DH table.
 
@@ -137,13 +141,16 @@ class Robot(Model):
             A_i = RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
         lower, upper, base, tool, name, gravity
             As in `from_modified_dh`; tool is relative to the distal frame n.
+        inertias : list[Inertia], optional
+            Link inertias in the distal frames i (as robotics-toolbox's DHRobot gives them);
+            stored in the model's link frames.
 
         Raises
         ------
         InvalidArgumentError
             Malformed rows, limits or transforms.
         """
-        return cls._from_dh(rows, DHConvention.Standard, lower, upper, base, tool, name, gravity, None)
+        return cls._from_dh(rows, DHConvention.Standard, lower, upper, base, tool, name, gravity, inertias)
 
     @classmethod
     def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: str, tip_link: str) -> "Robot":

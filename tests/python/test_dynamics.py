@@ -173,3 +173,32 @@ def test_shared_robot_across_threads():
     for t in threads:
         t.join()
     assert errors == []
+
+
+def test_standard_dh_inertias_give_the_same_dynamics_as_modified_dh():
+    # The PUMA reference (robotics-toolbox) is a standard-DH model with inertias in the distal
+    # frames; tests/data/robots/puma560.json carries them moved to Craig's frames. Write the
+    # table back in standard DH (a_i, alpha_i move up one row), move each inertia back to its
+    # distal frame by hand, and the loader must reproduce the reference torques.
+    import json
+
+    with open(DATA / "robots" / "puma560.json", encoding="utf-8") as f:
+        table = json.load(f)
+    dh = table["dh"]
+    mdh = directik.robots.load("puma560")
+    rows_s = []
+    for i, row in enumerate(dh):
+        a_next, alpha_next = (dh[i + 1]["a"], dh[i + 1]["alpha"]) if i + 1 < len(dh) else (0.0, 0.0)
+        rows_s.append((a_next, alpha_next, row["d"], row["theta_offset"], "R"))
+    assert dh[0]["a"] == 0.0 and dh[0]["alpha"] == 0.0  # nothing before joint 1 in Craig's form
+    inertias_s = []
+    for (a, alpha, *_), I in zip(rows_s, mdh.inertias):
+        c, s = np.cos(alpha), np.sin(alpha)
+        R = np.array([[1, 0, 0], [0, c, -s], [0, s, c]])  # distal frame i = Craig frame i TransX(a) RotX(alpha)
+        com = R.T @ (I.com - np.array([a, 0.0, 0.0]))
+        inertias_s.append(directik.Inertia(I.mass, com, R.T @ I.inertia_com @ R))
+    sdh = directik.Robot.from_standard_dh(rows_s, mdh.lower, mdh.upper, inertias=inertias_s)
+    for sample in reference("puma560")["samples"][:5]:
+        q, qd, qdd = (np.array(sample[k]) for k in ("q", "qd", "qdd"))
+        np.testing.assert_allclose(sdh.fk(q), sample["flange_pose"], atol=1e-12)
+        np.testing.assert_allclose(sdh.inverse_dynamics(q, qd, qdd), sample["tau"], atol=1e-9)

@@ -30,6 +30,11 @@ enum class DHConvention { Modified, Standard };
 /// @throws InvalidArgument on an empty table or non-finite values.
 std::vector<Link> links_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Transform& tail);
 
+/// Re-expresses link inertias given in the DH convention's link frames (standard DH: distal
+/// frame i) in the model's link frames (frame after joint i's motion); identity for modified DH.
+/// @throws InvalidArgument when inertias and rows differ in number.
+void inertias_to_link_frames(const std::vector<DHRow>& rows, DHConvention convention, std::vector<Inertia>& inertias);
+
 /// Builds a model from a DH table (see DHRow). Limits as in Model; tool is frame_n_T_flange
 /// in the given convention's frame n.
 Model model_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
