@@ -283,6 +283,9 @@ def main(argv=None) -> int:
         note = plot(out / "peer_protocol.png", results, cost)
         print(note or f"figure: {out / 'peer_protocol.png'}")
     print(f"table: {out / 'peer_protocol.md'}")
+    if skipped and os.environ.get("DIRECTIK_REQUIRE_PEERS") == "1":
+        print("peers required (DIRECTIK_REQUIRE_PEERS=1) but skipped: " + "; ".join(skipped), file=sys.stderr)
+        return 1
     return 0
 
 

@@ -47,7 +47,13 @@ bool DoubleArg::load(py::handle src, bool convert) {
   }
   if (!array) {
     if (!convert && !DoubleArray::check_(src)) return false;
-    array = DoubleArray::ensure(src);
+    // Only real numbers convert: bool, complex (numpy would drop the imaginary part), string,
+    // object and date arrays are refused (TypeError) rather than cast.
+    py::array any = py::array::ensure(src);
+    if (!any) return false;
+    const char kind = any.dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u') return false;
+    array = DoubleArray::ensure(any);
     if (!array) return false;
   }
   const auto* proxy = py::detail::array_proxy(array.ptr());

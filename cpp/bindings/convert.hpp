@@ -15,14 +15,15 @@ namespace directik::bindings {
 
 namespace py = pybind11;
 
-/// C-contiguous float64 array; lists and integer arrays are converted, anything else raises TypeError.
+/// C-contiguous float64 array, converting whatever numpy can cast (see DoubleArg for what the
+/// bindings accept).
 using DoubleArray = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 /// A float64 array argument with the conversions of DoubleArray and a fast path for the common
 /// case. An exact numpy.ndarray that is already float64, native-endian, C-contiguous and aligned is
-/// held as is (one reference); anything else (lists, integer arrays, strided views, subclasses)
-/// goes through DoubleArray's conversion, with the same TypeError when that fails, and shows the
-/// same signature. Two costs of a DoubleArray parameter are avoided: numpy's PyArray_FromAny on an
+/// held as is (one reference); other real-number input (lists, integer or float32 arrays,
+/// strided views, subclasses) is converted to float64; bool, complex, string and object input is
+/// refused (pybind11 raises TypeError). The signature shows as for DoubleArray. Two costs of a DoubleArray parameter are avoided: numpy's PyArray_FromAny on an
 /// array that needs no conversion, and the empty placeholder array pybind11 default-constructs in
 /// every argument caster before loading it (DoubleArg's default state owns nothing).
 class DoubleArg {

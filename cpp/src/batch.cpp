@@ -4,6 +4,7 @@
 #include <atomic>
 #include <exception>
 #include <mutex>
+#include <system_error>
 #include <thread>
 
 #include "directik/error.hpp"
@@ -79,7 +80,11 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
       r.step.resize(n);
       Eigen::VectorXd seed(n);
       for (long k = next.fetch_add(1); k < N; k = next.fetch_add(1)) {
-        seed = have_seeds ? Eigen::VectorXd(seeds.row(k).transpose()) : mid;
+        if (have_seeds) {
+          seed = seeds.row(k).transpose();
+        } else {
+          seed = mid;
+        }
         solver.solve(targets[static_cast<std::size_t>(k)], seed, r);
         out.store(k, r);
       }
@@ -105,8 +110,9 @@ BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverO
           }
         });
       }
-    } catch (...) {
-      fail();  // a thread could not be started: the ones running stop, none is left joinable
+    } catch (const std::system_error&) {
+      // A thread could not be started (resource limits): the ones already running, and this
+      // one, drain the queue between them; nothing is lost but parallelism.
     }
     work(probe);
     for (std::thread& th : pool) th.join();

@@ -1,6 +1,5 @@
 #include "directik/model.hpp"
 
-#include <algorithm>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -48,7 +47,6 @@ void check_inertia(const Inertia& I, int i) {
     msg << what << ": expected non-negative principal moments, got " << m.transpose();
     throw InvalidArgument(msg.str());
   }
-
 }
 
 // The DH form of a fixed transform when it has one: R = RotX(alpha) RotZ(theta0) and

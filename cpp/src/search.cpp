@@ -141,13 +141,13 @@ void Solver::compute_scale(const Eigen::VectorXd& q) {
 }
 
 void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result) {
-  if (busy_.exchange(true, std::memory_order_acquire)) {
+  if (busy_.value.exchange(true, std::memory_order_acquire)) {
     throw InvalidArgument("Solver: expected one thread at a time, got a second concurrent solve; give each thread its own Solver");
   }
   struct Release {
     std::atomic<bool>& flag;
     ~Release() { flag.store(false, std::memory_order_release); }
-  } release{busy_};
+  } release{busy_.value};
   const Model& model = *model_;
   const int n = model.dof();
   model.check_configuration(seed, "seed");

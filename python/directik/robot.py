@@ -103,7 +103,8 @@ class Robot(Model):
             A_i = RotX(alpha) TransX(a) RotZ(theta) TransZ(d). Revolute: theta = q + offset;
             prismatic: d_i = q + d.
         lower, upper : (n,) arrays, optional
-            Joint limits (rad / m). None (or +-inf) means unlimited (continuous).
+            Joint limits (rad / m). None (or +-inf) means unlimited; a revolute joint with
+            neither limit is continuous (wraps to (-pi, pi]).
         base, tool : (4, 4) arrays, optional
             world_T_frame0 and frame_n_T_flange.
         name : str, optional

@@ -1,7 +1,9 @@
-// Counts every global operator new while the hot paths run: zero heap allocations in FK,
-// the Jacobian, J̇q̇, the solve loop, dynamics and the rate solutions once their workspaces
-// exist. Complements test_no_malloc.cpp (Eigen's own allocator, which does not go through
-// operator new). Not built under AddressSanitizer, which owns operator new itself.
+// Counts every global operator new while the hot paths run: no std::vector/std::string (or
+// other operator-new) allocation in FK, the Jacobian, J̇q̇, the solve loop, dynamics and the
+// rate solutions once their workspaces exist. Eigen allocates through malloc, not operator new:
+// that half is proven by the EIGEN_RUNTIME_NO_MALLOC tests (test_no_malloc.cpp,
+// test_dynamics.cpp) in the DIRECTIK_NO_MALLOC_CHECKS build. Not built under AddressSanitizer,
+// which owns operator new itself.
 
 #include <doctest/doctest.h>
 

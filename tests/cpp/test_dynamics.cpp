@@ -278,11 +278,14 @@ TEST_CASE("dynamics and rate solutions allocate nothing after the workspace") {
   inverse_dynamics(m, ws, q, qd, qd, tau);
   mass_matrix(m, ws, q, M);
   forward_dynamics(m, ws, q, qd, tau, qdd);
-  for (const Eigen::VectorXd* x : {&x6, &x3}) {
-    min_joint_speed(m, rw, q, *x, 0.0, out);
-    min_kinetic_energy(m, rw, q, *x, 0.0, out);
-    min_joint_acceleration(m, rw, q, qd, *x, 0.01, out);
-    min_joint_torque(m, rw, q, qd, *x, 0.0, tau, qdd);
+  // Undamped calls take the QR route where the task is well conditioned, damped ones the SVD.
+  for (double damping : {0.0, 1e-3}) {
+    for (const Eigen::VectorXd* x : {&x6, &x3}) {
+      min_joint_speed(m, rw, q, *x, damping, out);
+      min_kinetic_energy(m, rw, q, *x, damping, out);
+      min_joint_acceleration(m, rw, q, qd, *x, damping, out);
+      min_joint_torque(m, rw, q, qd, *x, damping, tau, qdd);
+    }
   }
   Eigen::internal::set_is_malloc_allowed(true);
   CHECK(out.allFinite());

@@ -92,3 +92,24 @@ TEST_CASE("bad model input throws InvalidArgument") {
   bad.R(0, 0) = 2.0;
   CHECK_THROWS_AS(Model(one, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0), bad), InvalidArgument);
 }
+
+TEST_CASE("the inlined sin/cos matches libm to 2.3e-16 absolute") {
+  double worst = 0.0;
+  for (int k = -200000; k <= 200000; ++k) {
+    const double x = k * 1e-3 + 1e-7 * (k % 7);  // [-200, 200] rad, off the grid of pi multiples
+    double s, c;
+    detail::fast_sincos(x, s, c);
+    worst = std::max(worst, std::max(std::abs(s - std::sin(x)), std::abs(c - std::cos(x))));
+  }
+  CHECK(worst <= 2.3e-16);
+  for (double x : {0.0, -0.0, 1e-300, 5e-324, 1e5, -1e5, 1e6, 1e300}) {
+    double s, c;
+    detail::fast_sincos(x, s, c);
+    CHECK(std::abs(s - std::sin(x)) <= 2.3e-16);
+    CHECK(std::abs(c - std::cos(x)) <= 2.3e-16);
+  }
+  double s, c;
+  detail::fast_sincos(std::nan(""), s, c);
+  CHECK(std::isnan(s));
+  CHECK(std::isnan(c));
+}

@@ -117,3 +117,17 @@ TEST_CASE("invalid options and seeds throw InvalidArgument") {
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Constant(6, 5.0)), InvalidArgument);
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Zero(5)), InvalidArgument);
 }
+
+TEST_CASE("Solvers live in a std::vector, one per thread, and moved ones still solve") {
+  static_assert(std::is_move_constructible_v<Solver>);
+  static_assert(std::is_copy_constructible_v<Solver>);
+  auto m = puma();
+  std::vector<Solver> solvers;
+  for (int t = 0; t < 3; ++t) solvers.emplace_back(m);  // reallocation moves the first ones
+  Eigen::VectorXd q(6);
+  q << 0.3, -0.5, 0.4, 0.2, -0.6, 0.1;
+  const Transform target = forward_kinematics(*m, q);
+  const SolveResult first = solvers.front().solve(target);
+  CHECK(first.success);
+  for (Solver& s : solvers) CHECK(s.solve(target).q == first.q);
+}

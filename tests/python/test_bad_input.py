@@ -194,3 +194,13 @@ def test_urdf_bad_number():
 def test_unknown_bundled_robot():
     with pytest.raises(InvalidArgumentError, match="expected one of .*got 'r2d2'"):
         directik.robots.load("r2d2")
+
+
+@pytest.mark.parametrize("bad", [np.zeros(6, dtype=complex), np.zeros(6, dtype=bool), np.array(["0"] * 6),
+                                 np.array([0.0] * 6, dtype=object)])
+def test_non_real_arrays_are_refused_not_cast(puma, bad):
+    # numpy would cast these (dropping an imaginary part, parsing strings): refuse instead.
+    with pytest.raises(TypeError):
+        puma.fk(bad)
+    with pytest.raises(TypeError):
+        puma.mass_matrix(bad)

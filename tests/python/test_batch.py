@@ -80,24 +80,37 @@ def test_python_threads_sharing_one_robot(ur5, targets):
 
 
 def test_one_solver_shared_by_two_threads_raises_instead_of_racing(ur5):
-    solver = directik.Solver(ur5, max_time=1.5, restarts=10**9)
+    solver = directik.Solver(ur5, max_time=0.02, restarts=10**9)
     far = np.eye(4)
-    far[:3, 3] = (5.0, 0.0, 0.0)  # unreachable: the first solve runs for its whole budget
-    started = threading.Event()
+    far[:3, 3] = (5.0, 0.0, 0.0)  # unreachable: every solve runs for its whole budget
+    guard_errors, other_errors = [], []
+    done = threading.Event()
 
-    def long_solve():
-        started.set()
-        solver.solve(far)
+    def hammer():
+        for _ in range(500):  # bounded: at most 500 solves of 20 ms
+            if done.is_set():
+                return
+            try:
+                solver.solve(far)
+            except InvalidArgumentError as exc:
+                guard_errors.append(exc)
+            except Exception as exc:  # pragma: no cover - reported below
+                other_errors.append(exc)
 
-    t = threading.Thread(target=long_solve)
+    t = threading.Thread(target=hammer)
     t.start()
-    started.wait()
-    import time
-
-    time.sleep(0.3)  # well inside the first solve's 1.5 s budget
-    with pytest.raises(InvalidArgumentError, match="expected one thread at a time"):
-        solver.solve(far)
+    for _ in range(500):
+        try:
+            solver.solve(far)
+        except InvalidArgumentError as exc:
+            guard_errors.append(exc)
+        if guard_errors:
+            break
+    done.set()
     t.join()
+    assert not other_errors, other_errors
+    assert guard_errors, "two threads solving on one Solver at once must be refused"
+    assert all("expected one thread at a time" in str(e) for e in guard_errors)
     assert solver.solve(ur5.fk(PATH_CASES["ur5"])).success  # usable again afterwards
 
 

@@ -30,11 +30,18 @@ inline void apply_joint_motion(Transform& T, JointType type, double q) {
 
 namespace detail {
 
-/// sin and cos of x within 2 ulp (absolute error <= 2.3e-16 for |x| <= 1e5, checked against
-/// glibc on 3.5e7 points), branch-free and inlinable, about twice as fast as libm's sincos:
-/// Cody-Waite reduction by pi/2 in three parts (each product exact for |x| <= 1e5), then the
-/// Cephes minimax polynomials on [-pi/4, pi/4]. Beyond 1e5 (or NaN) it calls std::sin/std::cos.
+/// sin and cos of x with absolute error <= 2.3e-16 for |x| <= 1e5 (checked against glibc on
+/// 3.5e7 points; typically within 2 ulp, but the relative error grows near the zeros of sin
+/// and cos at large |x|), inlinable and about twice as fast as libm's sincos: Cody-Waite
+/// reduction by pi/2 in three parts (each product exact for |x| <= 1e5), then the Cephes
+/// minimax polynomials on [-pi/4, pi/4]. Beyond 1e5 (or NaN) it calls std::sin/std::cos, and
+/// always under -ffast-math, which may fold the rounding trick below away.
 inline void fast_sincos(double x, double& s, double& c) {
+#if defined(__FAST_MATH__)
+  s = std::sin(x);
+  c = std::cos(x);
+  return;
+#endif
   if (!(std::abs(x) <= 1e5)) {
     s = std::sin(x);
     c = std::cos(x);

@@ -88,7 +88,8 @@ class Model {
   /// finite, otherwise one turn (revolute) or one metre (prismatic) next to the finite limit,
   /// or centred on 0 when the joint has none.
   std::pair<double, double> sample_interval(int i) const;
-  /// Mid-point of the limits (0 for a continuous joint) — the default IK seed.
+  /// Mid-point of the limits — the default IK seed: the finite limit of a one-sided joint, 0 for
+  /// a joint with neither limit.
   Eigen::VectorXd mid_configuration() const;
   /// Throws InvalidArgument if q has the wrong size or is not finite.
   void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what = "q") const;

@@ -125,7 +125,14 @@ class Solver {
   Eigen::VectorXd q_, best_q_, best_step_, mid_;
   std::vector<double> history_;
   std::mt19937_64 rng_;
-  std::atomic<bool> busy_{false};  ///< set while a solve runs: a second thread gets an error, not a data race
+  /// Set while a solve runs: a second thread gets an error, not a data race. Copies and moves
+  /// of a Solver start idle, so Solver stays copyable and movable (std::vector<Solver>).
+  struct BusyFlag {
+    std::atomic<bool> value{false};
+    BusyFlag() = default;
+    BusyFlag(const BusyFlag&) noexcept {}
+    BusyFlag& operator=(const BusyFlag&) noexcept { return *this; }
+  } busy_;
 };
 
 }  // namespace directik
