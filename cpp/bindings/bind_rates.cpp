@@ -37,26 +37,29 @@ void raise_if_singular(const RateInfo& info, const char* function) {
   throw SingularJacobianError(buffer);
 }
 
-py::array_t<double> min_joint_speed_py(const Model& model, const DoubleArg& q, const DoubleArg& xd,
-                                       double damping) {
+using VelocityRate = RateInfo (*)(const Model&, RateWorkspace&, const Eigen::Ref<const Eigen::VectorXd>&,
+                                  const Eigen::Ref<const Eigen::VectorXd>&, double, Eigen::Ref<Eigen::VectorXd>);
+
+/// The velocity-level solutions (eqs. 3.18, 3.27) share one signature: q, xd -> qd.
+template <VelocityRate solution>
+py::array_t<double> velocity_rate_py(const char* name, const Model& model, const DoubleArg& q, const DoubleArg& xd,
+                                     double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto xv = task_vector(xd, "xd");
   py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qd(out.mutable_data(), n);
-  raise_if_singular(min_joint_speed(model, workspace(model), qv, xv, damping, qd), "min_joint_speed");
+  raise_if_singular(solution(model, workspace(model), qv, xv, damping, qd), name);
   return out;
+}
+
+py::array_t<double> min_joint_speed_py(const Model& model, const DoubleArg& q, const DoubleArg& xd, double damping) {
+  return velocity_rate_py<&min_joint_speed>("min_joint_speed", model, q, xd, damping);
 }
 
 py::array_t<double> min_kinetic_energy_py(const Model& model, const DoubleArg& q, const DoubleArg& xd,
                                           double damping) {
-  const long n = model.dof();
-  auto qv = to_vector(q, n, "q");
-  auto xv = task_vector(xd, "xd");
-  py::array_t<double> out = new_array({n});
-  Eigen::Map<Eigen::VectorXd> qd(out.mutable_data(), n);
-  raise_if_singular(min_kinetic_energy(model, workspace(model), qv, xv, damping, qd), "min_kinetic_energy");
-  return out;
+  return velocity_rate_py<&min_kinetic_energy>("min_kinetic_energy", model, q, xd, damping);
 }
 
 py::array_t<double> min_joint_acceleration_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
