@@ -67,7 +67,10 @@ class Robot(Model):
         links, tail = links_from_dh(dh_rows, convention)
         if inertias is not None:
             inertias = inertias_to_link_frames(dh_rows, convention, list(inertias))
-        tool_m = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
+        try:
+            tool_m = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
+        except (TypeError, ValueError) as exc:
+            raise InvalidArgumentError(f"tool transform: expected a (4, 4) array of numbers, got {tool!r}") from exc
         if tool_m.shape != (4, 4):
             raise InvalidArgumentError(f"tool transform: expected shape (4, 4), got {tool_m.shape}")
         return cls(
