@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -132,6 +133,25 @@ inline void finite_range(const Input& in, int i, double& lo, double& hi) {
   constexpr double pi = 3.14159265358979323846;
   lo = std::isfinite(in.lower[i]) ? in.lower[i] : -pi;
   hi = std::isfinite(in.upper[i]) ? in.upper[i] : pi;
+}
+
+/// The 256 joint vectors every timed FK loop cycles over (same seed, same values in each
+/// program, so directik, KDL and Pinocchio time identical inputs); Q is any type with
+/// Q(n) and q(i) indexing (Eigen::VectorXd, KDL::JntArray).
+template <class Q>
+std::vector<Q> fk_configurations(const Input& in) {
+  std::vector<Q> qs;
+  std::mt19937_64 rng(12345);
+  for (int k = 0; k < 256; ++k) {
+    Q q(in.dof);
+    for (int i = 0; i < in.dof; ++i) {
+      double lo, hi;
+      finite_range(in, i, lo, hi);
+      q(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
+    }
+    qs.push_back(q);
+  }
+  return qs;
 }
 
 /// Best ns per call of `call(k)` over short timed blocks of `block` calls, `total` calls in

@@ -62,17 +62,7 @@ int main(int argc, char** argv) {
     std::fprintf(out, "\n");
   }
 
-  std::vector<Eigen::VectorXd> qs;
-  std::mt19937_64 rng(12345);
-  for (int k = 0; k < 256; ++k) {
-    Eigen::VectorXd q(n);
-    for (int i = 0; i < n; ++i) {
-      double lo, hi;
-      peer_bench::finite_range(in, i, lo, hi);
-      q(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
-    }
-    qs.push_back(q);
-  }
+  const std::vector<Eigen::VectorXd> qs = peer_bench::fk_configurations<Eigen::VectorXd>(in);
   double sink = 0.0;
   const long calls = in.fk_calls > 0 ? in.fk_calls : 100000;
   const double best = peer_bench::best_ns_per_call(

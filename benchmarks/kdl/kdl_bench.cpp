@@ -76,17 +76,7 @@ void write_frame(std::FILE* out, const KDL::Frame& f) {
 double fk_ns(const peer_bench::Input& in, KDL::ChainFkSolverPos_recursive& fk) {
   // Cycle over the seeds (or random configurations) so the branch predictor and sin/cos
   // see realistic inputs; keep a sink so the loop is not optimised away.
-  std::vector<KDL::JntArray> qs;
-  std::mt19937_64 rng(12345);
-  for (int k = 0; k < 256; ++k) {
-    KDL::JntArray q(in.dof);
-    for (int i = 0; i < in.dof; ++i) {
-      double lo, hi;
-      peer_bench::finite_range(in, i, lo, hi);
-      q(i) = std::uniform_real_distribution<double>(lo, hi)(rng);
-    }
-    qs.push_back(q);
-  }
+  const std::vector<KDL::JntArray> qs = peer_bench::fk_configurations<KDL::JntArray>(in);
   KDL::Frame f;
   double sink = 0.0;
   const double best = peer_bench::best_ns_per_call(in.fk_calls, [&](long k) {
