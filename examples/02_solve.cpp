@@ -12,12 +12,11 @@ int main() {
   const double h = M_PI / 2;
   const std::vector<DHRow> rows = {{0, 0, 0.67183, 0},      {0, h, 0, 0}, {0.4318, 0, 0.15005, 0},
                                    {0.0203, -h, 0.4318, 0}, {0, h, 0, 0}, {0, -h, 0, 0}};
-  auto puma = std::make_shared<const Model>(model_from_dh(rows, DHConvention::Modified,
-                                                          Eigen::VectorXd::Constant(6, -M_PI),
+  auto puma = std::make_shared<const Robot>(Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -M_PI),
                                                           Eigen::VectorXd::Constant(6, M_PI)));
   Eigen::VectorXd q_true(6);
   q_true << 0.3, -0.6, 0.9, 0.4, -0.7, 1.1;
-  const Transform target = forward_kinematics(*puma, q_true);
+  const Transform target = puma->fk(q_true);
 
   SolverOptions options;  // defaults: exact-coordinate pattern, PARTAN pattern move, squared error
   options.tolerance = 1e-8;

@@ -17,7 +17,7 @@ int main() {
     I.com = Vector3(0.4, 0, 0);
     I.inertia_com = Matrix3::Identity() * 0.01;
   }
-  const Model arm = model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(3, -M_PI),
+  const Robot arm = Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(3, -M_PI),
                                   Eigen::VectorXd::Constant(3, M_PI), Transform::translation(0, 0, 0),
                                   Transform::translation(0.8, 0, 0), Vector3(0, 0, -9.81), inertias);
   DynamicsWorkspace dws(arm);
@@ -32,10 +32,10 @@ int main() {
     std::cerr << "singular task Jacobian\n";
     return 1;
   }
-  forward_dynamics(arm, dws, q, qd, tau, qdd_fd);
+  arm.forward_dynamics(dws, q, qd, tau, qdd_fd);
   Matrix6Xd J(6, 3);
-  jacobian(arm, q, J);
-  const Vector3 achieved = J.topRows<3>() * qdd_fd + jdot_qd(arm, q, qd).head<3>();
+  arm.jacobian(q, J);
+  const Vector3 achieved = J.topRows<3>() * qdd_fd + arm.jdot_qd(q, qd).head<3>();
   std::cout << "tau = " << tau.transpose() << "\nflange acceleration " << achieved.transpose() << " (commanded "
             << xdd.transpose() << ")\n";
   return (achieved - xdd).norm() < 1e-9 ? 0 : 1;

@@ -14,13 +14,12 @@ int main() {
   const std::vector<DHRow> rows = {{0, 0, 0.333, 0},     {0, -h, 0, 0},           {0, h, 0.316, 0},
                                    {0.0825, h, 0, 0},    {-0.0825, -h, 0.384, 0}, {0, h, 0, 0},
                                    {0.088, h, 0, 0}};
-  auto arm = std::make_shared<const Model>(model_from_dh(rows, DHConvention::Modified,
-                                                         Eigen::VectorXd::Constant(7, -2.8),
+  auto arm = std::make_shared<const Robot>(Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8),
                                                          Eigen::VectorXd::Constant(7, 2.8)));
   Eigen::VectorXd q_true(7), q_now(7);
   q_true << 0.3, -0.6, 0.4, -1.9, 0.2, 1.4, 0.5;
   q_now << 0.2, -0.4, 0.2, -1.6, 0.0, 1.2, 0.3;
-  const Transform T = forward_kinematics(*arm, q_true);
+  const Transform T = arm->fk(q_true);
 
   SolverOptions options;
   options.tolerance = 1e-8;

@@ -25,7 +25,7 @@ std::vector<Transform> to_targets(const DoubleArray& a) {
 }
 
 // The model is dereferenced here (its dof sizes the seed checks) before the core's own check runs.
-void require_model(const Model* model, const char* where) {
+void require_model(const Robot* model, const char* where) {
   if (!model) throw InvalidArgument(std::string(where) + ": expected a model, got None");
 }
 
@@ -96,7 +96,7 @@ class PythonWatch {
 void bind_batch(py::module_& m) {
   m.def(
       "solve_batch",
-      [](std::shared_ptr<Model> model, const SolverOptions& options, const py::object& targets,
+      [](std::shared_ptr<Robot> model, const SolverOptions& options, const py::object& targets,
          const py::object& seeds, int threads, py::object progress) {
         require_model(model.get(), "solve_batch");
         std::vector<Task> T;
@@ -129,7 +129,7 @@ void bind_batch(py::module_& m) {
       "number of targets finished since its last call.");
   m.def(
       "solve_path",
-      [](std::shared_ptr<Model> model, const SolverOptions& options, const py::object& targets,
+      [](std::shared_ptr<Robot> model, const SolverOptions& options, const py::object& targets,
          const DoubleArray& seed, double max_joint_step, py::object progress) {
         require_model(model.get(), "solve_path");
         std::vector<Task> T;

@@ -1,6 +1,6 @@
-// Rigid-body dynamics (RNEA, CRBA, bias, gravity, forward dynamics) as methods of Model.
+// Rigid-body dynamics (RNEA, CRBA, bias, gravity, forward dynamics) as methods of Robot.
 //
-// Thread safety: each Python thread gets its own thread_local DynamicsWorkspace, so a Model
+// Thread safety: each Python thread gets its own thread_local DynamicsWorkspace, so a Robot
 // (Robot) may be shared between threads and calls stay allocation-free after the first.
 
 #include "bindings.hpp"
@@ -11,7 +11,7 @@ namespace directik::bindings {
 
 namespace {
 
-DynamicsWorkspace& workspace(const Model& model) {
+DynamicsWorkspace& workspace(const Robot& model) {
   thread_local DynamicsWorkspace ws;
   ws.resize(model.dof());
   return ws;
@@ -24,61 +24,61 @@ struct OutVector {
   Eigen::Map<Eigen::VectorXd> view;
 };
 
-py::array_t<double> inverse_dynamics_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
+py::array_t<double> inverse_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
                                         const DoubleArg& qdd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto qddv = to_vector(qdd, n, "qdd");
   OutVector out(n);
-  inverse_dynamics(model, workspace(model), qv, qdv, qddv, out.view);
+  model.inverse_dynamics(workspace(model), qv, qdv, qddv, out.view);
   return out.array;
 }
 
-py::array_t<double> mass_matrix_py(const Model& model, const DoubleArg& q) {
+py::array_t<double> mass_matrix_py(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   py::array_t<double> out = new_array({n, n});
   // M is symmetric, so its column-major image is also the row-major (C-order) array.
   Eigen::Map<Eigen::MatrixXd> M(out.mutable_data(), n, n);
-  mass_matrix(model, workspace(model), qv, M);
+  model.mass_matrix(workspace(model), qv, M);
   return out;
 }
 
-py::array_t<double> bias_py(const Model& model, const DoubleArg& q, const DoubleArg& qd) {
+py::array_t<double> bias_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   OutVector out(n);
-  bias(model, workspace(model), qv, qdv, out.view);
+  model.bias(workspace(model), qv, qdv, out.view);
   return out.array;
 }
 
-py::array_t<double> gravity_torque_py(const Model& model, const DoubleArg& q) {
+py::array_t<double> gravity_torque_py(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   OutVector out(n);
-  gravity_torque(model, workspace(model), qv, out.view);
+  model.gravity_torque(workspace(model), qv, out.view);
   return out.array;
 }
 
-py::array_t<double> nonlinear_effects_py(const Model& model, const DoubleArg& q, const DoubleArg& qd) {
+py::array_t<double> nonlinear_effects_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   OutVector out(n);
-  nonlinear_effects(model, workspace(model), qv, qdv, out.view);
+  model.nonlinear_effects(workspace(model), qv, qdv, out.view);
   return out.array;
 }
 
-py::array_t<double> forward_dynamics_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
+py::array_t<double> forward_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
                                         const DoubleArg& tau) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto tauv = to_vector(tau, n, "tau");
   OutVector out(n);
-  if (!forward_dynamics(model, workspace(model), qv, qdv, tauv, out.view)) {
+  if (!model.forward_dynamics(workspace(model), qv, qdv, tauv, out.view)) {
     throw InvalidArgument("forward_dynamics: expected a positive definite mass matrix M(q), got a non-positive "
                           "Cholesky pivot (a joint moves no inertia)");
   }
@@ -92,7 +92,7 @@ constexpr const char* kRaisesDynamics =
 }  // namespace
 
 void bind_dynamics(py::module_& m) {
-  auto cls = py::reinterpret_borrow<py::class_<Model, std::shared_ptr<Model>>>(m.attr("Model"));
+  auto cls = py::reinterpret_borrow<py::class_<Robot, std::shared_ptr<Robot>>>(m.attr("Robot"));
   cls.def("inverse_dynamics", &inverse_dynamics_py, py::arg("q"), py::arg("qd"), py::arg("qdd"),
           (std::string("Inverse dynamics by recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (eq. 3.39).\n\n"
                        "Parameters\n----------\nq, qd, qdd : (n,) arrays\n"

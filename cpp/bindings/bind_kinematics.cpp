@@ -1,4 +1,4 @@
-// Forward kinematics, link frames, Jacobian and J̇q̇ as methods of Model.
+// Forward kinematics, link frames, Jacobian and J̇q̇ as methods of Robot.
 
 #include <algorithm>
 #include <array>
@@ -26,12 +26,12 @@ void check_result(const char* what, const double* data, long count, const double
   }
 }
 
-py::array_t<double> fk(const Model& model, const DoubleArg& q) {
+py::array_t<double> fk(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   if (q.ndim() == 1) {
     Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, n, "q");
     py::array_t<double> out = new_array({4, 4});
-    write_matrix(forward_kinematics(model, qv), out.mutable_data());
+    write_matrix(model.fk(qv), out.mutable_data());
     check_result("fk", out.data(), 16, q.data(), n);
     return out;
   }
@@ -45,7 +45,7 @@ py::array_t<double> fk(const Model& model, const DoubleArg& q) {
     py::gil_scoped_release release;
     for (py::ssize_t k = 0; k < N; ++k) {
       Eigen::Map<const Eigen::VectorXd> qk(src + k * n, n);
-      write_matrix(forward_kinematics(model, qk), dst + 16 * k);
+      write_matrix(model.fk(qk), dst + 16 * k);
     }
   }
   check_result("fk", dst, static_cast<long>(16 * N), q.data(), static_cast<long>(N * n));
@@ -55,21 +55,21 @@ py::array_t<double> fk(const Model& model, const DoubleArg& q) {
 }  // namespace
 
 void bind_kinematics(py::module_& m) {
-  auto cls = py::reinterpret_borrow<py::class_<Model, std::shared_ptr<Model>>>(m.attr("Model"));
+  auto cls = py::reinterpret_borrow<py::class_<Robot, std::shared_ptr<Robot>>>(m.attr("Robot"));
   cls.def("fk", &fk, py::arg("q"),
           "Flange pose T_base_flange(q).\n\nParameters\n----------\nq : (n,) or (N, n) array\n"
           "    Joint values (rad / m).\n\nReturns\n-------\n(4, 4) or (N, 4, 4) array\n\n"
           "Raises\n------\nInvalidArgumentError\n    Wrong shape or non-finite values.");
   cls.def(
       "link_frames",
-      [](const Model& model, const DoubleArg& q) {
+      [](const Robot& model, const DoubleArg& q) {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
         const std::size_t count = static_cast<std::size_t>(model.dof()) + 2;
         // Frames on the stack for common chain lengths; longer chains take the heap.
         std::array<Transform, 34> local;
         std::vector<Transform> heap(count > local.size() ? count : 0);
         Transform* frames = count > local.size() ? heap.data() : local.data();
-        link_frames(model, qv, frames);
+        model.link_frames(qv, frames);
         check_result("link_frames", frames[count - 1].p.data(), 3, qv.data(), model.dof());
         py::array_t<double> out = new_array({static_cast<py::ssize_t>(count), 4, 4});
         double* dst = out.mutable_data();
@@ -82,12 +82,12 @@ void bind_kinematics(py::module_& m) {
       "    this is Craig's frame i), [n + 1] the flange.");
   cls.def(
       "jacobian",
-      [](const Model& model, const DoubleArg& q) {
+      [](const Robot& model, const DoubleArg& q) {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
         // Fortran order, as the Eigen caster returned the column-major 6 x n matrix before.
         py::array_t<double> out = new_array({6, model.dof()}, true);
         Eigen::Map<Matrix6Xd> J(out.mutable_data(), 6, model.dof());
-        jacobian(model, qv, J);
+        model.jacobian(qv, J);
         check_result("jacobian", J.data(), J.size(), qv.data(), model.dof());
         return ArrayAs<Matrix6Xd>{std::move(out)};
       },
@@ -96,10 +96,10 @@ void bind_kinematics(py::module_& m) {
       "Returns\n-------\n(6, n) array");
   cls.def(
       "jdot_qd",
-      [](const Model& model, const DoubleArg& q, const DoubleArg& qd) {
+      [](const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
         Eigen::Map<const Eigen::VectorXd> qdv = to_vector(qd, model.dof(), "qd");
-        const Vector6 a = jdot_qd(model, qv, qdv);
+        const Vector6 a = model.jdot_qd(qv, qdv);
         check_result("jdot_qd", a.data(), 6, qdv.data(), model.dof());
         py::array_t<double> out = new_array({6});
         Eigen::Map<Vector6>(out.mutable_data()) = a;

@@ -19,7 +19,7 @@ void warn_model(const std::string& message) {
   if (PyErr_WarnEx(category, message.c_str(), 2) != 0) throw py::error_already_set();  // warnings as errors
 }
 
-void warn_if_unusable_inertias(const Model& model) {
+void warn_if_unusable_inertias(const Robot& model) {
   if (!model.inertia_problem().empty()) {
     warn_model("model '" + model.name() + "': " + model.inertia_problem() +
                "; the model loads for kinematics and IK, and its dynamics raise MissingDataError");
@@ -40,7 +40,7 @@ void bind_loaders(py::module_& m) {
       "load_urdf",
       [](const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link) {
         std::vector<std::string> warnings;
-        auto model = std::make_shared<Model>(load_urdf(path_or_xml, base_link, tip_link, &warnings));
+        auto model = std::make_shared<Robot>(load_urdf(path_or_xml, base_link, tip_link, &warnings));
         for (const std::string& w : warnings) warn_model(w);
         return model;
       },
@@ -50,7 +50,7 @@ void bind_loaders(py::module_& m) {
       "Raises\n------\nInvalidArgumentError\n    Malformed or unsafe XML (entity declarations, external DTD), "
       "xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.");
 
-  py::class_<ModelFile>(m, "ModelFile", "A validated directik model file (JSON), before it becomes a Model.")
+  py::class_<ModelFile>(m, "ModelFile", "A validated directik model file (JSON), before it becomes a Robot.")
       .def_readonly("convention", &ModelFile::convention, "DH convention of the rows.")
       .def_readonly("rows", &ModelFile::rows, "The DH rows.")
       .def_readonly("lower", &ModelFile::lower, "(n,) lower joint limits, or None (unlimited).")
@@ -61,13 +61,24 @@ void bind_loaders(py::module_& m) {
       .def_readonly("inertias", &ModelFile::inertias, "Link inertias in the convention's frames, or None.")
       .def_readonly("name", &ModelFile::name, "Display name ('key', else 'name', else 'robot').")
       .def(
-          "model",
+          "robot",
           [](const ModelFile& f) {
-            auto model = std::make_shared<Model>(f.model());
-            warn_if_unusable_inertias(*model);
-            return model;
+            auto robot = std::make_shared<Robot>(f.robot());
+            warn_if_unusable_inertias(*robot);
+            return robot;
           },
-          "The Model the file describes.");
+          "The Robot the file describes (a bare directik._core.Robot; Robot.from_file wraps it).")
+      .def(
+          "model",
+          [](const py::object& self) {
+            if (PyErr_WarnEx(PyExc_DeprecationWarning,
+                             "ModelFile.model() is now ModelFile.robot(); the old name will be removed in the next release",
+                             1) != 0) {
+              throw py::error_already_set();
+            }
+            return self.attr("robot")();
+          },
+          "Deprecated: use robot().");
 
   m.def("read_model_file", &read_model_file, py::arg("path"),
         "Read and validate a model file (JSON).\n\nRaises\n------\nInvalidArgumentError\n"
@@ -75,12 +86,12 @@ void bind_loaders(py::module_& m) {
   m.def(
       "load_model_file",
       [](const std::string& path) {
-        auto model = std::make_shared<Model>(load_model_file(path));
+        auto model = std::make_shared<Robot>(load_model_file(path));
         warn_if_unusable_inertias(*model);
         return model;
       },
       py::arg("path"),
-      "The Model a model file describes.\n\nRaises\n------\nInvalidArgumentError\n"
+      "The Robot a model file describes.\n\nRaises\n------\nInvalidArgumentError\n"
       "    Unreadable file, malformed JSON, a schema violation or an invalid model.");
 }
 

@@ -1,7 +1,7 @@
 // Pickling (and copy/deepcopy) of the model and solver types, added to the classes the other
-// binding files declared: Link, Inertia, DHRow, Model (so every Robot, whatever loader made
+// binding files declared: Link, Inertia, DHRow, Robot (so every Robot, whatever loader made
 // it), SolverOptions and SolveResult. Round trips are exact: every double travels as itself,
-// and a restored Model rebuilds its cached link forms from the same links, so FK agrees to
+// and a restored Robot rebuilds its cached link forms from the same links, so FK agrees to
 // the last bit.
 
 #include <pybind11/stl.h>
@@ -9,7 +9,7 @@
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "directik/dh.hpp"
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 #include "directik/search.hpp"
 #include "pickle.hpp"
 
@@ -17,7 +17,7 @@ namespace directik::bindings {
 
 namespace {
 
-/// Version of the Model state tuple; bump it when the layout changes.
+/// Version of the Robot state tuple; bump it when the layout changes.
 constexpr int kModelStateVersion = 1;
 
 /// The py::class_ that another binding file registered for T (to add methods to it).
@@ -77,9 +77,9 @@ void bind_pickle(py::module_& m) {
 
   // State: (version, (links, lower, upper, base, tool, gravity, inertias or None, name), __dict__).
   // The instance dict carries attributes of Python subclasses (directik.Robot and users' own).
-  registered_class<Model, std::shared_ptr<Model>>().def(py::pickle(
+  registered_class<Robot, std::shared_ptr<Robot>>().def(py::pickle(
       [](const py::object& self) {
-        const Model& mo = self.cast<const Model&>();
+        const Robot& mo = self.cast<const Robot&>();
         py::list links;
         for (const Link& l : mo.links()) links.append(link_state(l));
         py::object inertias = py::none();
@@ -96,13 +96,13 @@ void bind_pickle(py::module_& m) {
         return py::make_tuple(kModelStateVersion, core, extra);
       },
       [](const py::object& state) {
-        py::tuple t = check_tuple(state, 3, "Model");
+        py::tuple t = check_tuple(state, 3, "Robot");
         const int version = t[0].cast<int>();
         if (version != kModelStateVersion) {
-          throw InvalidArgument("Model pickle state: expected version " + std::to_string(kModelStateVersion) +
+          throw InvalidArgument("Robot pickle state: expected version " + std::to_string(kModelStateVersion) +
                                 ", got " + std::to_string(version));
         }
-        py::tuple c = check_tuple(t[1], 8, "Model core");
+        py::tuple c = check_tuple(t[1], 8, "Robot core");
         std::vector<Link> links;
         for (py::handle l : c[0].cast<py::list>()) links.push_back(link_from_state(py::reinterpret_borrow<py::object>(l)));
         std::optional<std::vector<Inertia>> inertias;
@@ -112,10 +112,10 @@ void bind_pickle(py::module_& m) {
             inertias->push_back(inertia_from_state(py::reinterpret_borrow<py::object>(I)));
           }
         }
-        auto model = std::make_shared<Model>(std::move(links), c[1].cast<Eigen::VectorXd>(),
+        auto model = std::make_shared<Robot>(std::move(links), c[1].cast<Eigen::VectorXd>(),
                                              c[2].cast<Eigen::VectorXd>(),
-                                             to_transform(c[3].cast<DoubleArray>(), "Model.base"),
-                                             to_transform(c[4].cast<DoubleArray>(), "Model.tool"),
+                                             to_transform(c[3].cast<DoubleArray>(), "Robot.base"),
+                                             to_transform(c[4].cast<DoubleArray>(), "Robot.tool"),
                                              c[5].cast<Eigen::Vector3d>(), std::move(inertias),
                                              c[7].cast<std::string>());
         return std::make_pair(std::move(model), t[2].cast<py::dict>());

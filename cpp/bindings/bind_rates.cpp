@@ -14,7 +14,7 @@ namespace directik::bindings {
 
 namespace {
 
-RateWorkspace& workspace(const Model& model) {
+RateWorkspace& workspace(const Robot& model) {
   thread_local RateWorkspace ws;
   ws.resize(model.dof());
   return ws;
@@ -28,7 +28,7 @@ Eigen::Map<const Eigen::VectorXd> task_vector(const DoubleArg& a, const char* wh
 }
 
 void raise_if_singular(const RateInfo& info, const char* function) {
-  if (info.status != RateStatus::Singular) return;
+  if (info.status != RateStatus::SingularJacobian) return;
   char buffer[320];
   std::snprintf(buffer, sizeof buffer,
                 "%s: singular task Jacobian: rank %d of %d, smallest singular value %.3g (largest %.3g, rank "
@@ -37,12 +37,12 @@ void raise_if_singular(const RateInfo& info, const char* function) {
   throw SingularJacobianError(buffer);
 }
 
-using VelocityRate = RateInfo (*)(const Model&, RateWorkspace&, const Eigen::Ref<const Eigen::VectorXd>&,
+using VelocityRate = RateInfo (*)(const Robot&, RateWorkspace&, const Eigen::Ref<const Eigen::VectorXd>&,
                                   const Eigen::Ref<const Eigen::VectorXd>&, double, Eigen::Ref<Eigen::VectorXd>);
 
 /// The velocity-level solutions (eqs. 3.18, 3.27) share one signature: q, xd -> qd.
 template <VelocityRate solution>
-py::array_t<double> velocity_rate_py(const char* name, const Model& model, const DoubleArg& q, const DoubleArg& xd,
+py::array_t<double> velocity_rate_py(const char* name, const Robot& model, const DoubleArg& q, const DoubleArg& xd,
                                      double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
@@ -53,16 +53,16 @@ py::array_t<double> velocity_rate_py(const char* name, const Model& model, const
   return out;
 }
 
-py::array_t<double> min_joint_speed_py(const Model& model, const DoubleArg& q, const DoubleArg& xd, double damping) {
+py::array_t<double> min_joint_speed_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd, double damping) {
   return velocity_rate_py<&min_joint_speed>("min_joint_speed", model, q, xd, damping);
 }
 
-py::array_t<double> min_kinetic_energy_py(const Model& model, const DoubleArg& q, const DoubleArg& xd,
+py::array_t<double> min_kinetic_energy_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd,
                                           double damping) {
   return velocity_rate_py<&min_kinetic_energy>("min_kinetic_energy", model, q, xd, damping);
 }
 
-py::array_t<double> min_joint_acceleration_py(const Model& model, const DoubleArg& q, const DoubleArg& qd,
+py::array_t<double> min_joint_acceleration_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
                                               const DoubleArg& xdd, double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
@@ -75,7 +75,7 @@ py::array_t<double> min_joint_acceleration_py(const Model& model, const DoubleAr
   return out;
 }
 
-py::tuple min_joint_torque_py(const Model& model, const DoubleArg& q, const DoubleArg& qd, const DoubleArg& xdd,
+py::tuple min_joint_torque_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd, const DoubleArg& xdd,
                               double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");

@@ -111,11 +111,11 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
 
 SolveResult solve_py(Solver& solver, const py::object& target, const std::optional<DoubleArray>& seed) {
   const Task T = to_task(target);
-  const long n = solver.model().dof();
+  const long n = solver.robot().dof();
   SolveResult result;
   result.q.resize(n);
   result.step.resize(n);
-  const Eigen::VectorXd q0 = seed ? Eigen::VectorXd(to_vector(*seed, n, "seed")) : solver.model().mid_configuration();
+  const Eigen::VectorXd q0 = seed ? Eigen::VectorXd(to_vector(*seed, n, "seed")) : solver.robot().mid_configuration();
   solve_interruptibly(solver, T, q0, result);
   return result;
 }
@@ -235,7 +235,8 @@ void bind_search(py::module_& m) {
       .def(py::init<>())
       .def_readwrite("pattern", &SolverOptions::pattern)
       .def_readwrite("decision", &SolverOptions::decision)
-      .def_readwrite("error", &SolverOptions::error)
+      .def_readwrite("error_function", &SolverOptions::error_function,
+                     "error function the search minimises (SolveResult.error is its value)")
       .def_readwrite("search_step", &SolverOptions::search_step)
       .def_readwrite("search_switch", &SolverOptions::search_switch,
                      "the SEARCH step joins once a sweep lowers the error by less than this factor")
@@ -259,8 +260,33 @@ void bind_search(py::module_& m) {
       .def_readwrite("max_evaluations", &SolverOptions::max_evaluations)
       .def_readwrite("max_iterations", &SolverOptions::max_iterations)
       .def_readwrite("max_time", &SolverOptions::max_time, "s")
-      .def_readwrite("restarts", &SolverOptions::restarts)
+      .def_readwrite("max_restarts", &SolverOptions::max_restarts,
+                     "new starts allowed after the first (SolveResult.restarts counts those used)")
       .def_readwrite("rng_seed", &SolverOptions::rng_seed);
+  // The options' old names, kept for one release: they warn, then read and write the new field.
+  py::object options_class = m.attr("SolverOptions");
+  py::dict aliases;
+  aliases["error"] = "error_function";
+  aliases["restarts"] = "max_restarts";
+  options_class.attr("__deprecated_aliases__") = aliases;
+  for (auto item : aliases) {
+    const std::string old_name = py::str(item.first), new_name = py::str(item.second);
+    const std::string message = "SolverOptions." + old_name + " is now SolverOptions." + new_name +
+                                "; the old name will be removed in the next release";
+    auto warn = [message]() {
+      if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 2) != 0) throw py::error_already_set();
+    };
+    py::cpp_function getter([warn, new_name](const py::object& self) {
+      warn();
+      return self.attr(new_name.c_str());
+    });
+    py::cpp_function setter([warn, new_name](const py::object& self, const py::object& value) {
+      warn();
+      self.attr(new_name.c_str()) = value;
+    });
+    options_class.attr(old_name.c_str()) =
+        py::module_::import("builtins").attr("property")(getter, setter, py::none(), "Deprecated: use " + new_name + ".");
+  }
 
   py::class_<SolveResult>(m, "SolveResult", "Outcome of one solve.")
       .def_readonly("q", &SolveResult::q, "(n,) best joint vector found (within limits)")
@@ -291,11 +317,11 @@ void bind_search(py::module_& m) {
   py::class_<Solver>(m, "Solver",
                      "Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:\n"
                      "one Solver per thread (the model may be shared); an overlapping second solve raises.")
-      .def(py::init([](std::shared_ptr<Model> model, const SolverOptions& options) {
-             return std::make_unique<Solver>(std::shared_ptr<const Model>(std::move(model)), options);
+      .def(py::init([](std::shared_ptr<Robot> model, const SolverOptions& options) {
+             return std::make_unique<Solver>(std::shared_ptr<const Robot>(std::move(model)), options);
            }),
            py::arg("model"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
-           "Parameters\n----------\nmodel : Model\noptions : SolverOptions\n\n"
+           "Parameters\n----------\nmodel : Robot\noptions : SolverOptions\n\n"
            "Raises\n------\nInvalidArgumentError\n    Invalid options.")
       .def("solve", &solve_py, py::arg("target"), py::arg("seed") = py::none(),
            "Solve for a flange pose.\n\nParameters\n----------\ntarget : (4, 4) array\n    Rigid transform "
@@ -304,7 +330,7 @@ void bind_search(py::module_& m) {
            "target, seed of the wrong length, non-finite or outside the limits.")
       .def("error_at",
            [](const Solver& s, const py::object& target, const DoubleArray& q) {
-             return s.error_at(to_task(target), to_vector(q, s.model().dof(), "q"));
+             return s.error_at(to_task(target), to_vector(q, s.robot().dof(), "q"));
            },
            py::arg("target"), py::arg("q"), "Value of the error function at q (what the search minimises).")
       .def_property_readonly("options", &Solver::options, "SolverOptions in use")

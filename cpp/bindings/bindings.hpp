@@ -8,14 +8,14 @@
 #include <vector>
 
 namespace directik::bindings {
-void bind_model(pybind11::module_& m);
+void bind_robot(pybind11::module_& m);
 void bind_kinematics(pybind11::module_& m);
 void bind_search(pybind11::module_& m);
 void bind_dynamics(pybind11::module_& m);
 void bind_rates(pybind11::module_& m);
 
 /// Thrown by the rate bindings when an undamped solve meets a rank-deficient task Jacobian
-/// (the core reports it as RateStatus::Singular); module.cpp maps it to
+/// (the core reports it as RateStatus::SingularJacobian); module.cpp maps it to
 /// directik.SingularJacobianError (an ArithmeticError: a numerical condition of the
 /// configuration, not bad input).
 class SingularJacobianError : public std::runtime_error {
@@ -28,12 +28,12 @@ void bind_loaders(pybind11::module_& m);
 }  // namespace directik::bindings
 
 namespace directik {
-class Model;
+class Robot;
 namespace bindings {
 /// Issues a directik.ModelWarning (raises when warnings are errors).
 void warn_model(const std::string& message);
-/// Warns when the model's link inertias were unusable for dynamics (Model::inertia_problem()).
-void warn_if_unusable_inertias(const Model& model);
+/// Warns when the model's link inertias were unusable for dynamics (Robot::inertia_problem()).
+void warn_if_unusable_inertias(const Robot& model);
 }  // namespace bindings
 }  // namespace directik
 
@@ -43,7 +43,7 @@ void bind_loaders(pybind11::module_& m);
 }  // namespace directik::bindings
 
 namespace directik {
-class Model;
+class Robot;
 class Task;
 namespace bindings {
 /// A directik.Task, or a 4x4 pose meaning Task.pose(T) (bind_search.cpp).
@@ -53,8 +53,8 @@ Task to_task(const pybind11::handle& target);
 bool to_tasks(const pybind11::handle& targets, std::vector<Task>& tasks);
 /// Issues a directik.ModelWarning (raises when warnings are errors).
 void warn_model(const std::string& message);
-/// Warns when the model's link inertias were unusable for dynamics (Model::inertia_problem()).
-void warn_if_unusable_inertias(const Model& model);
+/// Warns when the model's link inertias were unusable for dynamics (Robot::inertia_problem()).
+void warn_if_unusable_inertias(const Robot& model);
 }  // namespace bindings
 }  // namespace directik
 

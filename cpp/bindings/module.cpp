@@ -12,7 +12,7 @@ PYBIND11_MODULE(_core, m) {
   py::register_exception<directik::InvalidArgument>(m, "InvalidArgumentError", PyExc_ValueError);
   py::register_exception<directik::MissingData>(m, "MissingDataError", PyExc_RuntimeError);
   py::register_exception<directik::bindings::SingularJacobianError>(m, "SingularJacobianError", PyExc_ArithmeticError);
-  directik::bindings::bind_model(m);
+  directik::bindings::bind_robot(m);
   directik::bindings::bind_loaders(m);
   directik::bindings::bind_kinematics(m);
   directik::bindings::bind_search(m);

@@ -75,13 +75,13 @@ void BatchPoller::finish(const char* what, long total) const {
 
 }  // namespace detail
 
-BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+BatchResult solve_batch(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
                         const std::vector<Transform>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads, BatchControl* control) {
   return solve_batch(model, options, pose_tasks(targets), seeds, threads, control);
 }
 
-BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+BatchResult solve_batch(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
                         const std::vector<Task>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads, BatchControl* control) {
   if (!model) throw InvalidArgument("solve_batch: expected a model, got null");

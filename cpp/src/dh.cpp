@@ -45,14 +45,28 @@ void inertias_to_link_frames(const std::vector<DHRow>& rows, DHConvention conven
   }
 }
 
-Model model_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
-                    Eigen::VectorXd upper, Transform base, Transform tool, Vector3 gravity,
-                    std::optional<std::vector<Inertia>> inertias, std::string name) {
+Robot detail::robot_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
+                            Eigen::VectorXd upper, Transform base, Transform tool, Vector3 gravity,
+                            std::optional<std::vector<Inertia>> inertias, std::string name) {
   Transform tail;
   std::vector<Link> links = links_from_dh(rows, convention, tail);
   if (inertias) inertias_to_link_frames(rows, convention, *inertias);
-  return Model(std::move(links), std::move(lower), std::move(upper), base, tail * tool, gravity,
+  return Robot(std::move(links), std::move(lower), std::move(upper), base, tail * tool, gravity,
                std::move(inertias), std::move(name));
+}
+
+Robot Robot::from_modified_dh(const std::vector<DHRow>& rows, Eigen::VectorXd lower, Eigen::VectorXd upper,
+                              Transform base, Transform tool, Vector3 gravity,
+                              std::optional<std::vector<Inertia>> inertias, std::string name) {
+  return detail::robot_from_dh(rows, DHConvention::Modified, std::move(lower), std::move(upper), base, tool, gravity,
+                               std::move(inertias), std::move(name));
+}
+
+Robot Robot::from_standard_dh(const std::vector<DHRow>& rows, Eigen::VectorXd lower, Eigen::VectorXd upper,
+                              Transform base, Transform tool, Vector3 gravity,
+                              std::optional<std::vector<Inertia>> inertias, std::string name) {
+  return detail::robot_from_dh(rows, DHConvention::Standard, std::move(lower), std::move(upper), base, tool, gravity,
+                               std::move(inertias), std::move(name));
 }
 
 }  // namespace directik

@@ -1,4 +1,5 @@
 #include "directik/dynamics.hpp"
+#include "directik/detail/kinematics_kernels.hpp"
 
 #include <limits>
 #include <string>
@@ -29,7 +30,7 @@ void DynamicsWorkspace::resize(int dof) {
 
 namespace detail {
 
-void check_dynamics(const Model& model, const DynamicsWorkspace& ws) {
+void check_dynamics(const Robot& model, const DynamicsWorkspace& ws) {
   if (!model.has_inertias()) throw_missing_inertias(model);
   if (ws.n != model.dof() || static_cast<int>(ws.X.size()) != model.dof()) {
     throw InvalidArgument("dynamics workspace: expected " + std::to_string(model.dof()) + " joints, got " +
@@ -39,15 +40,15 @@ void check_dynamics(const Model& model, const DynamicsWorkspace& ws) {
 
 namespace {
 
-void check_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
+void check_vector(const Robot& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
   check_size(what, model.dof(), static_cast<long>(v.size()));
   check_finite(what, v.data(), static_cast<long>(v.size()));
 }
 
 // X[i] = fixed_i · Motion(q_i): frame i expressed in frame i−1.
-void joint_transforms(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+void joint_transforms(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const auto& links = model.links();
-  const auto& forms = model.link_forms();
+  const auto& forms = detail::link_forms(model);
   for (int i = 0; i < ws.n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     link_transform(ws.X[k], links[k], forms[k], q[i]);
@@ -56,7 +57,7 @@ void joint_transforms(const Model& model, DynamicsWorkspace& ws, const Eigen::Re
 
 }  // namespace
 
-void rnea(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
+void rnea(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
           const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau) {
   const auto& links = model.links();
   const auto& inertias = model.inertias();
@@ -113,7 +114,7 @@ void rnea(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
   }
 }
 
-void crba(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+void crba(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
           Eigen::Ref<Eigen::MatrixXd> M) {
   const auto& links = model.links();
   const auto& inertias = model.inertias();
@@ -188,9 +189,10 @@ void crba(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
 
 }  // namespace detail
 
-void inverse_dynamics(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+void Robot::inverse_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
-                      Eigen::Ref<Eigen::VectorXd> tau) {
+                      Eigen::Ref<Eigen::VectorXd> tau) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::check_vector(model, qd, "qd");
@@ -199,8 +201,9 @@ void inverse_dynamics(const Model& model, DynamicsWorkspace& ws, const Eigen::Re
   detail::rnea(model, ws, q, qd.data(), qdd.data(), true, tau);
 }
 
-void bias(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) {
+void Robot::bias(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::check_vector(model, qd, "qd");
@@ -208,16 +211,18 @@ void bias(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
   detail::rnea(model, ws, q, qd.data(), nullptr, false, c);
 }
 
-void gravity_torque(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                    Eigen::Ref<Eigen::VectorXd> g) {
+void Robot::gravity_torque(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                    Eigen::Ref<Eigen::VectorXd> g) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::check_size("gravity torque", model.dof(), static_cast<long>(g.size()));
   detail::rnea(model, ws, q, nullptr, nullptr, true, g);
 }
 
-void nonlinear_effects(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) {
+void Robot::nonlinear_effects(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::check_vector(model, qd, "qd");
@@ -225,8 +230,9 @@ void nonlinear_effects(const Model& model, DynamicsWorkspace& ws, const Eigen::R
   detail::rnea(model, ws, q, qd.data(), nullptr, true, h);
 }
 
-void mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                 Eigen::Ref<Eigen::MatrixXd> M) {
+void Robot::mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                 Eigen::Ref<Eigen::MatrixXd> M) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::check_size("M rows", model.dof(), static_cast<long>(M.rows()));
@@ -234,7 +240,8 @@ void mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<con
   detail::crba(model, ws, q, M);
 }
 
-bool factorize_mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+bool Robot::factorize_mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::crba(model, ws, q, ws.M);
@@ -242,9 +249,10 @@ bool factorize_mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eige
   return ws.llt.info() == Eigen::Success;
 }
 
-bool forward_dynamics(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+bool Robot::forward_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
-                      Eigen::Ref<Eigen::VectorXd> qdd) {
+                      Eigen::Ref<Eigen::VectorXd> qdd) const {
+  const Robot& model = *this;
   detail::check_dynamics(model, ws);
   detail::check_vector(model, q, "q");
   detail::check_vector(model, qd, "qd");

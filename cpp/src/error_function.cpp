@@ -1,4 +1,5 @@
 #include "directik/error_function.hpp"
+#include "directik/detail/error_target.hpp"
 
 #include <cmath>
 
@@ -83,7 +84,7 @@ double error_value(ErrorFunction f, double c, const Transform& T, const Transfor
   return error_value(f, c, position_sq, rotation_sq, xyz);
 }
 
-void JointErrorTerms::compute(const Transform& A, JointType joint_type, const Transform& S,
+void detail::JointErrorTerms::compute(const Transform& A, JointType joint_type, const Transform& S,
                               const detail::ErrorTarget& objective) {
   const Transform& target = objective.target;
   type = joint_type;
@@ -146,20 +147,20 @@ void JointErrorTerms::compute(const Transform& A, JointType joint_type, const Tr
   }
 }
 
-double JointErrorTerms::position_sq(double theta) const {
+double detail::JointErrorTerms::position_sq(double theta) const {
   if (type == JointType::Prismatic) return (w + theta * P).squaredNorm();
   const double c = std::cos(theta), s = std::sin(theta);
   return (w + c * P + s * Q).squaredNorm();
 }
 
-double JointErrorTerms::rotation_sq(double theta) const {
+double detail::JointErrorTerms::rotation_sq(double theta) const {
   if (type == JointType::Prismatic || goal == detail::Goal::Position) return rot_rest;
   const double c = std::cos(theta), s = std::sin(theta);
   if (goal == detail::Goal::Pointing) return 2.0 * (d0 + c * a0 + s * a1).squaredNorm();
   return (c * a0 + s * a1 - d0).squaredNorm() + (c * a1 - s * a0 - d1).squaredNorm() + rot_rest;
 }
 
-void JointErrorTerms::slope_curvature(double theta, double weight, double& slope, double& curvature) const {
+void detail::JointErrorTerms::slope_curvature(double theta, double weight, double& slope, double& curvature) const {
   if (type == JointType::Prismatic) {
     const Vector3 r = w + theta * P;
     slope = 2.0 * r.dot(P);
@@ -183,7 +184,7 @@ void JointErrorTerms::slope_curvature(double theta, double weight, double& slope
   }
 }
 
-double JointErrorTerms::best_value(double weight, double current, double lower, double upper, bool continuous) const {
+double detail::JointErrorTerms::best_value(double weight, double current, double lower, double upper, bool continuous) const {
   if (type == JointType::Prismatic) {
     double d = -0.5 * pc;  // minimiser of |w|^2 + pc d + d^2
     return d < lower ? lower : (d > upper ? upper : d);

@@ -1,4 +1,6 @@
 #include "directik/detail/error_model.hpp"
+#include "directik/detail/exploration.hpp"
+#include "directik/detail/kinematics_kernels.hpp"
 
 #include <cmath>
 
@@ -47,7 +49,7 @@ inline double joint_slope(const Transform& A, JointType type, const Transform& S
 /// Slopes g_i (i > j) at q with q_j replaced by theta_j, reusing the pass at q: the poses before
 /// joints 0..j and after joints i > j do not depend on q_j. (The slopes g_i, i < j, would give
 /// the same mixed curvatures H_ij = H_ji a second time.)
-void shifted_slopes(const Model& model, const ErrorTarget& objective, const Eigen::VectorXd& q, int j, double theta_j,
+void shifted_slopes(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, int j, double theta_j,
                     SearchWorkspace& ws, Eigen::VectorXd& g) {
   const auto& links = model.links();
   const int n = ws.n;
@@ -72,7 +74,7 @@ void shifted_slopes(const Model& model, const ErrorTarget& objective, const Eige
 
 }  // namespace
 
-double error_slopes(const Model& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+double error_slopes(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Eigen::VectorXd& g, Eigen::VectorXd& diag) {
   const auto& links = model.links();
   const double weight = objective.weight();
@@ -90,7 +92,7 @@ double error_slopes(const Model& model, const ErrorTarget& objective, const Eige
   return last.position_sq(q[ws.n - 1]) + weight * last.rotation_sq(q[ws.n - 1]);
 }
 
-double error_hessian(const Model& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+double error_hessian(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
                      Eigen::VectorXd& g, Eigen::MatrixXd& H) {
   const int n = ws.n;
   const double value = error_slopes(model, objective, q, ws, g, ws.model_diag);

@@ -1,4 +1,5 @@
 #include "directik/kinematics.hpp"
+#include "directik/detail/kinematics_kernels.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -13,27 +14,29 @@ std::atomic<long> jacobian_count{0};
 long detail::jacobian_evaluations() { return jacobian_count.load(std::memory_order_relaxed); }
 
 // Every chain walk goes through detail::apply_link, which uses the model's cached DH form of
-// each fixed transform (Model::link_forms) where there is one.
+// each fixed transform (detail::link_forms) where there is one.
 
-Transform forward_kinematics(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q) {
+Transform Robot::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  const Robot& model = *this;
   const auto& links = model.links();
-  const auto& forms = model.link_forms();
+  const auto& forms = detail::link_forms(model);
   Transform T;
   std::size_t i = 0;
-  if (model.base_is_identity()) {
+  if (detail::RobotAccess::base_is_identity(model)) {
     detail::link_transform(T, links[0], forms[0], q[0]);
     i = 1;
   } else {
     T = model.base();
   }
   for (; i < links.size(); ++i) detail::apply_link(T, links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
-  if (model.tool_is_identity()) return T;
+  if (detail::RobotAccess::tool_is_identity(model)) return T;
   return T * model.tool();
 }
 
-void link_frames(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) {
+void Robot::link_frames(const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) const {
+  const Robot& model = *this;
   const auto& links = model.links();
-  const auto& forms = model.link_forms();
+  const auto& forms = detail::link_forms(model);
   frames[0] = model.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
     frames[i + 1] = frames[i];
@@ -42,12 +45,13 @@ void link_frames(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
   frames[links.size() + 1] = frames[links.size()] * model.tool();
 }
 
-void jacobian(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) {
+void Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const {
+  const Robot& model = *this;
   jacobian_count.fetch_add(1, std::memory_order_relaxed);
   const auto& links = model.links();
   // First pass stores joint origins in the top rows and axes in the bottom rows; once the
   // flange origin is known the top rows become z x (p_e - p_i). No scratch storage needed.
-  const auto& forms = model.link_forms();
+  const auto& forms = detail::link_forms(model);
   Transform T = model.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
     detail::apply_link(T, links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
@@ -68,8 +72,9 @@ void jacobian(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q, Ei
   }
 }
 
-Vector6 jdot_qd(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
-                const Eigen::Ref<const Eigen::VectorXd>& qd) {
+Vector6 Robot::jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q,
+                const Eigen::Ref<const Eigen::VectorXd>& qd) const {
+  const Robot& model = *this;
   jacobian_count.fetch_add(1, std::memory_order_relaxed);
   // Velocity/acceleration recursion along the chain at qdd = 0: omega, alpha are the
   // angular velocity/acceleration of the current body, v, a the classical linear velocity
@@ -87,7 +92,7 @@ Vector6 jdot_qd(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& q,
     move_origin(r);
     T = T * links[i].fixed;
     const double qi = q[static_cast<Eigen::Index>(i)], qdi = qd[static_cast<Eigen::Index>(i)];
-    apply_joint_motion(T, links[i].type, qi);
+    detail::apply_joint_motion(T, links[i].type, qi);
     const Vector3 z = T.R.col(2);
     if (links[i].type == JointType::Revolute) {
       alpha += omega.cross(z) * qdi;

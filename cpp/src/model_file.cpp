@@ -233,16 +233,18 @@ ModelFile read_model_file(const std::string& path) {
   return parse_model_file(text.str(), "model file '" + path + "'");
 }
 
-Model ModelFile::model() const {
+Robot ModelFile::robot() const {
   const long n = static_cast<long>(rows.size());
   auto rigid = [](const std::optional<Matrix4>& M, const char* what) {
     return M ? Transform::from_matrix(*M, what) : Transform::identity();
   };
-  return model_from_dh(rows, convention, lower ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
+  return detail::robot_from_dh(rows, convention, lower ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
                        upper ? *upper : Eigen::VectorXd::Constant(n, INFINITY), rigid(base, "base transform"),
                        rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name);
 }
 
-Model load_model_file(const std::string& path) { return read_model_file(path).model(); }
+Robot load_model_file(const std::string& path) { return read_model_file(path).robot(); }
+
+Robot Robot::from_file(const std::string& path) { return load_model_file(path); }
 
 }  // namespace directik

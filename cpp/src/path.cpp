@@ -11,7 +11,7 @@ namespace directik {
 
 namespace {
 
-double joint_distance(const Model& model, int i, double a, double b) {
+double joint_distance(const Robot& model, int i, double a, double b) {
   double d = a - b;
   if (model.is_continuous(i)) d = std::remainder(d, 2.0 * M_PI);
   return std::abs(d);
@@ -19,13 +19,13 @@ double joint_distance(const Model& model, int i, double a, double b) {
 
 }  // namespace
 
-PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+PathResult solve_path(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
                       const std::vector<Transform>& targets, const Eigen::Ref<const Eigen::VectorXd>& seed,
                       double max_joint_step, BatchControl* control) {
   return solve_path(model, options, pose_tasks(targets), seed, max_joint_step, control);
 }
 
-PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+PathResult solve_path(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
                       const std::vector<Task>& targets, const Eigen::Ref<const Eigen::VectorXd>& seed,
                       double max_joint_step, BatchControl* control) {
   if (!model) throw InvalidArgument("solve_path: expected a model, got null");

@@ -1,4 +1,6 @@
 #include "directik/patterns.hpp"
+#include "directik/detail/exploration.hpp"
+#include "directik/detail/kinematics_kernels.hpp"
 
 #include <cmath>
 
@@ -35,7 +37,7 @@ inline PointError joint_trial(const ErrorTarget& objective, const JointErrorTerm
   ++ws.evaluations;
   if (objective.function == ErrorFunction::SumXYZAngles) {
     Transform T = A;
-    apply_joint_motion(T, type, theta);
+    detail::apply_joint_motion(T, type, theta);
     T = T * S;
     ++ws.link_products;
     return point_error(objective, T);
@@ -47,7 +49,7 @@ inline PointError joint_trial(const ErrorTarget& objective, const JointErrorTerm
 }
 
 struct TreeSearch {
-  const Model& model;
+  const Robot& model;
   const ErrorTarget& objective;
   const Eigen::VectorXd& base;
   const Eigen::VectorXd& step;
@@ -97,7 +99,7 @@ struct TreeSearch {
       const double theta = o == 0 ? base[i] : trial_coordinate(model, ws, i, base[i] + o * step[i]);
       ws.trial[i] = theta;
       Transform T = ws.stack[ui];
-      apply_joint_motion(T, links[ui].type, theta);
+      detail::apply_joint_motion(T, links[ui].type, theta);
       ws.stack[ui + 1] = T * links[ui + 1].fixed;
       ++ws.link_products;
       if (descend(i + 1, moved + (o != 0))) return true;
@@ -122,16 +124,16 @@ PointError point_error(const ErrorTarget& objective, const Transform& T) {
   return e;
 }
 
-PointError evaluate(const Model& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+PointError evaluate(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Transform* pose) {
-  const Transform T = forward_kinematics(model, q);
+  const Transform T = model.fk(q);
   ws.link_products += ws.n + 2;
   ++ws.evaluations;
   if (pose) *pose = T;
   return point_error(objective, T);
 }
 
-void suffix_pass(const Model& model, const Eigen::VectorXd& q, SearchWorkspace& ws) {
+void suffix_pass(const Robot& model, const Eigen::VectorXd& q, SearchWorkspace& ws) {
   const auto& links = model.links();
   Transform S = model.tool();
   for (int i = ws.n - 1; i >= 0; --i) {
@@ -144,7 +146,7 @@ void suffix_pass(const Model& model, const Eigen::VectorXd& q, SearchWorkspace& 
   }
 }
 
-void prefix_pass(const Model& model, const Eigen::VectorXd& q, SearchWorkspace& ws) {
+void prefix_pass(const Robot& model, const Eigen::VectorXd& q, SearchWorkspace& ws) {
   const auto& links = model.links();
   Transform A = model.base();
   for (int i = 0; i < ws.n; ++i) {
@@ -152,11 +154,11 @@ void prefix_pass(const Model& model, const Eigen::VectorXd& q, SearchWorkspace& 
     A = A * links[ui].fixed;
     ++ws.link_products;
     ws.before[ui] = A;
-    apply_joint_motion(A, links[ui].type, q[i]);
+    detail::apply_joint_motion(A, links[ui].type, q[i]);
   }
 }
 
-Exploration explore(Pattern pattern, ExplorationMode mode, const Model& model, const ErrorTarget& objective,
+Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& model, const ErrorTarget& objective,
                     const Eigen::VectorXd& base, const PointError& base_error, const Eigen::VectorXd& step,
                     Eigen::VectorXd& out, SearchWorkspace& ws) {
   const auto& links = model.links();
@@ -189,7 +191,7 @@ Exploration explore(Pattern pattern, ExplorationMode mode, const Model& model, c
             break;
           }
         }
-        apply_joint_motion(A, links[ui].type, out[i]);
+        detail::apply_joint_motion(A, links[ui].type, out[i]);
       }
       return result;
     }
@@ -231,7 +233,7 @@ Exploration explore(Pattern pattern, ExplorationMode mode, const Model& model, c
   return result;
 }
 
-PointError sweep_forward(const Model& model, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws) {
+PointError sweep_forward(const Robot& model, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws) {
   const auto& links = model.links();
   const double weight = objective.weight();
   Transform A = model.base();
@@ -244,7 +246,7 @@ PointError sweep_forward(const Model& model, const ErrorTarget& objective, Eigen
     ws.link_products += 2;
     ++ws.evaluations;
     q[i] = terms.best_value(weight, q[i], model.lower()[i], model.upper()[i], ws.continuous[ui] != 0);
-    apply_joint_motion(A, links[ui].type, q[i]);
+    detail::apply_joint_motion(A, links[ui].type, q[i]);
   }
   const JointErrorTerms& last = ws.terms[static_cast<std::size_t>(ws.n - 1)];
   PointError e;
@@ -254,7 +256,7 @@ PointError sweep_forward(const Model& model, const ErrorTarget& objective, Eigen
   return e;
 }
 
-PointError sweep_backward(const Model& model, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws) {
+PointError sweep_backward(const Robot& model, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws) {
   const auto& links = model.links();
   const double weight = objective.weight();
   Transform S = model.tool();
@@ -280,7 +282,7 @@ PointError sweep_backward(const Model& model, const ErrorTarget& objective, Eige
   return e;
 }
 
-Exploration exact_best_joint(const Model& model, const ErrorTarget& objective, Eigen::VectorXd& q,
+Exploration exact_best_joint(const Robot& model, const ErrorTarget& objective, Eigen::VectorXd& q,
                              const PointError& base_error, SearchWorkspace& ws) {
   const auto& links = model.links();
   const double weight = objective.weight();

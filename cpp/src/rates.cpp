@@ -32,14 +32,14 @@ void RateWorkspace::resize(int n) {
 
 namespace {
 
-void check_workspace(const Model& model, const RateWorkspace& ws) {
+void check_workspace(const Robot& model, const RateWorkspace& ws) {
   if (ws.dyn.n != model.dof() || ws.J.cols() != model.dof()) {
     throw InvalidArgument("rate workspace: expected " + std::to_string(model.dof()) + " joints, got " +
                           std::to_string(ws.dyn.n));
   }
 }
 
-void check_joint_vector(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
+void check_joint_vector(const Robot& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
   detail::check_size(what, model.dof(), static_cast<long>(v.size()));
   detail::check_finite(what, v.data(), static_cast<long>(v.size()));
 }
@@ -122,7 +122,7 @@ RateInfo solve_task(RateWorkspace::Task& t, double damping, Eigen::Ref<Eigen::Ve
     if (s[i] > tol && s[i] > 0.0) ++info.rank;
   }
   if (damping == 0.0 && info.rank < m) {
-    info.status = RateStatus::Singular;
+    info.status = RateStatus::SingularJacobian;
     y.setConstant(std::numeric_limits<double>::quiet_NaN());
     return info;
   }
@@ -139,7 +139,7 @@ RateInfo solve_task(RateWorkspace::Task& t, double damping, Eigen::Ref<Eigen::Ve
 void fill_nan(Eigen::Ref<Eigen::VectorXd> v) { v.setConstant(std::numeric_limits<double>::quiet_NaN()); }
 
 // Factorises M(q) into ws.dyn.llt; throws when M is not positive definite.
-void factorize_or_throw(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+void factorize_or_throw(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   detail::crba(model, ws.dyn, q, ws.dyn.M);
   ws.dyn.llt.compute(ws.dyn.M);
   if (ws.dyn.llt.info() != Eigen::Success) {
@@ -149,21 +149,21 @@ void factorize_or_throw(const Model& model, RateWorkspace& ws, const Eigen::Ref<
 
 }  // namespace
 
-RateInfo min_joint_speed(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_speed(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& xd, double damping, Eigen::Ref<Eigen::VectorXd> qd) {
   check_workspace(model, ws);
   check_joint_vector(model, q, "q");
   const int m = check_task(xd, "xd");
   check_damping(damping);
   detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
-  jacobian(model, q, ws.J);
+  model.jacobian(q, ws.J);
   RateWorkspace::Task& t = task_for(ws, m);
   t.A = ws.J.topRows(m);
   t.b = xd;
   return solve_task(t, damping, qd);
 }
 
-RateInfo min_kinetic_energy(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_kinetic_energy(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& xd, double damping,
                             Eigen::Ref<Eigen::VectorXd> qd) {
   check_workspace(model, ws);
@@ -172,7 +172,7 @@ RateInfo min_kinetic_energy(const Model& model, RateWorkspace& ws, const Eigen::
   const int m = check_task(xd, "xd");
   check_damping(damping);
   detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
-  jacobian(model, q, ws.J);
+  model.jacobian(q, ws.J);
   factorize_or_throw(model, ws, q);
   // With M = LLᵀ and y = Lᵀq̇ the criterion is yᵀy and the constraint (J L⁻ᵀ) y = ẋ.
   RateWorkspace::Task& t = task_for(ws, m);
@@ -190,7 +190,7 @@ RateInfo min_kinetic_energy(const Model& model, RateWorkspace& ws, const Eigen::
   return info;
 }
 
-RateInfo min_joint_acceleration(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_acceleration(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& qd,
                                 const Eigen::Ref<const Eigen::VectorXd>& xdd, double damping,
                                 Eigen::Ref<Eigen::VectorXd> qdd) {
@@ -200,15 +200,15 @@ RateInfo min_joint_acceleration(const Model& model, RateWorkspace& ws, const Eig
   const int m = check_task(xdd, "xdd");
   check_damping(damping);
   detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
-  jacobian(model, q, ws.J);
-  const Vector6 jdqd = jdot_qd(model, q, qd);
+  model.jacobian(q, ws.J);
+  const Vector6 jdqd = model.jdot_qd(q, qd);
   RateWorkspace::Task& t = task_for(ws, m);
   t.A = ws.J.topRows(m);
   t.b = xdd - jdqd.head(m);
   return solve_task(t, damping, qdd);
 }
 
-RateInfo min_joint_torque(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_torque(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                           const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& xdd,
                           double damping, Eigen::Ref<Eigen::VectorXd> tau, Eigen::Ref<Eigen::VectorXd> qdd) {
   check_workspace(model, ws);
@@ -219,8 +219,8 @@ RateInfo min_joint_torque(const Model& model, RateWorkspace& ws, const Eigen::Re
   check_damping(damping);
   detail::check_size("tau", model.dof(), static_cast<long>(tau.size()));
   detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
-  jacobian(model, q, ws.J);
-  const Vector6 jdqd = jdot_qd(model, q, qd);
+  model.jacobian(q, ws.J);
+  const Vector6 jdqd = model.jdot_qd(q, qd);
   factorize_or_throw(model, ws, q);
   detail::rnea(model, ws.dyn, q, qd.data(), nullptr, true, ws.h);  // h = c + g
   // A = J M⁻¹ (M symmetric, so Aᵀ = M⁻¹Jᵀ); b = ẍ − J̇q̇ + A (c + g): the corrected eq. 3.46.

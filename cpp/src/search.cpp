@@ -1,4 +1,5 @@
 #include "directik/search.hpp"
+#include "directik/detail/exploration.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -51,14 +52,26 @@ struct Solver::Attempt {
 
 namespace {
 /// The model, checked before anything dereferences it (the workspace is sized from it).
-const Model& checked_model(const std::shared_ptr<const Model>& model) {
+const Robot& checked_model(const std::shared_ptr<const Robot>& model) {
   if (!model) throw InvalidArgument("Solver: expected a model, got null");
   return *model;
 }
+// The options with the deprecated spellings (SolverOptions::error, ::restarts) moved to their
+// new fields.
+SolverOptions current_names(SolverOptions o) {
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+  if (o.error) o.error_function = *o.error;
+  if (o.restarts) o.max_restarts = *o.restarts;
+  o.error.reset();
+  o.restarts.reset();
+#pragma GCC diagnostic pop
+  return o;
+}
 }  // namespace
 
-Solver::Solver(std::shared_ptr<const Model> model, const SolverOptions& options)
-    : model_(std::move(model)), options_(options), ws_(checked_model(model_)) {
+Solver::Solver(std::shared_ptr<const Robot> model, const SolverOptions& options)
+    : model_(std::move(model)), options_(current_names(options)), ws_(checked_model(model_)) {
   const int n = model_->dof();
   const SolverOptions& o = options_;
   require(std::isfinite(o.tolerance) && o.tolerance > 0, "tolerance: expected a finite value > 0, got " + number(o.tolerance));
@@ -87,7 +100,7 @@ Solver::Solver(std::shared_ptr<const Model> model, const SolverOptions& options)
           "annealing_step: expected a value in (0, 1], got " + number(o.annealing_step));
   require(o.annealing_cooling > 0 && o.annealing_cooling < 1,
           "annealing_cooling: expected a value in (0, 1), got " + number(o.annealing_cooling));
-  require(o.restarts >= 0, "restarts: expected >= 0, got " + std::to_string(o.restarts));
+  require(o.max_restarts >= 0, "max_restarts: expected >= 0, got " + std::to_string(o.max_restarts));
   if (o.pattern == Pattern::Factorial) {
     require(n <= max_factorial_dof, "pattern Factorial: 2^n trials per exploration; expected n <= " +
                                         std::to_string(max_factorial_dof) + ", got n = " + std::to_string(n));
@@ -97,8 +110,8 @@ Solver::Solver(std::shared_ptr<const Model> model, const SolverOptions& options)
                                          std::to_string(max_exhaustive_dof) + ", got n = " + std::to_string(n));
   }
   if (o.pattern == Pattern::ExactCoordinate) {
-    require(o.error == ErrorFunction::Squared,
-            "pattern ExactCoordinate: expected error Squared (its closed-form minimiser is that of the squared "
+    require(o.error_function == ErrorFunction::Squared,
+            "pattern ExactCoordinate: expected error_function Squared (its closed-form minimiser is that of the squared "
             "error), got a sum form");
   }
   length_ = model_->tool().p.norm();
@@ -121,8 +134,8 @@ double Solver::error_at(const Transform& target, const Eigen::Ref<const Eigen::V
 
 double Solver::error_at(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   model_->check_configuration(q);
-  const detail::ErrorTarget objective = task.objective(options_.error, c_);
-  return detail::point_error(objective, forward_kinematics(*model_, q)).error;
+  const detail::ErrorTarget objective = task.objective(options_.error_function, c_);
+  return detail::point_error(objective, model_->fk(q)).error;
 }
 
 SolveResult Solver::solve(const Transform& target) { return solve(Task::pose(target), mid_); }
@@ -159,7 +172,7 @@ void Solver::compute_scale(const Eigen::VectorXd& q) {
     return;
   }
   detail::prefix_pass(*model_, q, ws_);
-  const Transform flange = forward_kinematics(*model_, q);
+  const Transform flange = model_->fk(q);
   ws_.link_products += n + 2;
   double sum = 0;
   int count = 0;
@@ -190,10 +203,10 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
     std::atomic<bool>& flag;
     ~Release() { flag.store(false, std::memory_order_release); }
   } release{busy_.value};
-  const Model& model = *model_;
+  const Robot& model = *model_;
   const int n = model.dof();
   detail::check_seed(model, seed, "seed");
-  if (options_.error == ErrorFunction::SumXYZAngles && task.objective(options_.error, c_).goal != detail::Goal::Pose) {
+  if (options_.error_function == ErrorFunction::SumXYZAngles && task.objective(options_.error_function, c_).goal != detail::Goal::Pose) {
     throw InvalidArgument("error SumXYZAngles: expected a full-pose task (its XYZ angles need the whole rotation), got a "
                           "position, pointing or free-axis task; use the squared error");
   }
@@ -206,7 +219,7 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
   a.start = Clock::now();
   a.max_time = options_.max_time;
   a.task = &task;
-  a.objective = task.objective(options_.error, c_);
+  a.objective = task.objective(options_.error_function, c_);
   const double tol = options_.tolerance;
   a.tolerance = tol;
   a.pos_sq_tol = tol * tol;
@@ -245,7 +258,7 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
       best_status = status;
     }
     if (status != Status::LocalMinimum && status != Status::Stalled) break;
-    if (restarts >= options_.restarts) break;
+    if (restarts >= options_.max_restarts) break;
     if (budget_status(a) != Status::Converged) {
       status = budget_status(a);
       break;
@@ -284,7 +297,7 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
                              : options_.objective == Objective::Manipulability ? -cost
                                                                                : cost;
   }
-  const Transform T = forward_kinematics(model, best_q_);
+  const Transform T = model.fk(best_q_);
   const PoseError pe = task.errors(T);
   result.q = best_q_;
   result.step = best_step_;
@@ -307,7 +320,7 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
 }
 
 double Solver::objective_cost(const Eigen::VectorXd& q, const Eigen::Ref<const Eigen::VectorXd>& seed) {
-  const Model& model = *model_;
+  const Robot& model = *model_;
   const int n = model.dof();
   double cost = 0.0;
   switch (options_.objective) {
@@ -321,7 +334,7 @@ double Solver::objective_cost(const Eigen::VectorXd& q, const Eigen::Ref<const E
       }
       return cost;
     case Objective::Manipulability: {
-      jacobian(model, q, jacobian_);
+      model.jacobian(q, jacobian_);
       using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;  // no heap
       if (n >= 6) {
         const Eigen::Matrix<double, 6, 6> JJt = jacobian_ * jacobian_.transpose();
@@ -350,7 +363,7 @@ void Solver::refine(Attempt& a, const Eigen::Ref<const Eigen::VectorXd>& seed) {
   // Coordinate moves of length h on the task-satisfying set: from best_q_ moved along joint i
   // (or, for Distance, half-way to the seed), a short solve projects back onto the task; the
   // configuration is kept only if it meets the task and the objective improved.
-  const Model& model = *model_;
+  const Robot& model = *model_;
   const int n = model.dof();
   double best = objective_cost(best_q_, seed);
   // Distance also tries, first, points on the way to the seed (t = 1/2, 1/4, 1/8 of it) and a
@@ -401,11 +414,11 @@ bool Solver::converged(const detail::PointError& e, const Eigen::VectorXd& q, co
   // above sqrt(3) times it exclude it; in between the pose decides.
   if (e.position_sq >= a.pos_sq_out || e.rotation_sq >= a.rot_sq_out) return false;
   if (e.position_sq < a.pos_sq_tol && e.rotation_sq < a.rot_sq_tol) return true;
-  return a.task->satisfied(forward_kinematics(*model_, q), a.tolerance);
+  return a.task->satisfied(model_->fk(q), a.tolerance);
 }
 
 bool Solver::model_step(Attempt& a) {
-  const Model& model = *model_;
+  const Robot& model = *model_;
   const int n = model.dof();
   Eigen::VectorXd& g = ws_.gradient;
   Eigen::MatrixXd& H = ws_.hessian;
@@ -488,7 +501,7 @@ bool Solver::model_step(Attempt& a) {
 }
 
 Status Solver::attempt_exact(Attempt& a) {
-  const Model& model = *model_;
+  const Robot& model = *model_;
   const int n = model.dof();
   const auto W = static_cast<long>(history_.size());
   const bool search = options_.search_step != SearchStep::Off;
@@ -591,7 +604,7 @@ Status Solver::attempt_exact(Attempt& a) {
 }
 
 Status Solver::attempt_pattern(Attempt& a) {
-  const Model& model = *model_;
+  const Robot& model = *model_;
   const int n = model.dof();
   const SolverOptions& o = options_;
   const detail::ExplorationMode mode =

@@ -223,7 +223,7 @@ std::string list_names(const std::map<std::string, const XMLElement*>& links) {
   return out + "]";
 }
 
-Model load_chain(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+Robot load_chain(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
                  std::vector<std::string>* warnings) {
   const Source src = read_source(path_or_xml);
   refuse_dtd(src);
@@ -381,18 +381,18 @@ Model load_chain(const std::string& path_or_xml, const std::string& base_link, c
     }
   }
   const long n = static_cast<long>(out_links.size());
-  return Model(std::move(out_links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
+  return Robot(std::move(out_links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
                Eigen::Map<const Eigen::VectorXd>(upper.data(), n), Transform::identity(), T_acc,
                Vector3(0.0, 0.0, -9.81), std::move(inertias), attr(root, "name", "robot"));
 }
 
 }  // namespace
 
-Model load_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+Robot load_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
                 std::vector<std::string>* warnings) {
   std::vector<std::string> found;
   try {
-    Model model = load_chain(path_or_xml, base_link, tip_link, &found);
+    Robot model = load_chain(path_or_xml, base_link, tip_link, &found);
     if (warnings) {
       for (const std::string& w : found) warnings->push_back(detail::valid_utf8(w));
     }
@@ -400,6 +400,11 @@ Model load_urdf(const std::string& path_or_xml, const std::string& base_link, co
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(detail::valid_utf8(e.what()));
   }
+}
+
+Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+                       std::vector<std::string>* warnings) {
+  return load_urdf(path_or_xml, base_link, tip_link, warnings);
 }
 
 }  // namespace directik

@@ -18,7 +18,6 @@ from ._core import (
     JointType,
     Link,
     MissingDataError,
-    Model,
     ModelWarning,
     SingularJacobianError,
     Task,
@@ -32,6 +31,18 @@ from .pose import ROTATION_TOLERANCE, orthonormalize, pose
 from .solver import (Decision, ErrorFunction, JointScaling, Objective, Pattern, SearchStep, SolveResult, Solver,
                      SolverOptions, Status, Strategy, solve)
 from .solve_all import solve_all
+
+
+def __getattr__(name: str):
+    # Names kept for one release after a rename (the old spelling warns, then works).
+    if name == "Model":
+        import warnings
+
+        warnings.warn("directik.Model is now directik.Robot (the C++ directik::Robot); "
+                      "the old name will be removed in the next release", DeprecationWarning, stacklevel=2)
+        return Robot
+    raise AttributeError(f"module 'directik' has no attribute {name!r}")
+
 
 try:
     __version__ = _version("directik")
@@ -55,7 +66,6 @@ __all__ = [
     "JointType",
     "Link",
     "MissingDataError",
-    "Model",
     "ModelWarning",
     "Objective",
     "Pattern",

@@ -111,7 +111,7 @@ def _targets(targets: Any):
 
 
 def solve_batch(
-    robot: _core.Model,
+    robot: _core.Robot,
     targets: Any,
     seeds: Optional[Any] = None,
     *,
@@ -183,7 +183,7 @@ def solve_batch(
 
 
 def solve_path(
-    robot: _core.Model,
+    robot: _core.Robot,
     targets: Any,
     seed: Any,
     *,
@@ -211,7 +211,7 @@ def solve_path(
     progress : bool
         Show a tqdm progress bar (if tqdm is installed).
     **options
-        Solver options, as for `directik.Solver`. For tracking, ``restarts=0`` keeps the
+        Solver options, as for `directik.Solver`. For tracking, ``max_restarts=0`` keeps the
         solution on the seed's branch (a restart may land on another branch: a jump).
     """
     require_robot(robot, "solve_path")

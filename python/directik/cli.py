@@ -4,7 +4,7 @@
     directik robots                 list the bundled robot models
     directik fk ROBOT q1 ... qn     print the flange pose for a joint vector as x y z qx qy qz qw
                                     (the format of solve --target; --matrix: the 4x4 matrix)
-    directik solve ROBOT [--count N] [--seed S] [--target x y z qx qy qz qw | --q q1 ... qn |
+    directik solve ROBOT [--count N] [--rng-seed S] [--target x y z qx qy qz qw | --q q1 ... qn |
                           --position x y z | --pointing x y z dx dy dz [--axis ax ay az]]
                                     solve random reachable targets (or one target) by direct search
     directik bench [--robots a,b] [--count N]
@@ -127,11 +127,11 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     else:
         if args.count < 1:
             raise InvalidArgumentError(f"--count: expected >= 1, got {args.count}")
-        rng = np.random.default_rng(args.seed)
+        rng = np.random.default_rng(args.rng_seed)
         lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
         hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
         targets = list(robot.fk(rng.uniform(lo, hi, size=(args.count, robot.dof))))
-    solver = Solver(robot, tolerance=args.tolerance, max_time=args.max_time, rng_seed=args.seed)
+    solver = Solver(robot, tolerance=args.tolerance, max_time=args.max_time, rng_seed=args.rng_seed)
     print(f"{robot.name or args.robot}: direct search (pattern {solver.options.pattern.name}, decision "
           f"{solver.options.decision.name}, c = {solver.orientation_scale:.3f} m), seed = mid-point of the limits")
     print(f"{'#':>4}  {'status':<14} {'pos err (m)':>11} {'ori err (rad)':>13} {'time (us)':>10} {'restarts':>8}")
@@ -233,7 +233,11 @@ def _parser() -> argparse.ArgumentParser:
     s = sub.add_parser("solve", help="inverse kinematics by direct search on random reachable targets or one target")
     _add_robot_argument(s)
     s.add_argument("--count", type=int, default=10, help="number of random reachable targets (default 10)")
-    s.add_argument("--seed", type=int, default=0, help="seed of the random targets and of the restarts (default 0)")
+    s.add_argument("--rng-seed", type=int, default=0,
+                   help="seed of the random targets and of the solver's restarts (default 0; the start "
+                        "configuration is the mid-point of the limits)")
+    s.add_argument("--seed", type=int, default=None, dest="deprecated_seed",
+                   help="deprecated spelling of --rng-seed (removed in the next release)")
     g = s.add_mutually_exclusive_group()
     g.add_argument("--target", nargs=7, type=float, metavar=("X", "Y", "Z", "QX", "QY", "QZ", "QW"),
                    help="one target: position (m) and quaternion in xyzw order")
@@ -268,6 +272,11 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     args = _parser().parse_args(argv)
+    if getattr(args, "deprecated_seed", None) is not None:
+        # The old spelling: "seed" elsewhere in directik is a start configuration.
+        print("directik: warning: --seed is deprecated and will be removed in the next release; "
+              "use --rng-seed (it seeds the random targets and the restarts)", file=sys.stderr)
+        args.rng_seed = args.deprecated_seed
     try:
         return args.func(args)
     except (InvalidArgumentError, ValueError) as exc:

@@ -17,7 +17,7 @@ Layout of a map with X x Y x Z voxels and K orientations:
 
 Determinism: every pose is solved independently from the mid-point of the limits with the
 same options (``rng_seed`` fixed) and, by default, no wall-clock budget (``max_time`` = inf,
-``restarts`` = 10 bound the work), so a map is identical whatever the chunking, the number of
+``max_restarts`` = 10 bound the work), so a map is identical whatever the chunking, the number of
 threads or the machines; a finite ``max_time`` makes results depend on the machine's load.
 
 File format (``save`` / ``load``): a NumPy ``.npz`` archive with ``format`` =
@@ -39,7 +39,7 @@ import numpy as np
 from . import _core
 from ._core import InvalidArgumentError, JointType
 from .batch import progress_bar
-from .solver import make_options, require_robot
+from .solver import current_option_names, make_options, require_robot
 
 __all__ = ["ReachabilityMap", "approach_directions", "orientation_frames", "reach_sphere", "reachability_map",
            "sampled_reachability_map"]
@@ -48,7 +48,7 @@ MAP_FORMAT = "directik-reachability-map"
 MAP_VERSION = 1
 #: Solve options of a map unless overridden: the peer protocol's tolerance, a bounded number of
 #: restarts instead of a wall-clock budget (deterministic maps), a fixed restart seed.
-MAP_SOLVE_OPTIONS = {"tolerance": 1e-5, "restarts": 10, "max_time": math.inf, "rng_seed": 0}
+MAP_SOLVE_OPTIONS = {"tolerance": 1e-5, "max_restarts": 10, "max_time": math.inf, "rng_seed": 0}
 
 
 def approach_directions(count: int) -> np.ndarray:
@@ -71,7 +71,7 @@ def orientation_frames(count: int) -> np.ndarray:
     return np.stack([x, y, d], axis=2)
 
 
-def reach_sphere(robot: _core.Model) -> tuple:
+def reach_sphere(robot: _core.Robot) -> tuple:
     """(centre (3,), radius) of a sphere that contains every flange position of `robot`.
 
     The centre is the origin of the frame joint 1 moves (base * links[0].fixed); the radius adds
@@ -204,7 +204,7 @@ class ReachabilityMap:
         return float(zs[k])
 
 
-def _grid(robot: _core.Model, resolution: float, extent: Optional[Sequence[Sequence[float]]]):
+def _grid(robot: _core.Robot, resolution: float, extent: Optional[Sequence[Sequence[float]]]):
     centre, radius = reach_sphere(robot)
     if extent is None:
         n = max(1, math.ceil(2.0 * radius / resolution - 1e-9))
@@ -236,7 +236,7 @@ def _solve_chunk(robot, centers, rotations, options, threads=1, progress=None):
 
 
 def sampled_reachability_map(
-    robot: _core.Model,
+    robot: _core.Robot,
     *,
     samples: int = 1_000_000,
     resolution: float = 0.05,
@@ -290,7 +290,7 @@ def _cluster_task(centers, *, robot, rotations, options):
 
 
 def reachability_map(
-    robot: _core.Model,
+    robot: _core.Robot,
     *,
     resolution: float = 0.05,
     orientations: int = 32,
@@ -324,7 +324,7 @@ def reachability_map(
     progress : bool
         tqdm bar over the poses (if tqdm is installed).
     **solve_options
-        Solver options overriding `MAP_SOLVE_OPTIONS` (tolerance 1e-5, restarts 10, no time limit).
+        Solver options overriding `MAP_SOLVE_OPTIONS` (tolerance 1e-5, max_restarts 10, no time limit).
 
     Raises
     ------
@@ -346,7 +346,7 @@ def reachability_map(
         raise InvalidArgumentError(f"threads: expected an integer >= 1 or None, got {threads!r}")
     rotations = orientation_frames(orientations)
     K = len(rotations)
-    options_used = dict(MAP_SOLVE_OPTIONS, **solve_options)
+    options_used = dict(MAP_SOLVE_OPTIONS, **current_option_names(solve_options))
     opts = make_options(**options_used)
     _core.Solver(robot, opts)  # invalid option values fail here, before any work is sent out
     origin, shape, centre, radius = _grid(robot, res, extent)

@@ -1,6 +1,6 @@
 """`Robot`: the model class users hold, with its loaders.
 
-All loaders produce the one representation of `directik._core.Model` (a chain of links,
+All loaders produce the one representation of `directik._core.Robot` (a chain of links,
 each a fixed transform followed by a joint motion about/along local z); nothing
 downstream knows which loader was used.
 """
@@ -12,7 +12,8 @@ from typing import Iterable, Optional, Sequence, Union
 
 import numpy as np
 
-from ._core import DHConvention, DHRow, InvalidArgumentError, JointType, Model, inertias_to_link_frames, links_from_dh
+from ._core import Robot as _CoreRobot
+from ._core import DHConvention, DHRow, InvalidArgumentError, JointType, inertias_to_link_frames, links_from_dh
 
 PathOrStr = Union[str, "os.PathLike[str]"]
 
@@ -49,7 +50,7 @@ def _dh_rows(rows: Iterable[Sequence[object]]) -> list[DHRow]:
     return out
 
 
-class Robot(Model):
+class Robot(_CoreRobot):
     """A serial robot: kinematic chain, joint limits, base/tool transforms, gravity and
     optional link inertias. Immutable; share it freely between threads.
 

@@ -18,7 +18,7 @@ each new solution also queued starts derived from it (each revolute joint moved 
 the relation of the wrist and shoulder branches): those mostly fall back into the basins
 they came from.
 
-Each start runs with ``restarts=0`` (the diversity is ours, not the solver's generator's),
+Each start runs with ``max_restarts=0`` (the diversity is ours, not the solver's generator's),
 bounded by an iteration budget (``max_iterations``, default 500 here; converging starts on
 the PUMA 560 / UR5 / Panda needed at most 45 / 84 / 308 iterations in 3000 random ones) and
 by no time budget of its own: the solver's progress rule weighs the time a start would still
@@ -51,7 +51,7 @@ import numpy as np
 from . import _core
 from ._core import InvalidArgumentError, JointType
 from .protocol import pose_error
-from .solver import Solver, make_options, require_robot
+from .solver import Solver, current_option_names, make_options, require_robot
 
 __all__ = ["solve_all"]
 
@@ -71,7 +71,7 @@ def _positive(name: str, value: Any, integer: bool = False) -> float:
     return int(value) if integer else float(value)
 
 
-def _is_solution(robot: _core.Model, T: np.ndarray, q: np.ndarray, tolerance: float) -> bool:
+def _is_solution(robot: _core.Robot, T: np.ndarray, q: np.ndarray, tolerance: float) -> bool:
     """The check every returned row passes, made here from q alone (not the solver's flag):
     within the limits, and every pose-error component below `tolerance`."""
     if not np.all(np.isfinite(q)) or not robot.within_limits(q, 0.0):
@@ -103,7 +103,7 @@ def _pose_target(target: Any) -> np.ndarray:
 class _Joints:
     """Per-joint facts solve_all needs: sampling interval, continuity, 2π twins."""
 
-    def __init__(self, robot: _core.Model) -> None:
+    def __init__(self, robot: _core.Robot) -> None:
         n = robot.dof
         self.lower = np.asarray(robot.lower, dtype=float)
         self.upper = np.asarray(robot.upper, dtype=float)
@@ -111,7 +111,7 @@ class _Joints:
         lo_f, hi_f = np.isfinite(self.lower), np.isfinite(self.upper)
         self.continuous = revolute & ~lo_f & ~hi_f
         self.any_continuous = bool(self.continuous.any())
-        # The solver's own sampling interval (Model::sample_interval): the limits; one turn (one
+        # The solver's own sampling interval (Robot::sample_interval): the limits; one turn (one
         # metre for a prismatic joint) next to a missing limit, centred on 0 with none.
         span = np.where(revolute, _TWO_PI, 1.0)
         lo = np.where(lo_f, self.lower, np.where(hi_f, self.upper - span, -0.5 * span))
@@ -175,7 +175,7 @@ class _StartGenerator:
 
 
 def solve_all(
-    robot: _core.Model,
+    robot: _core.Robot,
     target: np.ndarray,
     seed: Optional[np.ndarray] = None,
     *,
@@ -214,7 +214,7 @@ def solve_all(
         (96 on a 6-joint arm).
     **options
         `SolverOptions` fields for each local solve (tolerance, pattern, ...). Here
-        ``restarts`` defaults to 0 and ``max_iterations`` (the budget of each start) to 500;
+        ``max_restarts`` defaults to 0 and ``max_iterations`` (the budget of each start) to 500;
         ``rng_seed`` (default 0) seeds the starts generator; ``max_time`` is the total above
         (a local solve has no time budget of its own).
 
@@ -253,7 +253,8 @@ def solve_all(
     n = robot.dof
     max_starts = 64 * n if max_starts is None else _positive("max_starts", max_starts, integer=True)
     patience = 16 * n if patience is None else _positive("patience", patience, integer=True)
-    options.setdefault("restarts", 0)
+    options = current_option_names(options)
+    options.setdefault("max_restarts", 0)
     options.setdefault("max_iterations", 500)
     # No time budget per start: the deadline is checked between starts (module docstring).
     options["max_time"] = math.inf

@@ -10,6 +10,7 @@ Thread safety: a Robot may be shared; each thread needs its own `Solver`.
 
 from __future__ import annotations
 
+import warnings
 from typing import Any, Optional
 
 import numpy as np
@@ -20,12 +21,15 @@ from ._core import (Decision, ErrorFunction, InvalidArgumentError, JointScaling,
 
 __all__ = ["Decision", "ErrorFunction", "JointScaling", "Objective", "Pattern", "SearchStep", "SolveResult", "Strategy", "Solver", "SolverOptions", "Status", "solve"]
 
-_ENUMS = {"pattern": Pattern, "decision": Decision, "error": ErrorFunction, "scaling": JointScaling,
+_ENUMS = {"pattern": Pattern, "decision": Decision, "error_function": ErrorFunction, "scaling": JointScaling,
           "search_step": SearchStep, "objective": Objective, "strategy": Strategy}
 #: Accepted spellings besides the members' names.
 _ALIASES = {("objective", "none"): "first"}
+#: Old option names kept for one release: {old: new}. They warn and set the new field.
+DEPRECATED_OPTIONS = dict(SolverOptions.__deprecated_aliases__)
 OPTION_NAMES = tuple(
-    name for name in dir(SolverOptions) if not name.startswith("_") and not callable(getattr(SolverOptions, name))
+    name for name in dir(SolverOptions)
+    if not name.startswith("_") and not callable(getattr(SolverOptions, name)) and name not in DEPRECATED_OPTIONS
 )
 
 
@@ -42,20 +46,36 @@ def _enum_value(name: str, enum: Any, value: Any) -> Any:
     raise InvalidArgumentError(f"{name}: expected one of {choices} (or lowercase names), got {value!r}")
 
 
-def require_robot(robot: Any, where: str) -> _core.Model:
-    """`robot` itself if it is a `Robot` (a `directik.Model`); TypeError naming the expected and
+def require_robot(robot: Any, where: str) -> _core.Robot:
+    """`robot` itself if it is a `Robot` (or any `directik._core.Robot`); TypeError naming the expected and
     the actual type otherwise (None included: the compiled core must never see it)."""
-    if isinstance(robot, _core.Model):
+    if isinstance(robot, _core.Robot):
         return robot
     hint = f"; load a bundled model with directik.robots.load({robot!r})" if isinstance(robot, str) else ""
     raise TypeError(f"{where}: expected a directik.Robot, got {type(robot).__name__} ({robot!r:.60}){hint}")
+
+
+def current_option_names(options: dict, stacklevel: int = 3) -> dict:
+    """`options` with each deprecated name (`DEPRECATED_OPTIONS`) replaced by its new one, with a
+    DeprecationWarning; InvalidArgumentError when both spellings of one option are given."""
+    out = {}
+    for name, value in options.items():
+        if name in DEPRECATED_OPTIONS:
+            new = DEPRECATED_OPTIONS[name]
+            warnings.warn(f"option {name!r} is now {new!r}; the old name will be removed in the next release",
+                          DeprecationWarning, stacklevel=stacklevel)
+            if new in options:
+                raise InvalidArgumentError(f"options {name!r} and {new!r} are the same option; give only {new!r}")
+            name = new
+        out[name] = value
+    return out
 
 
 def make_options(**options: Any) -> SolverOptions:
     """`SolverOptions` from keyword arguments; raises InvalidArgumentError on an unknown name or
     a value of the wrong kind. Value ranges are checked by the Solver constructor."""
     out = SolverOptions()
-    for name, value in options.items():
+    for name, value in current_option_names(options, stacklevel=4).items():
         if name not in OPTION_NAMES:
             raise InvalidArgumentError(f"unknown option {name!r}; expected one of: {', '.join(sorted(OPTION_NAMES))}")
         if name in _ENUMS:
@@ -75,10 +95,11 @@ class Solver(_core.Solver):
     robot : Robot
         The model (shared, not copied).
     **options
-        Any `SolverOptions` field: pattern, decision, error, orientation_scale (c, m/rad; <= 0 =
+        Any `SolverOptions` field: pattern, decision, error_function, orientation_scale (c, m/rad; <= 0 =
         automatic), tolerance (m and rad), initial_step, contraction, expansion, scaling,
         max_scale_adaptations, resolution, stall_iterations, stall_factor, max_evaluations,
-        max_iterations, max_time (s), restarts, rng_seed.
+        max_iterations, max_time (s), max_restarts, rng_seed. The old names ``error`` and
+        ``restarts`` still work for one release, with a DeprecationWarning.
 
     Raises
     ------
@@ -93,12 +114,12 @@ class Solver(_core.Solver):
     The GIL is released while solving; use one Solver per thread.
     """
 
-    def __init__(self, robot: _core.Model, **options: Any) -> None:
+    def __init__(self, robot: _core.Robot, **options: Any) -> None:
         super().__init__(require_robot(robot, "Solver"), make_options(**options))
         self.robot = robot
 
 
-def solve(robot: _core.Model, target: np.ndarray, seed: Optional[np.ndarray] = None, **options: Any) -> SolveResult:
+def solve(robot: _core.Robot, target: np.ndarray, seed: Optional[np.ndarray] = None, **options: Any) -> SolveResult:
     """Solve the inverse kinematics of `robot` for flange pose `target` by direct search.
 
     Parameters
@@ -109,7 +130,7 @@ def solve(robot: _core.Model, target: np.ndarray, seed: Optional[np.ndarray] = N
     seed : (n,) array, optional
         Start within the limits; default the mid-point of the limits.
     **options
-        As for `Solver` (pattern, decision, error, tolerance, max_time, restarts, rng_seed, ...).
+        As for `Solver` (pattern, decision, error_function, tolerance, max_time, max_restarts, rng_seed, ...).
 
     Returns
     -------

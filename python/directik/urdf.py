@@ -12,14 +12,14 @@ from __future__ import annotations
 import os
 from typing import Union
 
-from ._core import Model
+from ._core import Robot as _CoreRobot
 from ._core import load_urdf as _load_urdf
 
 __all__ = ["load_urdf"]
 
 
-def load_urdf(path_or_xml: Union[str, "os.PathLike[str]"], base_link: str, tip_link: str) -> Model:
-    """The `Model` of the chain base_link -> tip_link (path or XML text; see `Robot.from_urdf`)."""
+def load_urdf(path_or_xml: Union[str, "os.PathLike[str]"], base_link: str, tip_link: str) -> _CoreRobot:
+    """The robot (the `directik._core.Robot` base) of the chain base_link -> tip_link (path or XML text; see `Robot.from_urdf`)."""
     if isinstance(path_or_xml, os.PathLike):
         path_or_xml = os.fspath(path_or_xml)
     if not isinstance(path_or_xml, str):

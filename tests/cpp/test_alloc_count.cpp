@@ -50,7 +50,7 @@ void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 using namespace directik;
 
 namespace {
-Model arm7() {
+Robot arm7() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0, -h, 0, 0},           {0, h, 0.316, 0},   {0.0825, h, 0, 0},
                              {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.1, 0, JointType::Prismatic}};
@@ -60,14 +60,14 @@ Model arm7() {
     inertias[static_cast<std::size_t>(i)].com = Vector3(0.01 * i, -0.02, 0.05);
     inertias[static_cast<std::size_t>(i)].inertia_com = Matrix3::Identity() * 0.01 * (i + 1);
   }
-  return model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(7, -2.5),
+  return Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.5),
                        Eigen::VectorXd::Constant(7, 2.5), Transform::identity(), Transform::identity(),
                        Vector3(0, 0, -9.81), inertias);
 }
 }  // namespace
 
 TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
-  auto m = std::make_shared<const Model>(arm7());
+  auto m = std::make_shared<const Robot>(arm7());
   const int n = m->dof();
   Eigen::VectorXd q(n), qd = Eigen::VectorXd::Constant(n, 0.7), tau(n), qdd(n), out(n);
   q << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, 0.2;
@@ -77,7 +77,7 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   DynamicsWorkspace dws(*m);
   RateWorkspace rws(*m);
   const Eigen::VectorXd x6 = Eigen::VectorXd::Constant(6, 0.1);
-  const Transform target = forward_kinematics(*m, q);
+  const Transform target = m->fk(q);
   const Eigen::VectorXd seed = m->mid_configuration();
   Solver solver(m);
   SolveResult result;
@@ -86,10 +86,10 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
 
   {
     CountAllocations guard;
-    const Transform T = forward_kinematics(*m, q);
-    link_frames(*m, q, frames.data());
-    jacobian(*m, q, J);
-    const Vector6 a = jdot_qd(*m, q, qd);
+    const Transform T = m->fk(q);
+    m->link_frames(q, frames.data());
+    m->jacobian(q, J);
+    const Vector6 a = m->jdot_qd(q, qd);
     CHECK(T.p.allFinite());
     CHECK(a.allFinite());
   }
@@ -102,9 +102,9 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   CHECK(result.success);
   {
     CountAllocations guard;
-    inverse_dynamics(*m, dws, q, qd, qd, tau);
-    mass_matrix(*m, dws, q, M);
-    forward_dynamics(*m, dws, q, qd, tau, qdd);
+    m->inverse_dynamics(dws, q, qd, qd, tau);
+    m->mass_matrix(dws, q, M);
+    m->forward_dynamics(dws, q, qd, tau, qdd);
     min_joint_speed(*m, rws, q, x6, 0.0, out);
     min_kinetic_energy(*m, rws, q, x6, 0.0, out);
     min_joint_acceleration(*m, rws, q, qd, x6, 0.0, out);

@@ -85,7 +85,7 @@ TEST_CASE("a control that never stops changes no result and counts every target"
   std::vector<Transform> targets;
   for (int k = 0; k < 24; ++k) {
     Eigen::VectorXd q = Eigen::VectorXd::Constant(6, 0.1 * k - 1.0);
-    targets.push_back(forward_kinematics(*model, q));
+    targets.push_back(model->fk(q));
   }
   SolverOptions o;
   o.max_time = 2.0;  // no solve ends on the clock: deterministic

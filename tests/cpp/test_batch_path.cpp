@@ -11,7 +11,7 @@
 using namespace directik;
 
 TEST_CASE("solve_batch and solve_path refuse a null model with InvalidArgument") {
-  const std::shared_ptr<const Model> none;
+  const std::shared_ptr<const Robot> none;
   const std::vector<Transform> targets(2);
   const RowMatrixXd no_seeds;
   CHECK_THROWS_WITH_AS(solve_batch(none, SolverOptions(), targets, no_seeds), "solve_batch: expected a model, got null",

@@ -26,7 +26,7 @@ Inertia inertia(double m, Vector3 c, Vector3 diag, Vector3 off = Vector3::Zero()
 }
 
 // PUMA 560 (python/directik/robots/puma560.json): modified DH and the rtb inertias.
-Model puma() {
+Robot puma() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.67183, 0, JointType::Revolute},      {0, h, 0, 0, JointType::Revolute},
                              {0.4318, 0, 0.15005, 0, JointType::Revolute}, {0.0203, -h, 0.4318, 0, JointType::Revolute},
@@ -39,13 +39,13 @@ Model puma() {
                              inertia(0.82, {0, 0, 0.019}, {0.0018, 0.0018, 0.0013}),
                              inertia(0.34, {0, 0, 0}, {0.0003, 0.0003, 0.0004}),
                              inertia(0.09, {0, 0, 0.032}, {0.00015, 0.00015, 4e-05})};
-  return Model(links, Eigen::VectorXd::Constant(6, -3), Eigen::VectorXd::Constant(6, 3), Transform::identity(), tail,
+  return Robot(links, Eigen::VectorXd::Constant(6, -3), Eigen::VectorXd::Constant(6, 3), Transform::identity(), tail,
                Vector3(0, 0, -9.81), in, "puma560");
 }
 
 // A 7-joint chain with a prismatic joint, full inertia tensors, a rotated base and odd gravity:
 // exercises every branch the bundled robots do not.
-Model odd_chain() {
+Robot odd_chain() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.3, 0, JointType::Revolute},      {0.1, -h, 0.05, 0.2, JointType::Revolute},
                              {0.4, 0, 0.1, 0, JointType::Prismatic},   {0.02, h, 0.3, 0, JointType::Revolute},
@@ -61,7 +61,7 @@ Model odd_chain() {
   }
   Transform base = Transform::rot_x(0.4) * Transform::rot_z(-0.3);
   base.p = Vector3(0.1, -0.2, 0.5);
-  return Model(links, Eigen::VectorXd::Constant(7, -3), Eigen::VectorXd::Constant(7, 3), base,
+  return Robot(links, Eigen::VectorXd::Constant(7, -3), Eigen::VectorXd::Constant(7, 3), base,
                tail * Transform::translation(0, 0, 0.08), Vector3(0.5, -1.0, -9.7), in, "odd");
 }
 
@@ -79,9 +79,9 @@ Eigen::VectorXd sample(int n, double phase) {
 }
 
 // World-frame COM positions and link rotations.
-void com_frames(const Model& m, const Eigen::VectorXd& q, std::vector<Vector3>& p, std::vector<Matrix3>& R) {
+void com_frames(const Robot& m, const Eigen::VectorXd& q, std::vector<Vector3>& p, std::vector<Matrix3>& R) {
   std::vector<Transform> frames(static_cast<std::size_t>(m.dof()) + 2);
-  link_frames(m, q, frames.data());
+  m.link_frames(q, frames.data());
   p.resize(static_cast<std::size_t>(m.dof()));
   R.resize(static_cast<std::size_t>(m.dof()));
   for (int i = 0; i < m.dof(); ++i) {
@@ -91,7 +91,7 @@ void com_frames(const Model& m, const Eigen::VectorXd& q, std::vector<Vector3>& 
   }
 }
 
-double potential(const Model& m, const Eigen::VectorXd& q) {
+double potential(const Robot& m, const Eigen::VectorXd& q) {
   std::vector<Vector3> p;
   std::vector<Matrix3> R;
   com_frames(m, q, p, R);
@@ -101,7 +101,7 @@ double potential(const Model& m, const Eigen::VectorXd& q) {
 }
 
 // Kinetic energy from central differences of the COM positions and link rotations along qd.
-double kinetic_energy_fd(const Model& m, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
+double kinetic_energy_fd(const Robot& m, const Eigen::VectorXd& q, const Eigen::VectorXd& qd) {
   const double h = 1e-6;
   std::vector<Vector3> pp, pm;
   std::vector<Matrix3> Rp, Rm, R0;
@@ -124,7 +124,7 @@ double kinetic_energy_fd(const Model& m, const Eigen::VectorXd& q, const Eigen::
 }  // namespace
 
 TEST_CASE("RNEA reproduces the PUMA 560 reference sample (rtb, cross-checked with Pinocchio)") {
-  const Model m = puma();
+  const Robot m = puma();
   DynamicsWorkspace ws(m);
   const Eigen::VectorXd q = vec({-0.13683758363330156, -0.7201027206821299, -1.4704810812620726, -1.1891016052448826,
                                  -1.1007407168677807, 0.575957341606439});
@@ -139,27 +139,27 @@ TEST_CASE("RNEA reproduces the PUMA 560 reference sample (rtb, cross-checked wit
   const Eigen::VectorXd c_ref = vec({-0.1726750374235538, -0.0874469191449795, -0.0026944995243733997,
                                      0.0006515284744867806, -0.0012254163352141243, -4.712143342388178e-05});
   Eigen::VectorXd tau(6), g(6), c(6);
-  inverse_dynamics(m, ws, q, qd, qdd, tau);
-  gravity_torque(m, ws, q, g);
-  bias(m, ws, q, qd, c);
+  m.inverse_dynamics(ws, q, qd, qdd, tau);
+  m.gravity_torque(ws, q, g);
+  m.bias(ws, q, qd, c);
   CHECK((tau - tau_ref).cwiseAbs().maxCoeff() < 1e-9);
   CHECK((g - g_ref).cwiseAbs().maxCoeff() < 1e-9);
   CHECK((c - c_ref).cwiseAbs().maxCoeff() < 1e-9);
 }
 
 TEST_CASE("CRBA equals column-by-column RNEA and is symmetric positive definite") {
-  for (const Model& m : {puma(), odd_chain()}) {
+  for (const Robot& m : {puma(), odd_chain()}) {
     const int n = m.dof();
     DynamicsWorkspace ws(m);
     for (double phase : {0.0, 1.3, 2.9}) {
       const Eigen::VectorXd q = sample(n, phase);
       Eigen::MatrixXd M(n, n), M_cols(n, n);
-      mass_matrix(m, ws, q, M);
+      m.mass_matrix(ws, q, M);
       const Eigen::VectorXd zero = Eigen::VectorXd::Zero(n);
       Eigen::VectorXd g(n), col(n);
-      gravity_torque(m, ws, q, g);
+      m.gravity_torque(ws, q, g);
       for (int i = 0; i < n; ++i) {
-        inverse_dynamics(m, ws, q, zero, Eigen::VectorXd::Unit(n, i), col);
+        m.inverse_dynamics(ws, q, zero, Eigen::VectorXd::Unit(n, i), col);
         M_cols.col(i) = col - g;
       }
       CHECK((M - M_cols).cwiseAbs().maxCoeff() < 1e-12);
@@ -170,12 +170,12 @@ TEST_CASE("CRBA equals column-by-column RNEA and is symmetric positive definite"
 }
 
 TEST_CASE("gravity torque is the gradient of the potential energy; M gives the kinetic energy") {
-  for (const Model& m : {puma(), odd_chain()}) {
+  for (const Robot& m : {puma(), odd_chain()}) {
     const int n = m.dof();
     DynamicsWorkspace ws(m);
     const Eigen::VectorXd q = sample(n, 0.7), qd = sample(n, 2.1);
     Eigen::VectorXd g(n);
-    gravity_torque(m, ws, q, g);
+    m.gravity_torque(ws, q, g);
     const double h = 1e-6;
     for (int i = 0; i < n; ++i) {
       const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, i) * h;
@@ -183,50 +183,50 @@ TEST_CASE("gravity torque is the gradient of the potential energy; M gives the k
       CHECK(std::abs(dV - g[i]) < 1e-7);
     }
     Eigen::MatrixXd M(n, n);
-    mass_matrix(m, ws, q, M);
+    m.mass_matrix(ws, q, M);
     CHECK(std::abs(0.5 * qd.dot(M * qd) - kinetic_energy_fd(m, q, qd)) < 1e-8);
   }
 }
 
 TEST_CASE("bias: qdᵀ(Ṁ/2 qd − C qd) = 0 (passivity) and forward dynamics inverts RNEA") {
-  for (const Model& m : {puma(), odd_chain()}) {
+  for (const Robot& m : {puma(), odd_chain()}) {
     const int n = m.dof();
     DynamicsWorkspace ws(m);
     const Eigen::VectorXd q = sample(n, 0.4), qd = sample(n, 1.9), qdd = sample(n, 3.3);
     // d/dt(½ qdᵀ M qd) = qdᵀ(τ − g) at the same state for any qdd: qdᵀ C qd = ½ qdᵀ Ṁ qd.
     const double h = 1e-6;
     Eigen::MatrixXd Mp(n, n), Mm(n, n);
-    mass_matrix(m, ws, q + h * qd, Mp);
-    mass_matrix(m, ws, q - h * qd, Mm);
+    m.mass_matrix(ws, q + h * qd, Mp);
+    m.mass_matrix(ws, q - h * qd, Mm);
     Eigen::VectorXd c(n);
-    bias(m, ws, q, qd, c);
+    m.bias(ws, q, qd, c);
     CHECK(std::abs(qd.dot(c) - 0.5 * qd.dot((Mp - Mm) / (2 * h) * qd)) < 1e-7);
 
     Eigen::VectorXd tau(n), qdd_back(n);
-    inverse_dynamics(m, ws, q, qd, qdd, tau);
-    REQUIRE(forward_dynamics(m, ws, q, qd, tau, qdd_back));
+    m.inverse_dynamics(ws, q, qd, qdd, tau);
+    REQUIRE(m.forward_dynamics(ws, q, qd, tau, qdd_back));
     CHECK((qdd_back - qdd).cwiseAbs().maxCoeff() < 1e-10);
   }
 }
 
 TEST_CASE("dynamics validates input and needs inertias") {
-  const Model m = puma();
+  const Robot m = puma();
   DynamicsWorkspace ws(m);
   Eigen::VectorXd tau(6), q5 = Eigen::VectorXd::Zero(5), q = Eigen::VectorXd::Zero(6);
-  CHECK_THROWS_AS(inverse_dynamics(m, ws, q5, q, q, tau), InvalidArgument);
+  CHECK_THROWS_AS(m.inverse_dynamics(ws, q5, q, q, tau), InvalidArgument);
   Eigen::VectorXd qnan = q;
   qnan[2] = std::nan("");
-  CHECK_THROWS_AS(gravity_torque(m, ws, qnan, tau), InvalidArgument);
+  CHECK_THROWS_AS(m.gravity_torque(ws, qnan, tau), InvalidArgument);
   DynamicsWorkspace small;
   small.resize(5);
-  CHECK_THROWS_AS(gravity_torque(m, small, q, tau), InvalidArgument);
-  const Model bare(m.links(), m.lower(), m.upper());
+  CHECK_THROWS_AS(m.gravity_torque(small, q, tau), InvalidArgument);
+  const Robot bare(m.links(), m.lower(), m.upper());
   DynamicsWorkspace wb(bare);
-  CHECK_THROWS_AS(gravity_torque(bare, wb, q, tau), MissingData);
+  CHECK_THROWS_AS(bare.gravity_torque(wb, q, tau), MissingData);
 }
 
 TEST_CASE("rate solutions meet their constraints; singular configurations are reported") {
-  const Model m = odd_chain();
+  const Robot m = odd_chain();
   const int n = m.dof();
   RateWorkspace ws(m);
   const Eigen::VectorXd q = sample(n, 0.4), qd = sample(n, 1.9);
@@ -239,21 +239,21 @@ TEST_CASE("rate solutions meet their constraints; singular configurations are re
   // τ through forward dynamics, then J q̈ + J̇q̇, must give ẍ back.
   DynamicsWorkspace dws(m);
   Eigen::VectorXd qdd_fd(n);
-  REQUIRE(forward_dynamics(m, dws, q, qd, tau, qdd_fd));
+  REQUIRE(m.forward_dynamics(dws, q, qd, tau, qdd_fd));
   CHECK((qdd_fd - qdd).cwiseAbs().maxCoeff() < 1e-9);
   Matrix6Xd J(6, n);
-  jacobian(m, q, J);
-  CHECK((J * qdd_fd + jdot_qd(m, q, qd) - xdd).cwiseAbs().maxCoeff() < 1e-9);
+  m.jacobian(q, J);
+  CHECK((J * qdd_fd + m.jdot_qd(q, qd) - xdd).cwiseAbs().maxCoeff() < 1e-9);
 
   // PUMA wrist singularity (q5 = 0): undamped reports it, damped returns finite values.
-  const Model p = puma();
+  const Robot p = puma();
   RateWorkspace wp(p);
   Eigen::VectorXd qs(6), out(6);
   qs << 0.2, -0.5, 0.3, 0.4, 0.0, 0.1;
   Eigen::VectorXd xd(6);
   xd << 0.1, 0.2, -0.1, 0.3, -0.2, 0.1;
   info = min_joint_speed(p, wp, qs, xd, 0.0, out);
-  CHECK(info.status == RateStatus::Singular);
+  CHECK(info.status == RateStatus::SingularJacobian);
   CHECK(info.rank == 5);
   CHECK(info.sigma_min < 1e-12);
   CHECK(std::isnan(out[0]));
@@ -266,7 +266,7 @@ TEST_CASE("rate solutions meet their constraints; singular configurations are re
 
 #ifdef DIRECTIK_NO_MALLOC_CHECKS
 TEST_CASE("dynamics and rate solutions allocate nothing after the workspace") {
-  const Model m = odd_chain();
+  const Robot m = odd_chain();
   const int n = m.dof();
   DynamicsWorkspace ws(m);
   RateWorkspace rw(m);
@@ -275,9 +275,9 @@ TEST_CASE("dynamics and rate solutions allocate nothing after the workspace") {
   Eigen::MatrixXd M(n, n);
   Eigen::VectorXd x6 = Eigen::VectorXd::Constant(6, 0.1), x3 = Eigen::VectorXd::Constant(3, 0.1);
   Eigen::internal::set_is_malloc_allowed(false);
-  inverse_dynamics(m, ws, q, qd, qd, tau);
-  mass_matrix(m, ws, q, M);
-  forward_dynamics(m, ws, q, qd, tau, qdd);
+  m.inverse_dynamics(ws, q, qd, qd, tau);
+  m.mass_matrix(ws, q, M);
+  m.forward_dynamics(ws, q, qd, tau, qdd);
   // Undamped calls take the QR route where the task is well conditioned, damped ones the SVD.
   for (double damping : {0.0, 1e-3}) {
     for (const Eigen::VectorXd* x : {&x6, &x3}) {

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "directik/detail/error_model.hpp"
+#include "directik/detail/exploration.hpp"
 #include "directik/dh.hpp"
 #include "directik/kinematics.hpp"
 #include "directik/patterns.hpp"
@@ -17,7 +18,7 @@ using namespace directik;
 
 namespace {
 
-Model arm(bool prismatic, int n) {
+Robot arm(bool prismatic, int n) {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.333, 0, JointType::Revolute},      {0, -h, 0.05, 0, JointType::Revolute},
                              {0.1, h, 0.316, 0.2, JointType::Revolute},  {0.0825, h, 0, 0, JointType::Revolute},
@@ -26,14 +27,14 @@ Model arm(bool prismatic, int n) {
                              {0.02, h, 0.08, 0, JointType::Revolute}};
   rows.resize(static_cast<std::size_t>(n));
   if (prismatic) rows[2].type = JointType::Prismatic;
-  Model m = model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(n, -3), Eigen::VectorXd::Constant(n, 3));
+  Robot m = Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(n, -3), Eigen::VectorXd::Constant(n, 3));
   Transform tool = Transform::identity();
   tool.p = Vector3(0.01, 0.02, 0.15);
-  return Model(m.links(), m.lower(), m.upper(), m.base(), tool, m.gravity());
+  return Robot(m.links(), m.lower(), m.upper(), m.base(), tool, m.gravity());
 }
 
-double error_by_fk(const Model& m, const detail::ErrorTarget& o, const Eigen::VectorXd& q) {
-  return detail::point_error(o, forward_kinematics(m, q)).error;
+double error_by_fk(const Robot& m, const detail::ErrorTarget& o, const Eigen::VectorXd& q) {
+  return detail::point_error(o, m.fk(q)).error;
 }
 
 }  // namespace
@@ -43,7 +44,7 @@ TEST_CASE("model slopes and Hessian equal central differences of full-FK error v
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (const int n : {6, 7, 9}) {
     for (const bool prismatic : {false, true}) {
-      const Model m = arm(prismatic, n);
+      const Robot m = arm(prismatic, n);
       detail::SearchWorkspace ws(m);
       for (int trial = 0; trial < 5; ++trial) {
         Eigen::VectorXd q(n), qt(n);
@@ -51,7 +52,7 @@ TEST_CASE("model slopes and Hessian equal central differences of full-FK error v
           q[i] = u(rng);
           qt[i] = u(rng);
         }
-        detail::ErrorTarget o{forward_kinematics(m, qt), ErrorFunction::Squared, 0.3};
+        detail::ErrorTarget o{m.fk(qt), ErrorFunction::Squared, 0.3};
         o.goal = static_cast<detail::Goal>(trial % 3);  // pose, position, pointing
         o.axis = Vector3(0.2, 0.5, -0.8).normalized();
         o.direction = Vector3(-0.3, 0.1, 0.9).normalized();
@@ -88,10 +89,10 @@ TEST_CASE("model slopes and Hessian equal central differences of full-FK error v
 TEST_CASE("model Hessian is exact to rounding: independent of the shift, and right at a solution") {
   // At a solution the residual vanishes and H = 2 (J_w^T J_w): the Hessian of E computed here
   // must be positive semi-definite with the gradient zero to rounding.
-  const Model m = arm(false, 6);
+  const Robot m = arm(false, 6);
   detail::SearchWorkspace ws(m);
   Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(6, -0.9, 1.1);
-  const detail::ErrorTarget o{forward_kinematics(m, q), ErrorFunction::Squared, 0.3};
+  const detail::ErrorTarget o{m.fk(q), ErrorFunction::Squared, 0.3};
   Eigen::VectorXd g(6);
   Eigen::MatrixXd H(6, 6);
   const double E = detail::error_hessian(m, o, q, ws, g, H);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "directik/dh.hpp"
+#include "directik/detail/kinematics_kernels.hpp"
 #include "directik/error.hpp"
 #include "directik/kinematics.hpp"
 
@@ -14,21 +15,21 @@ using namespace directik;
 namespace {
 
 // PUMA 560 modified-DH table (tests/data/robots/puma560.json).
-Model puma() {
+Robot puma() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.67183, 0, JointType::Revolute},      {0, h, 0, 0, JointType::Revolute},
                              {0.4318, 0, 0.15005, 0, JointType::Revolute}, {0.0203, -h, 0.4318, 0, JointType::Revolute},
                              {0, h, 0, 0, JointType::Revolute},            {0, -h, 0, 0, JointType::Revolute}};
-  return model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(6, -3), Eigen::VectorXd::Constant(6, 3));
+  return Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -3), Eigen::VectorXd::Constant(6, 3));
 }
 
 // Stanford-like chain with a prismatic joint 3.
-Model stanford() {
+Robot stanford() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.412, 0, JointType::Revolute},     {0, -h, 0.154, 0, JointType::Revolute},
                              {0, h, 0, -h, JointType::Prismatic},       {0.0203, 0, 0, 0, JointType::Revolute},
                              {0, -h, 0, 0, JointType::Revolute},        {0, h, 0, 0, JointType::Revolute}};
-  return model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(6, -3), Eigen::VectorXd::Constant(6, 3));
+  return Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -3), Eigen::VectorXd::Constant(6, 3));
 }
 
 Matrix4 craig(double a, double alpha, double theta, double d) {
@@ -41,30 +42,30 @@ Matrix4 craig(double a, double alpha, double theta, double d) {
 }  // namespace
 
 TEST_CASE("FK equals the product of Craig's eq. 3.51 matrices") {
-  const Model m = puma();
+  const Robot m = puma();
   const double h = M_PI / 2;
   const double table[6][3] = {{0, 0, 0.67183}, {0, h, 0}, {0.4318, 0, 0.15005}, {0.0203, -h, 0.4318}, {0, h, 0}, {0, -h, 0}};
   Eigen::VectorXd q(6);
   q << 0.3, -0.7, 1.1, 0.2, -0.9, 2.0;
   Matrix4 T = Matrix4::Identity();
   for (int i = 0; i < 6; ++i) T = T * craig(table[i][0], table[i][1], q[i], table[i][2]);
-  CHECK((forward_kinematics(m, q).matrix() - T).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK((m.fk(q).matrix() - T).cwiseAbs().maxCoeff() < 1e-12);
 }
 
 TEST_CASE("Jacobian and Jdot*qd match central differences") {
-  for (const Model& m : {puma(), stanford()}) {
+  for (const Robot& m : {puma(), stanford()}) {
     Eigen::VectorXd q(6), qd(6);
     q << 0.3, -0.7, 0.4, 0.2, -0.9, 2.0;
     qd << 0.5, -1.0, 0.3, 0.8, -0.2, 1.5;
     Matrix6Xd J(6, 6);
-    jacobian(m, q, J);
+    m.jacobian(q, J);
     const double eps = 1e-6;
-    const Transform T0 = forward_kinematics(m, q);
+    const Transform T0 = m.fk(q);
     for (int i = 0; i < 6; ++i) {
       Eigen::VectorXd qp = q, qm = q;
       qp[i] += eps;
       qm[i] -= eps;
-      const Transform Tp = forward_kinematics(m, qp), Tm = forward_kinematics(m, qm);
+      const Transform Tp = m.fk(qp), Tm = m.fk(qm);
       const Vector3 v = (Tp.p - Tm.p) / (2 * eps);
       const Matrix3 dR = (Tp.R - Tm.R) / (2 * eps);
       const Matrix3 W = dR * T0.R.transpose();  // skew(omega)
@@ -75,22 +76,22 @@ TEST_CASE("Jacobian and Jdot*qd match central differences") {
     // d/dt (J q̇) along q(t) = q + t q̇ equals J̇ q̇ when q̈ = 0.
     Matrix6Xd Jp(6, 6), Jm(6, 6);
     Eigen::VectorXd qp = q + eps * qd, qm = q - eps * qd;
-    jacobian(m, qp, Jp);
-    jacobian(m, qm, Jm);
+    m.jacobian(qp, Jp);
+    m.jacobian(qm, Jm);
     const Vector6 fd = (Jp - Jm) * qd / (2 * eps);
-    CHECK((jdot_qd(m, q, qd) - fd).norm() < 1e-6);
+    CHECK((m.jdot_qd(q, qd) - fd).norm() < 1e-6);
   }
 }
 
 TEST_CASE("bad model input throws InvalidArgument") {
   std::vector<Link> none;
-  CHECK_THROWS_AS(Model(none, Eigen::VectorXd(0), Eigen::VectorXd(0)), InvalidArgument);
+  CHECK_THROWS_AS(Robot(none, Eigen::VectorXd(0), Eigen::VectorXd(0)), InvalidArgument);
   std::vector<Link> one(1);
-  CHECK_THROWS_AS(Model(one, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, -1.0)), InvalidArgument);
-  CHECK_THROWS_AS(Model(one, Eigen::VectorXd::Constant(2, -1.0), Eigen::VectorXd::Constant(1, 1.0)), InvalidArgument);
+  CHECK_THROWS_AS(Robot(one, Eigen::VectorXd::Constant(1, 1.0), Eigen::VectorXd::Constant(1, -1.0)), InvalidArgument);
+  CHECK_THROWS_AS(Robot(one, Eigen::VectorXd::Constant(2, -1.0), Eigen::VectorXd::Constant(1, 1.0)), InvalidArgument);
   Transform bad;
   bad.R(0, 0) = 2.0;
-  CHECK_THROWS_AS(Model(one, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0), bad), InvalidArgument);
+  CHECK_THROWS_AS(Robot(one, Eigen::VectorXd::Constant(1, -1.0), Eigen::VectorXd::Constant(1, 1.0), bad), InvalidArgument);
 }
 
 TEST_CASE("the inlined sin/cos matches libm to 2.3e-16 absolute") {

@@ -24,7 +24,7 @@ namespace {
 
 const std::string kData = DIRECTIK_TEST_DATA;
 
-Eigen::VectorXd random_q(const Model& m, std::mt19937& rng) {
+Eigen::VectorXd random_q(const Robot& m, std::mt19937& rng) {
   Eigen::VectorXd q(m.dof());
   for (int i = 0; i < m.dof(); ++i) {
     const auto [lo, hi] = m.sample_interval(i);
@@ -63,13 +63,13 @@ TEST_CASE("URDF chains match the verified DH tables (UR5, Panda)") {
   rotz_pi.R = Vector3(-1, -1, 1).asDiagonal();
   for (const Case& c : {Case{"ur5_robot.urdf", "ur5.json", "base_link", "tool0", rotz_pi},
                         Case{"panda.urdf", "panda.json", "panda_link0", "panda_link8", Transform::identity()}}) {
-    const Model urdf = load_urdf(kData + "/urdf/" + c.urdf, c.base, c.tip);
-    const Model dh = load_model_file(kData + "/robots/" + c.table);
+    const Robot urdf = load_urdf(kData + "/urdf/" + c.urdf, c.base, c.tip);
+    const Robot dh = load_model_file(kData + "/robots/" + c.table);
     REQUIRE(urdf.dof() == dh.dof());
     std::mt19937 rng(3);
     for (int k = 0; k < 100; ++k) {
       const Eigen::VectorXd q = random_q(dh, rng);
-      const Matrix4 diff = forward_kinematics(urdf, q).matrix() - (c.world_from_dh * forward_kinematics(dh, q)).matrix();
+      const Matrix4 diff = urdf.fk(q).matrix() - (c.world_from_dh * dh.fk(q)).matrix();
       CHECK(diff.cwiseAbs().maxCoeff() < 1e-9);
     }
     CHECK((urdf.lower() - dh.lower()).cwiseAbs().maxCoeff() < 1e-9);
@@ -81,10 +81,10 @@ TEST_CASE("URDF: the same text loads from a file path and from XML") {
   std::ifstream in(kData + "/urdf/panda.urdf");
   std::ostringstream text;
   text << in.rdbuf();
-  const Model a = load_urdf(kData + "/urdf/panda.urdf", "panda_link0", "panda_link8");
-  const Model b = load_urdf(text.str(), "panda_link0", "panda_link8");
+  const Robot a = load_urdf(kData + "/urdf/panda.urdf", "panda_link0", "panda_link8");
+  const Robot b = load_urdf(text.str(), "panda_link0", "panda_link8");
   const Eigen::VectorXd q = a.mid_configuration();
-  CHECK((forward_kinematics(a, q).matrix() - forward_kinematics(b, q).matrix()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK((a.fk(q).matrix() - b.fk(q).matrix()).cwiseAbs().maxCoeff() == 0.0);
   CHECK(a.has_inertias());
   CHECK(a.name() == "panda");
 }
@@ -145,7 +145,7 @@ TEST_CASE("URDF: entity declarations and external DTDs are refused before parsin
 
 TEST_CASE("URDF: a joint with lower == upper stays a joint, with a warning") {
   std::vector<std::string> warnings;
-  const Model m = load_urdf(one_joint("", "", "<limit lower=\"0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>"), "a",
+  const Robot m = load_urdf(one_joint("", "", "<limit lower=\"0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>"), "a",
                             "b", &warnings);
   CHECK(m.dof() == 1);
   CHECK(m.lower()[0] == 0.5);
@@ -169,31 +169,31 @@ TEST_CASE("inertia rule: round-off relative to the body's scale is zero; a negat
                            "<inertia ixx=\"-5.42101e-20\" ixy=\"0\" ixz=\"0\" iyy=\"-5.42101e-20\" iyz=\"0\" izz=\"0\"/>"
                            "</inertial>";
   std::vector<std::string> warnings;
-  const Model ok = load_urdf(one_joint("", icub), "a", "b", &warnings);
+  const Robot ok = load_urdf(one_joint("", icub), "a", "b", &warnings);
   CHECK(warnings.empty());
   CHECK(ok.has_inertias());
   CHECK(ok.inertia_problem().empty());
   DynamicsWorkspace ws(ok);
   Eigen::VectorXd g(1);
-  gravity_torque(ok, ws, Eigen::VectorXd::Zero(1), g);
+  ok.gravity_torque(ws, Eigen::VectorXd::Zero(1), g);
   CHECK(std::isfinite(g[0]));
 
   // tiago.urdf's base_antenna_left_link: principal moments (-3.5e-8, 3.5e-8, 9.1e-8) for 1e-6 kg.
   const std::string tiago = "<inertial><mass value=\"0.000001\"/><inertia ixx=\"0.00000002371\" "
                             "ixy=\"0.00000006119\" ixz=\"0.00000001179\" iyy=\"0.00000002833\" "
                             "iyz=\"0.00000000774\" izz=\"0.00000003849\"/></inertial>";
-  const Model bad = load_urdf(one_joint("", tiago), "a", "b", &warnings);
+  const Robot bad = load_urdf(one_joint("", tiago), "a", "b", &warnings);
   REQUIRE(warnings.size() == 1);
   CHECK(contains(warnings[0], "joint 'j1' moves (URDF links 'b') is unusable for dynamics"));
   CHECK_FALSE(bad.has_inertias());
   CHECK(contains(bad.inertia_problem(), "inertia of link 1 (joint 'j1'): expected non-negative principal moments"));
   // Kinematics unaffected; dynamics throw MissingData naming the link.
-  CHECK(forward_kinematics(bad, Eigen::VectorXd::Zero(1)).p.allFinite());
+  CHECK(bad.fk(Eigen::VectorXd::Zero(1)).p.allFinite());
   DynamicsWorkspace ws1(bad);
-  const std::string msg = message_of([&] { gravity_torque(bad, ws1, Eigen::VectorXd::Zero(1), g); });
+  const std::string msg = message_of([&] { bad.gravity_torque(ws1, Eigen::VectorXd::Zero(1), g); });
   CHECK(contains(msg, "no usable link inertias"));
   CHECK(contains(msg, "link 1 (joint 'j1')"));
-  CHECK_THROWS_AS(gravity_torque(bad, ws1, Eigen::VectorXd::Zero(1), g), MissingData);
+  CHECK_THROWS_AS(bad.gravity_torque(ws1, Eigen::VectorXd::Zero(1), g), MissingData);
 }
 
 TEST_CASE("inertia rule boundary: tolerance 1e-9 of the scale") {
@@ -216,7 +216,7 @@ TEST_CASE("inertia rule boundary: tolerance 1e-9 of the scale") {
 }
 
 TEST_CASE("model files: the C++ reader validates the schema, naming key and values") {
-  const Model puma = load_model_file(kData + "/robots/puma560.json");
+  const Robot puma = load_model_file(kData + "/robots/puma560.json");
   CHECK(puma.dof() == 6);
   CHECK(puma.has_inertias());
   std::string msg = message_of([] { parse_model_file("{ not json", "m.json"); });

@@ -18,12 +18,12 @@ using namespace directik;
 #ifdef EIGEN_RUNTIME_NO_MALLOC
 
 namespace {
-Model panda_like() {
+Robot panda_like() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.333, 0},     {0, -h, 0, 0},          {0, h, 0.316, 0},
                              {0.0825, h, 0, 0},    {-0.0825, -h, 0.384, 0}, {0, h, 0, 0},
                              {0.088, h, 0, 0}};
-  return model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(7, -3), Eigen::VectorXd::Constant(7, 3));
+  return Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -3), Eigen::VectorXd::Constant(7, 3));
 }
 
 /// Forbids Eigen heap allocation for its lifetime; allowed again even when a check throws.
@@ -67,17 +67,17 @@ TEST_CASE("negative control: an Eigen heap allocation while allocation is forbid
 }
 
 TEST_CASE("forward kinematics, link frames, Jacobian and Jdot*qd allocate nothing") {
-  const Model m = panda_like();
+  const Robot m = panda_like();
   Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, -1.0, 1.0), qd = Eigen::VectorXd::Constant(7, 0.5);
   Matrix6Xd J(6, 7);
   std::vector<Transform> frames(9);
   Transform T;
   Vector6 a;
   CHECK(forbidden_allocation_message([&] {
-          T = forward_kinematics(m, q);
-          link_frames(m, q, frames.data());
-          jacobian(m, q, J);
-          a = jdot_qd(m, q, qd);
+          T = m.fk(q);
+          m.link_frames(q, frames.data());
+          m.jacobian(q, J);
+          a = m.jdot_qd(q, qd);
         }) == "");
   CHECK(T.p.allFinite());
   CHECK(J.allFinite());
@@ -85,10 +85,10 @@ TEST_CASE("forward kinematics, link frames, Jacobian and Jdot*qd allocate nothin
 }
 
 TEST_CASE("the direct-search solve loop allocates nothing, for every pattern and decision") {
-  auto m = std::make_shared<const Model>(panda_like());
+  auto m = std::make_shared<const Robot>(panda_like());
   Eigen::VectorXd q_true(7);
   q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
-  const Transform target = forward_kinematics(*m, q_true);
+  const Transform target = m->fk(q_true);
   const Eigen::VectorXd seed = m->mid_configuration();
   for (Pattern pattern : {Pattern::Simple, Pattern::Factorial, Pattern::Exhaustive, Pattern::ExactCoordinate}) {
     for (Decision decision : {Decision::SteepestDescent, Decision::Opportunistic, Decision::PatternMove}) {
@@ -96,7 +96,7 @@ TEST_CASE("the direct-search solve loop allocates nothing, for every pattern and
       options.pattern = pattern;
       options.decision = decision;
       options.max_evaluations = 20000;
-      options.restarts = 3;
+      options.max_restarts = 3;
       Solver solver(m, options);
       SolveResult result;
       result.q.resize(7);
@@ -109,10 +109,10 @@ TEST_CASE("the direct-search solve loop allocates nothing, for every pattern and
 }
 
 TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate nothing either") {
-  auto m = std::make_shared<const Model>(panda_like());
+  auto m = std::make_shared<const Robot>(panda_like());
   Eigen::VectorXd q_true(7);
   q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
-  const Transform target = forward_kinematics(*m, q_true);
+  const Transform target = m->fk(q_true);
   const Eigen::VectorXd seed = m->mid_configuration();
   SolveResult result;
   result.q.resize(7);

@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "directik/dh.hpp"
+#include "directik/detail/exploration.hpp"
 #include "test_models.hpp"
 #include "directik/error.hpp"
 #include "directik/kinematics.hpp"
@@ -21,12 +22,12 @@ namespace {
 
 using test::puma;
 
-std::shared_ptr<const Model> with_prismatic() {
+std::shared_ptr<const Robot> with_prismatic() {
   const double h = M_PI / 2;
   std::vector<DHRow> rows = {{0, 0, 0.412, 0, JointType::Revolute}, {0, -h, 0.154, 0, JointType::Revolute},
                              {0, h, 0, -h, JointType::Prismatic},   {0.0203, 0, 0, 0, JointType::Revolute},
                              {0, -h, 0, 0, JointType::Revolute},    {0, h, 0, 0, JointType::Revolute}};
-  return std::make_shared<const Model>(model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(6, -3),
+  return std::make_shared<const Robot>(Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -3),
                                                      Eigen::VectorXd::Constant(6, 3)));
 }
 
@@ -37,7 +38,7 @@ TEST_CASE("one-joint closed form matches full forward kinematics, for every goal
     Eigen::VectorXd q(6), q_target(6);
     q << 0.3, -0.2, 0.5, 0.1, 0.7, -0.4;
     q_target << -0.2, 0.4, 0.3, -0.5, 0.2, 0.9;
-    const Transform target = forward_kinematics(*model, q_target);
+    const Transform target = model->fk(q_target);
     detail::SearchWorkspace ws(*model);
     detail::prefix_pass(*model, q, ws);
     detail::suffix_pass(*model, q, ws);
@@ -47,13 +48,13 @@ TEST_CASE("one-joint closed form matches full forward kinematics, for every goal
       o.axis = Vector3(0.3, -0.2, 0.9).normalized();
       o.direction = target.R * o.axis;
       for (int i = 0; i < 6; ++i) {
-        JointErrorTerms terms;
+        detail::JointErrorTerms terms;
         terms.compute(ws.before[static_cast<std::size_t>(i)], model->links()[static_cast<std::size_t>(i)].type,
                       ws.after[static_cast<std::size_t>(i)], o);
         for (double v : {-1.0, 0.2, 1.3}) {
           Eigen::VectorXd qi = q;
           qi[i] = v;
-          const Transform T = forward_kinematics(*model, qi);
+          const Transform T = model->fk(qi);
           const double rot = goal == detail::Goal::Pose       ? (T.R - target.R).squaredNorm()
                              : goal == detail::Goal::Position ? 0.0
                                                               : 2.0 * (T.R * o.axis - o.direction).squaredNorm();
@@ -77,7 +78,7 @@ TEST_CASE("trials per exploration: 2n, 2^n, 3^n - 1, and shared-prefix cost") {
   detail::SearchWorkspace ws(*model);
   Eigen::VectorXd qt(n);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  detail::ErrorTarget objective{forward_kinematics(*model, qt), ErrorFunction::Squared, 0.3};
+  detail::ErrorTarget objective{model->fk(qt), ErrorFunction::Squared, 0.3};
   const detail::PointError base = detail::evaluate(*model, objective, q, ws);
   const std::pair<Pattern, long> cases[] = {{Pattern::Simple, 2 * n}, {Pattern::Factorial, 64}, {Pattern::Exhaustive, 728}};
   for (const auto& [pattern, expected] : cases) {
@@ -99,7 +100,7 @@ TEST_CASE("default solver: round trip, limits and determinism") {
   Solver again(model);
   Eigen::VectorXd qt(6);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = forward_kinematics(*model, qt);
+  const Transform target = model->fk(qt);
   const SolveResult r = solver.solve(target);
   CHECK(r.success);
   CHECK(r.status == Status::Converged);
@@ -117,7 +118,7 @@ TEST_CASE("invalid options and seeds throw InvalidArgument") {
   o.tolerance = -1;
   CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
   o = SolverOptions();
-  o.error = ErrorFunction::SumXYZAngles;
+  o.error_function = ErrorFunction::SumXYZAngles;
   CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
   Solver solver(model);
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Constant(6, 5.0)), InvalidArgument);
@@ -132,7 +133,7 @@ TEST_CASE("Solvers live in a std::vector, one per thread, and moved ones still s
   for (int t = 0; t < 3; ++t) solvers.emplace_back(m);  // reallocation moves the first ones
   Eigen::VectorXd q(6);
   q << 0.3, -0.5, 0.4, 0.2, -0.6, 0.1;
-  const Transform target = forward_kinematics(*m, q);
+  const Transform target = m->fk(q);
   const SolveResult first = solvers.front().solve(target);
   CHECK(first.success);
   for (Solver& s : solvers) CHECK(s.solve(target).q == first.q);
@@ -142,7 +143,7 @@ TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot
   auto model = puma();
   Eigen::VectorXd qt(6);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = forward_kinematics(*model, qt);
+  const Transform target = model->fk(qt);
   for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant, SearchStep::Off}) {
     for (const Pattern pattern : {Pattern::ExactCoordinate, Pattern::Simple}) {
       SolverOptions o;
@@ -160,9 +161,9 @@ TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot
   // Negative control: the counter does count, direct calls and calls made inside the library.
   const long before = detail::jacobian_evaluations();
   Matrix6Xd J(6, 6);
-  jacobian(*model, qt, J);
+  model->jacobian(qt, J);
   CHECK(detail::jacobian_evaluations() == before + 1);
-  jdot_qd(*model, qt, Eigen::VectorXd::Ones(6));
+  model->jdot_qd(qt, Eigen::VectorXd::Ones(6));
   CHECK(detail::jacobian_evaluations() == before + 2);
   RateWorkspace ws(*model);
   Eigen::VectorXd qd(6);
@@ -176,14 +177,14 @@ TEST_CASE("success means every pose-error component below the tolerance") {
   auto model = puma();
   Eigen::VectorXd qt(6);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = forward_kinematics(*model, qt);
+  const Transform target = model->fk(qt);
   for (long iterations = 1; iterations <= 12; ++iterations) {
     SolverOptions o;
     o.tolerance = 1e-7;
     o.max_iterations = iterations;
     Solver solver(model, o);
     const SolveResult r = solver.solve(target);
-    const Transform T = forward_kinematics(*model, r.q);
+    const Transform T = model->fk(r.q);
     CHECK(r.success == within_tolerance(T, target, 1e-7));
     CHECK(r.success == (pose_error_components(T, target).cwiseAbs().maxCoeff() < 1e-7));
   }

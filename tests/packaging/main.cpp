@@ -24,12 +24,12 @@ namespace {
 int urdf_fk(const std::string& urdf, const std::string& base, const std::string& tip, const char* model_file) {
   using namespace directik;
   std::vector<std::string> warnings;
-  const Model robot = load_urdf(urdf, base, tip, &warnings);
+  const Robot robot = Robot::from_urdf(urdf, base, tip, &warnings);
   for (const std::string& w : warnings) std::cerr << "warning: " << w << "\n";
-  const Model* table = nullptr;
-  std::optional<Model> dh;
+  const Robot* table = nullptr;
+  std::optional<Robot> dh;
   if (model_file) {
-    dh.emplace(load_model_file(model_file));
+    dh.emplace(Robot::from_file(model_file));
     table = &*dh;
   }
   for (int k = 0; k < 10; ++k) {
@@ -37,8 +37,8 @@ int urdf_fk(const std::string& urdf, const std::string& base, const std::string&
     for (int i = 0; i < robot.dof(); ++i) {
       q[i] = std::min(std::max(std::sin(k + i), robot.lower()[i]), robot.upper()[i]);
     }
-    const Matrix4 T = forward_kinematics(robot, q).matrix();
-    if (table && (T - forward_kinematics(*table, q).matrix()).cwiseAbs().maxCoeff() > 1e-9) {
+    const Matrix4 T = robot.fk(q).matrix();
+    if (table && (T - table->fk(q).matrix()).cwiseAbs().maxCoeff() > 1e-9) {
       std::cerr << "URDF FK differs from the DH model file at q = " << q.transpose() << "\n";
       return 1;
     }
@@ -59,11 +59,11 @@ int main(int argc, char** argv) {
       {0, 0, 0.67183, 0, JointType::Revolute},      {0, h, 0, 0, JointType::Revolute},
       {0.4318, 0, 0.15005, 0, JointType::Revolute}, {0.0203, -h, 0.4318, 0, JointType::Revolute},
       {0, h, 0, 0, JointType::Revolute},            {0, -h, 0, 0, JointType::Revolute}};
-  const Model puma = model_from_dh(rows, DHConvention::Modified, Eigen::VectorXd::Constant(6, -M_PI),
+  const Robot puma = Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -M_PI),
                                    Eigen::VectorXd::Constant(6, M_PI), Transform::identity(), Transform::identity(),
                                    Vector3(0, 0, -9.81), std::nullopt, "puma560");
   Eigen::VectorXd q = Eigen::VectorXd::Zero(6);
-  const Transform T0 = forward_kinematics(puma, q);
+  const Transform T0 = puma.fk(q);
   // q = 0: flange at (a2 + a3, -d3, d1 + d4) with identity orientation.
   const Vector3 expected(0.4318 + 0.0203, -0.15005, 0.67183 + 0.4318);
   std::cout << "directik consumer: T_base_flange(0) =\n" << T0.matrix() << "\n";
@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   q << 0.0, 0.0, -h, 0.0, 0.0, 0.0;  // forearm turned up: wrist centre above the elbow
-  const Transform T1 = forward_kinematics(puma, q);
+  const Transform T1 = puma.fk(q);
   const Vector3 expected1(0.4318 + 0.4318, -0.15005, 0.67183 - 0.0203);
   if ((T1.p - expected1).norm() > 1e-12) {
     std::cerr << "FK mismatch at q3 = -pi/2: got " << T1.p.transpose() << "\n";

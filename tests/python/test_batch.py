@@ -81,7 +81,7 @@ def test_python_threads_sharing_one_robot(ur5, targets):
 
 
 def test_one_solver_shared_by_two_threads_raises_instead_of_racing(ur5):
-    solver = directik.Solver(ur5, max_time=0.02, restarts=10**9)
+    solver = directik.Solver(ur5, max_time=0.02, max_restarts=10**9)
     far = np.eye(4)
     far[:3, 3] = (5.0, 0.0, 0.0)  # unreachable: every solve runs for its whole budget
     guard_errors, other_errors = [], []

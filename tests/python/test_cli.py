@@ -85,7 +85,7 @@ def test_fk_and_solve_from_a_urdf_file():
     assert out.returncode == 0, out.stderr
     values = np.array(out.stdout.split(), dtype=float)
     np.testing.assert_allclose(values[:3], robot.fk(np.array(q))[:3, 3], rtol=0, atol=1e-15)
-    out = run("solve", str(URDF), "--base", "base_link", "--tip", "tool0", "--count", "4", "--seed", "2")
+    out = run("solve", str(URDF), "--base", "base_link", "--tip", "tool0", "--count", "4", "--rng-seed", "2")
     assert out.returncode == 0, out.stdout + out.stderr
     assert out.stdout.count("Converged") == 4 and "solved 4/4" in out.stdout
     out = run("solve", str(URDF), "--base", "base_link", "--tip", "tool0", "--target", *out_fk(robot, q))

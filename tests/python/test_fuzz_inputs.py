@@ -154,8 +154,8 @@ option_values = st.one_of(floats_any, st.integers(-10**12, 10**12), st.text(max_
 
 
 @SETTINGS
-@given(name=st.sampled_from(["tolerance", "max_time", "initial_step", "contraction", "expansion", "restarts",
-                             "max_evaluations", "pattern", "decision", "error", "orientation_scale", "resolution",
+@given(name=st.sampled_from(["tolerance", "max_time", "initial_step", "contraction", "expansion", "max_restarts",
+                             "max_evaluations", "pattern", "decision", "error_function", "orientation_scale", "resolution",
                              "nonsense"]),
        value=option_values)
 def test_solver_on_arbitrary_options(name, value):

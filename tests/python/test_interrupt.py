@@ -41,7 +41,7 @@ CHILD = textwrap.dedent(
         elif kind == "path":
             directik.solve_path(robot, far, robot.mid_configuration(), max_time=0.02)  # ~80 s
         else:
-            directik.solve(robot, far[0], max_time=60.0, restarts=10**9)  # one solve of 60 s
+            directik.solve(robot, far[0], max_time=60.0, max_restarts=10**9)  # one solve of 60 s
         outcome = "finished"
     except KeyboardInterrupt:
         outcome = "KeyboardInterrupt"

@@ -26,10 +26,10 @@ CALLS = {
     "rates.min_kinetic_energy": "directik.rates.min_kinetic_energy(BAD, np.zeros(6), np.zeros(6))",
     "rates.min_joint_acceleration": "directik.rates.min_joint_acceleration(BAD, np.zeros(6), np.zeros(6), np.zeros(6))",
     "rates.min_joint_torque": "directik.rates.min_joint_torque(BAD, np.zeros(6), np.zeros(6), np.zeros(6))",
-    "Model.fk": "directik.Model.fk(BAD, np.zeros(6))",
-    "Model.jacobian": "directik.Model.jacobian(BAD, np.zeros(6))",
-    "Model.inverse_dynamics": "directik.Model.inverse_dynamics(BAD, np.zeros(6), np.zeros(6), np.zeros(6))",
-    "Model.mass_matrix": "directik.Model.mass_matrix(BAD, np.zeros(6))",
+    "Robot.fk": "directik.Robot.fk(BAD, np.zeros(6))",
+    "Robot.jacobian": "directik.Robot.jacobian(BAD, np.zeros(6))",
+    "Robot.inverse_dynamics": "directik.Robot.inverse_dynamics(BAD, np.zeros(6), np.zeros(6), np.zeros(6))",
+    "Robot.mass_matrix": "directik.Robot.mass_matrix(BAD, np.zeros(6))",
 }
 
 

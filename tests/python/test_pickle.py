@@ -18,8 +18,11 @@ OPTS = dict(max_time=2.0, rng_seed=3)
 
 
 def _properties(cls, writable_only=False):
+    # Deprecated aliases (their docstring says so) read and write another field: not state.
     return sorted(
-        name for name, v in vars(cls).items() if isinstance(v, property) and (not writable_only or v.fset is not None)
+        name for name, v in vars(cls).items()
+        if isinstance(v, property) and (not writable_only or v.fset is not None)
+        and not (v.__doc__ or "").startswith("Deprecated")
     )
 
 
@@ -109,7 +112,7 @@ def test_robot_copy_deepcopy_and_python_attributes():
     for clone in (copy.copy(robot), copy.deepcopy(robot), pickle.loads(pickle.dumps(robot))):
         _assert_same_robot(robot, clone)
         assert clone.note == {"cell": 3}
-    plain = directik.Model(robot.links, robot.lower, robot.upper)  # the bare core class too
+    plain = directik._core.Robot(robot.links, robot.lower, robot.upper)  # the bare core class too
     _assert_same_robot(plain, pickle.loads(pickle.dumps(plain)))
 
 
@@ -123,7 +126,7 @@ def test_model_state_guards():
         fresh.__setstate__((version, core))
     with pytest.raises(TypeError, match="expected a tuple, got list"):
         fresh.__setstate__([version, core, extra])
-    # The restored model goes through the Model constructor's checks: a non-rigid link is refused.
+    # The restored model goes through the Robot constructor's checks: a non-rigid link is refused.
     links = list(core[0])
     bad = np.array(links[0][0])
     bad[0, 0] = 2.0
@@ -181,6 +184,19 @@ def test_solver_options_round_trip_check_can_fail():
     partial = directik.SolverOptions.__new__(directik.SolverOptions)
     partial.__setstate__(state)
     assert not _same_options(opts, partial)
+
+
+def test_solver_options_state_of_the_previous_release_loads_under_the_new_names():
+    # A state pickled before SolverOptions.error / .restarts were renamed carries the old keys.
+    old = directik.SolverOptions().__getstate__()
+    old["error"] = old.pop("error_function")
+    old["error"] = directik.ErrorFunction.SumXYZAngles
+    old["restarts"] = old.pop("max_restarts")
+    old["restarts"] = 7
+    back = directik.SolverOptions.__new__(directik.SolverOptions)
+    back.__setstate__(old)
+    assert back.error_function == directik.ErrorFunction.SumXYZAngles and back.max_restarts == 7
+    assert "error" not in back.__getstate__() and "restarts" not in back.__getstate__()
 
 
 def test_solver_options_state_guards():

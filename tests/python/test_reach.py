@@ -95,20 +95,42 @@ def test_map_is_identical_over_threads_and_chunks(ur5, local_map):
     np.testing.assert_array_equal(again.solved, local_map.solved)
 
 
-def _models_held(dask_worker):
-    return sum(isinstance(v, directik.Model) for v in dask_worker.data.values())
+def _count_robot_loads(dask_worker):
+    # Count every Robot unpickled in this worker process (the scattered copy, and any copy that
+    # travelled with a task): the count, not what the worker still holds once the map's futures
+    # are released, shows how often the robot crossed the wire.
+    import directik as worker_directik
+
+    original = worker_directik.Robot.__setstate__
+    dask_worker.robot_loads = 0
+
+    def counting(self, state):
+        dask_worker.robot_loads += 1
+        original(self, state)
+
+    worker_directik.Robot.__setstate__ = counting
+
+
+def _robot_loads(dask_worker):
+    return dask_worker.robot_loads
 
 
 def test_map_on_a_dask_local_cluster_equals_the_local_map(ur5, local_map):
     distributed = pytest.importorskip("distributed")
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
+        client.run(_count_robot_loads)
         remote = directik.reachability_map(ur5, client=client, chunk_size=40, **SMALL)
-        held = client.run(_models_held)
+        loads = client.run(_robot_loads)
+        # Negative control: the same robot sent with each task arrives once per task.
+        client.run(_count_robot_loads)
+        client.gather(client.map(lambda r, i: r.dof, [ur5] * 6, range(6), pure=False))
+        per_task = client.run(_robot_loads)
     np.testing.assert_array_equal(remote.reachable, local_map.reachable)
     np.testing.assert_array_equal(remote.solved, local_map.solved)
-    # The robot was scattered once to each worker: each holds exactly one model.
-    assert sorted(held.values()) == [1, 1]
+    # The robot was scattered once to each worker: each unpickled it exactly once.
+    assert sorted(loads.values()) == [1, 1]
+    assert sum(per_task.values()) >= 6
 
 
 def test_save_load_round_trip_and_format(tmp_path, local_map):
@@ -118,7 +140,7 @@ def test_save_load_round_trip_and_format(tmp_path, local_map):
     for name in ("reachable", "solved", "origin", "rotations"):
         np.testing.assert_array_equal(getattr(back, name), getattr(local_map, name))
     assert back.resolution == local_map.resolution and back.robot_name == "ur5"
-    assert back.solve_options == {"max_time": "inf", "restarts": 10, "rng_seed": 0, "tolerance": 1e-05}
+    assert back.solve_options == {"max_time": "inf", "max_restarts": 10, "rng_seed": 0, "tolerance": 1e-05}
     with np.load(path) as f:  # the documented layout: one bit per pose
         assert f["reachable_bits"].dtype == np.uint8
         assert f["reachable_bits"].size == math.ceil(local_map.reachable.size / 8)

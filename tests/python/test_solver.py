@@ -35,7 +35,7 @@ def test_trials_per_exploration(name, pattern, expected):
     T = robot.fk(q[1])
     # One exploration (max_iterations=1) with steepest descent evaluates the whole pattern,
     # plus the one evaluation of the start.
-    res = directik.solve(robot, T, q[0], pattern=pattern, decision="steepest_descent", max_iterations=1, restarts=0)
+    res = directik.solve(robot, T, q[0], pattern=pattern, decision="steepest_descent", max_iterations=1, max_restarts=0)
     assert res.status == Status.MaxIterations
     assert res.iterations == 1
     assert res.evaluations == 1 + expected(robot.dof)
@@ -77,7 +77,7 @@ def test_every_combination_solves_planar(pattern, decision):
 def test_source_error_forms_solve(error):
     robot = directik.robots.load("puma560")
     qs = random_configurations(robot, 3, seed=8)
-    solver = directik.Solver(robot, pattern="simple", decision="pattern_move", error=error, max_time=0.5)
+    solver = directik.Solver(robot, pattern="simple", decision="pattern_move", error_function=error, max_time=0.5)
     ok = sum(solver.solve(T).success for T in robot.fk(qs))
     assert ok >= 2
 
@@ -94,7 +94,7 @@ def test_xyz_angle_error_degenerate_case(beta):
     # A one-joint arm whose flange is RotY(beta) RotZ(q): at q = 0 the XYZ fixed angles are at
     # their singularity (eq. 3.53), and q = 1e-7 is a regular pose 1e-7 rad away.
     robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], base=_rot_y(beta))
-    solver = directik.Solver(robot, pattern="simple", error="sum_xyz_angles", orientation_scale=1.0)
+    solver = directik.Solver(robot, pattern="simple", error_function="sum_xyz_angles", orientation_scale=1.0)
     T_deg = robot.fk(np.zeros(1))
     assert solver.error_at(T_deg, np.zeros(1)) == pytest.approx(0.0, abs=1e-12)
     for dq in (1e-7, -1e-7, 1e-4):
@@ -199,7 +199,7 @@ def test_exhaustive_local_minimum_has_no_better_neighbour(name):
     robot = directik.robots.load(name)
     T = robot.fk(random_configurations(robot, 1, seed=2)[0])
     T[:3, 3] += np.array([3.0, -2.0, 1.5])  # out of reach: the search ends at a minimum
-    solver = directik.Solver(robot, pattern="exhaustive", decision="steepest_descent", restarts=0,
+    solver = directik.Solver(robot, pattern="exhaustive", decision="steepest_descent", max_restarts=0,
                              resolution=1e-4, initial_step=0.2, max_scale_adaptations=0, max_time=5.0)
     res = solver.solve(T)
     assert res.status == Status.LocalMinimum
@@ -265,9 +265,9 @@ def test_budgets_are_reported():
     robot = directik.robots.load("puma560")
     T = robot.fk(random_configurations(robot, 1, seed=2)[0])
     T[:3, 3] += 5.0  # unreachable
-    res = directik.solve(robot, T, max_evaluations=500, restarts=10**6)
+    res = directik.solve(robot, T, max_evaluations=500, max_restarts=10**6)
     assert res.status == Status.MaxEvaluations and not res.success
-    res = directik.solve(robot, T, max_time=2e-3, restarts=10**6)
+    res = directik.solve(robot, T, max_time=2e-3, max_restarts=10**6)
     assert res.status == Status.TimeLimit and not res.success  # how far past 2 ms: benchmarks/test_bench_solver.py
 
 
@@ -304,7 +304,7 @@ def test_bad_input_raises():
     with pytest.raises(InvalidArgumentError, match="contraction"):
         directik.Solver(robot, pattern="simple", contraction=1.5)
     with pytest.raises(InvalidArgumentError, match="ExactCoordinate"):
-        directik.Solver(robot, error=ErrorFunction.SumXYZAngles)
+        directik.Solver(robot, error_function=ErrorFunction.SumXYZAngles)
 
 
 def test_tree_patterns_refused_above_their_joint_limit():
@@ -340,7 +340,7 @@ def test_unlimited_prismatic_joint_is_not_wrapped(pattern):
 def test_one_sided_limits_restart_from_finite_points():
     lower, upper = np.array([-np.inf, -2.0, -2.0]), np.array([3.0, 2.0, np.inf])
     robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (1.0, 0, 0, 0, "R"), (0.8, 0, 0, 0, "R")], lower, upper)
-    solver = directik.Solver(robot, pattern="simple", restarts=50, max_time=0.5, rng_seed=3)
+    solver = directik.Solver(robot, pattern="simple", max_restarts=50, max_time=0.5, rng_seed=3)
     rng = np.random.default_rng(5)
     solved = 0
     for _ in range(10):
@@ -360,7 +360,7 @@ def test_success_exactly_when_every_component_is_below_tolerance(tolerance):
     qs = random_configurations(robot, 40, seed=5)
     outcomes = set()
     for k, T in enumerate(robot.fk(qs)):
-        res = directik.solve(robot, T, tolerance=tolerance, max_iterations=1 + k % 12, restarts=0)
+        res = directik.solve(robot, T, tolerance=tolerance, max_iterations=1 + k % 12, max_restarts=0)
         assert res.success == within_tolerance(robot, T, res.q, tolerance), (k, res)
         assert res.success == (res.status == Status.Converged)
         outcomes.add(res.success)
@@ -426,7 +426,7 @@ def test_progress_aware_restarts_keep_a_slowly_converging_start():
                              stall_iterations=12, stall_factor=0.5)
     assert halving.restarts > 0, halving
     cut = directik.solve(robot, T, seed, tolerance=1e-9, search_step="off", max_time=2.0,
-                         max_iterations=kept.iterations // 3, restarts=3)
+                         max_iterations=kept.iterations // 3, max_restarts=3)
     assert cut.restarts > 0, cut
 
 

@@ -6,7 +6,7 @@ from directik.cli import main
 
 
 def test_solve_random_targets(capsys):
-    assert main(["solve", "puma560", "--count", "5", "--seed", "3"]) == 0
+    assert main(["solve", "puma560", "--count", "5", "--rng-seed", "3"]) == 0
     out = capsys.readouterr().out
     assert out.count("Converged") == 5
     assert "solved 5/5 (100.0%)" in out and "median" in out

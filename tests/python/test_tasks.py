@@ -149,10 +149,10 @@ def test_bad_tasks_raise(make, message):
 def test_xyz_angle_error_needs_a_full_pose():
     robot = directik.robots.load("puma560")
     with pytest.raises(InvalidArgumentError, match="full-pose"):
-        directik.solve(robot, Task.position([0.3, 0.2, 0.5]), pattern="simple", error="sum_xyz_angles")
+        directik.solve(robot, Task.position([0.3, 0.2, 0.5]), pattern="simple", error_function="sum_xyz_angles")
     # the sum of norms works on any goal
     T = robot.fk(random_configurations(robot, 1, seed=2)[0])
-    res = directik.solve(robot, Task.position(T[:3, 3]), pattern="simple", error="sum_rotation_elements",
+    res = directik.solve(robot, Task.position(T[:3, 3]), pattern="simple", error_function="sum_rotation_elements",
                          tolerance=1e-4, max_time=0.5)
     assert res.success
 

@@ -77,11 +77,11 @@ class BatchPoller {
 ///         that is non-finite or outside the limits by more than Solver's 1e-12 (all checked
 ///         before any thread starts).
 /// @throws Interrupted when control stopped it before every target was solved.
-BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                         const std::vector<Transform>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads = 0, BatchControl* control = nullptr);
 /// The same for any tasks (task.hpp); a pose target T is Task::pose(T).
-BatchResult solve_batch(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                         const std::vector<Task>& tasks, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads = 0, BatchControl* control = nullptr);
 

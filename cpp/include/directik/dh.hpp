@@ -1,10 +1,13 @@
 #pragma once
 /// @file dh.hpp
-/// Denavit–Hartenberg loaders into the one Model form.
+/// Denavit–Hartenberg loaders into the one Robot form.
 
+#include <optional>
+#include <string>
+#include <utility>
 #include <vector>
 
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 namespace directik {
 
@@ -35,11 +38,21 @@ std::vector<Link> links_from_dh(const std::vector<DHRow>& rows, DHConvention con
 /// @throws InvalidArgument when inertias and rows differ in number.
 void inertias_to_link_frames(const std::vector<DHRow>& rows, DHConvention convention, std::vector<Inertia>& inertias);
 
-/// Builds a model from a DH table (see DHRow). Limits as in Model; tool is frame_n_T_flange
-/// in the given convention's frame n.
-Model model_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
-                    Eigen::VectorXd upper, Transform base = Transform::identity(),
-                    Transform tool = Transform::identity(), Vector3 gravity = Vector3(0.0, 0.0, -9.81),
-                    std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+namespace detail {
+/// Robot from a DH table in either convention (Robot::from_modified_dh / from_standard_dh).
+Robot robot_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower,
+                    Eigen::VectorXd upper, Transform base, Transform tool, Vector3 gravity,
+                    std::optional<std::vector<Inertia>> inertias, std::string name);
+}  // namespace detail
+
+/// Deprecated: use Robot::from_modified_dh or Robot::from_standard_dh (kept for one release).
+[[deprecated("use Robot::from_modified_dh or Robot::from_standard_dh")]] inline Robot model_from_dh(
+    const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower, Eigen::VectorXd upper,
+    Transform base = Transform::identity(), Transform tool = Transform::identity(),
+    Vector3 gravity = Vector3(0.0, 0.0, -9.81), std::optional<std::vector<Inertia>> inertias = std::nullopt,
+    std::string name = "robot") {
+  return detail::robot_from_dh(rows, convention, std::move(lower), std::move(upper), base, tool, gravity,
+                               std::move(inertias), std::move(name));
+}
 
 }  // namespace directik

@@ -9,7 +9,7 @@
 #include "directik/error.hpp"
 #include "directik/error_function.hpp"
 #include "directik/kinematics.hpp"
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 #include "directik/model_file.hpp"
 #include "directik/path.hpp"
 #include "directik/patterns.hpp"

@@ -9,10 +9,10 @@
 /// with g(q) the torque that HOLDS the arm against gravity.
 ///
 /// All quantities are per link in its own frame i (the frame after joint i's motion, the one
-/// Model::inertias() is expressed in); frame 0 is the base frame, so gravity enters as the
+/// Robot::inertias() is expressed in); frame 0 is the base frame, so gravity enters as the
 /// base acceleration −base.Rᵀ·gravity. The tool transform carries no mass.
 ///
-/// Every function takes (const Model&, DynamicsWorkspace&, inputs…, outputs…). Inputs are
+/// Every method takes (DynamicsWorkspace&, inputs…, outputs…): robot.inverse_dynamics(ws, q, qd, qdd, tau). Inputs are
 /// validated once at entry (size, finiteness); after that nothing allocates: every buffer
 /// lives in the workspace. A model is shareable across threads; a workspace is not — give
 /// each thread its own.
@@ -21,16 +21,16 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 namespace directik {
 
 /// Every buffer the dynamics algorithms need, allocated once for a given number of joints.
 struct DynamicsWorkspace {
-  /// Empty workspace; call resize() (or use the Model constructor) before use.
+  /// Empty workspace; call resize() (or the constructor taking a Robot) before use.
   DynamicsWorkspace() = default;
-  /// Workspace sized for model.dof() joints.
-  explicit DynamicsWorkspace(const Model& model) { resize(model.dof()); }
+  /// Workspace sized for robot.dof() joints.
+  explicit DynamicsWorkspace(const Robot& robot) { resize(robot.dof()); }
   /// Sizes every buffer for n joints; a no-op when already sized for n.
   void resize(int n);
   /// Number of joints this workspace is sized for.
@@ -51,61 +51,61 @@ struct DynamicsWorkspace {
   Eigen::LLT<Eigen::MatrixXd> llt;  ///< Cholesky factor of M, kept for repeated solves
 };
 
-/// Inverse dynamics by recursive Newton–Euler: τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (eq. 3.39).
-/// @param q, qd, qdd  joint positions (rad | m), velocities, accelerations; n entries each
-/// @param tau         output joint torques / forces (N·m | N), n entries
-/// @throws InvalidArgument on a wrong size or non-finite input, or a workspace of the wrong size
-/// @throws MissingData when the model has no link inertias
-void inverse_dynamics(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                      const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
-                      Eigen::Ref<Eigen::VectorXd> tau);
+// The dynamics are methods of Robot (robot.hpp: inverse_dynamics, bias, gravity_torque,
+// nonlinear_effects, mass_matrix, factorize_mass_matrix, forward_dynamics). The free-function
+// spellings below are kept for one release.
 
-/// Bias torque C(q, q̇) q̇ (Coriolis and centripetal terms; no gravity): RNEA at q̈ = 0, g = 0.
-/// @param q, qd  n entries each;  @param c  output, n entries
-/// @throws InvalidArgument, MissingData as inverse_dynamics
-void bias(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-          const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c);
-
-/// Gravity torque g(q): the torque that holds the arm still against the model's gravity.
-/// @param q  n entries;  @param g  output, n entries
-/// @throws InvalidArgument, MissingData as inverse_dynamics
-void gravity_torque(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                    Eigen::Ref<Eigen::VectorXd> g);
-
-/// Nonlinear effects C(q, q̇) q̇ + g(q) in one RNEA pass (q̈ = 0, with gravity).
-/// @throws InvalidArgument, MissingData as inverse_dynamics
-void nonlinear_effects(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                       const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h);
-
-/// Joint-space inertia matrix M(q) (the source's I*) by the composite-rigid-body algorithm,
-/// O(n²), symmetric.
-/// @param M  output, n x n
-/// @throws InvalidArgument, MissingData as inverse_dynamics
-void mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                 Eigen::Ref<Eigen::MatrixXd> M);
-
-/// Computes M(q) into ws.M and its Cholesky factor into ws.llt.
-/// @return false when M is not numerically positive definite (a joint that moves no inertia)
-/// @throws InvalidArgument, MissingData as inverse_dynamics
-bool factorize_mass_matrix(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q);
-
-/// Forward dynamics q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q)) (eq. 3.40) through the Cholesky factor
-/// of M, which stays in ws.llt (and M in ws.M) for further solves at the same q.
-/// @param q, qd, tau  n entries each;  @param qdd  output, n entries
-/// @return false (qdd set to NaN) when M is not positive definite
-/// @throws InvalidArgument, MissingData as inverse_dynamics
-bool forward_dynamics(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-                      const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
-                      Eigen::Ref<Eigen::VectorXd> qdd);
+/// Deprecated: use robot.inverse_dynamics(ws, q, qd, qdd, tau).
+[[deprecated("use robot.inverse_dynamics(ws, q, qd, qdd, tau)")]] inline void inverse_dynamics(
+    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
+    Eigen::Ref<Eigen::VectorXd> tau) {
+  robot.inverse_dynamics(ws, q, qd, qdd, tau);
+}
+/// Deprecated: use robot.bias(ws, q, qd, c).
+[[deprecated("use robot.bias(ws, q, qd, c)")]] inline void bias(const Robot& robot, DynamicsWorkspace& ws,
+                                                               const Eigen::Ref<const Eigen::VectorXd>& q,
+                                                               const Eigen::Ref<const Eigen::VectorXd>& qd,
+                                                               Eigen::Ref<Eigen::VectorXd> c) {
+  robot.bias(ws, q, qd, c);
+}
+/// Deprecated: use robot.gravity_torque(ws, q, g).
+[[deprecated("use robot.gravity_torque(ws, q, g)")]] inline void gravity_torque(
+    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g) {
+  robot.gravity_torque(ws, q, g);
+}
+/// Deprecated: use robot.nonlinear_effects(ws, q, qd, h).
+[[deprecated("use robot.nonlinear_effects(ws, q, qd, h)")]] inline void nonlinear_effects(
+    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) {
+  robot.nonlinear_effects(ws, q, qd, h);
+}
+/// Deprecated: use robot.mass_matrix(ws, q, M).
+[[deprecated("use robot.mass_matrix(ws, q, M)")]] inline void mass_matrix(
+    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> M) {
+  robot.mass_matrix(ws, q, M);
+}
+/// Deprecated: use robot.factorize_mass_matrix(ws, q).
+[[deprecated("use robot.factorize_mass_matrix(ws, q)")]] inline bool factorize_mass_matrix(
+    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  return robot.factorize_mass_matrix(ws, q);
+}
+/// Deprecated: use robot.forward_dynamics(ws, q, qd, tau, qdd).
+[[deprecated("use robot.forward_dynamics(ws, q, qd, tau, qdd)")]] inline bool forward_dynamics(
+    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
+    Eigen::Ref<Eigen::VectorXd> qdd) {
+  return robot.forward_dynamics(ws, q, qd, tau, qdd);
+}
 
 namespace detail {
 /// Throws MissingData unless the model has inertias, InvalidArgument unless ws fits the model.
-void check_dynamics(const Model& model, const DynamicsWorkspace& ws);
+void check_dynamics(const Robot& robot, const DynamicsWorkspace& ws);
 /// RNEA core without validation. qd / qdd may be null (= zero); gravity on or off.
-void rnea(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
+void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
           const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau);
 /// CRBA core without validation (writes the full symmetric M).
-void crba(const Model& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+void crba(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
           Eigen::Ref<Eigen::MatrixXd> M);
 }  // namespace detail
 

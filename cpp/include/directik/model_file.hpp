@@ -23,23 +23,25 @@
 #include <vector>
 
 #include "directik/dh.hpp"
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 namespace directik {
 
-/// A validated model file, before it becomes a Model (absent optional keys stay empty).
+/// A validated model file, before it becomes a Robot (absent optional keys stay empty).
 struct ModelFile {
   DHConvention convention = DHConvention::Modified;
   std::vector<DHRow> rows;
   std::optional<Eigen::VectorXd> lower, upper;   ///< joint limits; absent = unlimited
-  std::optional<Matrix4> base, tool;             ///< as written (validated as rigid by the Model)
+  std::optional<Matrix4> base, tool;             ///< as written (validated as rigid by the Robot)
   std::optional<Vector3> gravity;                ///< absent = (0, 0, -9.81)
   std::optional<std::vector<Inertia>> inertias;  ///< in the convention's link frames
   std::string name = "robot";
 
-  /// The model this file describes (model_from_dh with the file's values).
-  /// @throws InvalidArgument as model_from_dh
-  Model model() const;
+  /// The robot this file describes (Robot::from_modified_dh / from_standard_dh with the file's values).
+  /// @throws InvalidArgument as those
+  Robot robot() const;
+  /// Deprecated: use robot() (kept for one release).
+  [[deprecated("use ModelFile::robot()")]] Robot model() const { return robot(); }
 };
 
 /// Parses and validates model-file JSON text. `source` names it in messages ("model file 'x.json'").
@@ -51,8 +53,8 @@ ModelFile parse_model_file(const std::string& json_text, const std::string& sour
 /// @throws InvalidArgument on an unreadable file, malformed JSON or a schema violation
 ModelFile read_model_file(const std::string& path);
 
-/// Loads a model file into a Model: read_model_file(path).model().
-/// @throws InvalidArgument as read_model_file and model_from_dh
-Model load_model_file(const std::string& path);
+/// Loads a model file into a Robot: read_model_file(path).robot() (also Robot::from_file).
+/// @throws InvalidArgument as read_model_file and ModelFile::robot
+Robot load_model_file(const std::string& path);
 
 }  // namespace directik

@@ -30,11 +30,11 @@ struct PathResult {
 /// @throws InvalidArgument on a null model, invalid options, max_joint_step, or a seed of the
 ///         wrong size, non-finite or outside the limits (by more than Solver's 1e-12).
 /// @throws Interrupted when control (optional; see BatchControl) stopped it before the last point.
-PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                       const std::vector<Transform>& targets, const Eigen::Ref<const Eigen::VectorXd>& seed,
                       double max_joint_step, BatchControl* control = nullptr);
 /// The same along any tasks (task.hpp).
-PathResult solve_path(const std::shared_ptr<const Model>& model, const SolverOptions& options,
+PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                       const std::vector<Task>& tasks, const Eigen::Ref<const Eigen::VectorXd>& seed,
                       double max_joint_step, BatchControl* control = nullptr);
 

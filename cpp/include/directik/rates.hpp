@@ -27,7 +27,7 @@
 ///
 /// Rank: the number of singular values above kRankTolerance · σ_max (σ_max the largest). A task
 /// with rank < task dimension is singular: with damping λ = 0 the call returns
-/// RateStatus::Singular, fills its outputs with NaN and reports the rank and the smallest
+/// RateStatus::SingularJacobian, fills its outputs with NaN and reports the rank and the smallest
 /// singular value. With λ > 0 it returns the damped least-squares solution
 /// y = Aᵀ(AAᵀ + λ²I)⁻¹ b = V diag(σ/(σ² + λ²)) Uᵀ b, finite at any configuration.
 ///
@@ -54,8 +54,11 @@ inline constexpr double kFastPathMinRatio = 1e-3;
 
 /// Outcome of a rate-level solve.
 enum class RateStatus {
-  Ok,       ///< full-rank task (or damped): outputs are the solution
-  Singular  ///< undamped and rank-deficient task Jacobian: outputs are NaN
+  Ok,                ///< full-rank task (or damped): outputs are the solution
+  SingularJacobian,  ///< undamped and rank-deficient task Jacobian: outputs are NaN (Python raises
+                     ///< SingularJacobianError)
+  /// Deprecated: use SingularJacobian (kept for one release).
+  Singular [[deprecated("use RateStatus::SingularJacobian")]] = SingularJacobian
 };
 
 /// Status plus the decomposition facts of the (weighted) task Jacobian A.
@@ -71,8 +74,8 @@ struct RateInfo {
 /// matrix and its SVD, per task dimension (3 and 6) so switching task sizes does not allocate.
 struct RateWorkspace {
   RateWorkspace() = default;
-  /// Workspace sized for model.dof() joints.
-  explicit RateWorkspace(const Model& model) { resize(model.dof()); }
+  /// Workspace sized for robot.dof() joints.
+  explicit RateWorkspace(const Robot& robot) { resize(robot.dof()); }
   /// Sizes every buffer for n joints; a no-op when already sized for n.
   void resize(int n);
   int dof() const { return dyn.n; }
@@ -107,14 +110,14 @@ struct RateWorkspace {
 /// @param damping  λ ≥ 0; 0 = exact (fails at singularities)
 /// @param qd       output joint velocities, n entries
 /// @throws InvalidArgument on wrong sizes, non-finite values, negative or non-finite damping
-RateInfo min_joint_speed(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_speed(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& xd, double damping, Eigen::Ref<Eigen::VectorXd> qd);
 
 /// Minimum kinetic energy ½q̇ᵀM(q)q̇: q̇ = M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹ẋ (eq. 3.27); damped: (JM⁻¹Jᵀ + λ²I).
 /// Parameters as min_joint_speed.
 /// @throws InvalidArgument as min_joint_speed, or when M(q) is not positive definite
 /// @throws MissingData when the model has no inertias
-RateInfo min_kinetic_energy(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_kinetic_energy(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& xd, double damping,
                             Eigen::Ref<Eigen::VectorXd> qd);
 
@@ -123,7 +126,7 @@ RateInfo min_kinetic_energy(const Model& model, RateWorkspace& ws, const Eigen::
 /// @param xdd  task acceleration, 6 ([a; α], classical, world frame) or 3 (a only)
 /// @param qdd  output joint accelerations, n entries
 /// @throws InvalidArgument as min_joint_speed
-RateInfo min_joint_acceleration(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_acceleration(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& qd,
                                 const Eigen::Ref<const Eigen::VectorXd>& xdd, double damping,
                                 Eigen::Ref<Eigen::VectorXd> qdd);
@@ -133,7 +136,7 @@ RateInfo min_joint_acceleration(const Model& model, RateWorkspace& ws, const Eig
 /// @param tau  output joint torques, n entries
 /// @param qdd  output resulting joint accelerations M⁻¹(τ − c − g), n entries
 /// @throws InvalidArgument as min_kinetic_energy;  @throws MissingData without inertias
-RateInfo min_joint_torque(const Model& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_torque(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                           const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& xdd,
                           double damping, Eigen::Ref<Eigen::VectorXd> tau, Eigen::Ref<Eigen::VectorXd> qdd);
 

@@ -8,12 +8,13 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "directik/detail/search_workspace.hpp"
 #include "directik/kinematics.hpp"
 #include "directik/error_function.hpp"
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 #include "directik/patterns.hpp"
 #include "directik/task.hpp"
 
@@ -74,11 +75,20 @@ enum class Status {
   Interrupted,    ///< stopped through the stop flag (set_stop_flag), e.g. on Ctrl-C
 };
 
+// The deprecated members below warn where user code names them, not where the struct's implicit
+// copy and move are generated.
+#if defined(__GNUC__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
+#elif defined(_MSC_VER)
+#pragma warning(push)
+#pragma warning(disable : 4996)
+#endif
 /// Solver options. Defaults were chosen on the peer protocol (see README / benchmarks).
 struct SolverOptions {
   Pattern pattern = Pattern::ExactCoordinate;   ///< exploration pattern
   Decision decision = Decision::PatternMove;    ///< decision rule
-  ErrorFunction error = ErrorFunction::Squared; ///< error function (ExactCoordinate needs Squared)
+  ErrorFunction error_function = ErrorFunction::Squared; ///< error function (ExactCoordinate needs Squared)
   /// SEARCH step of the exact-coordinate search (the tree patterns are the source's pure polls).
   SearchStep search_step = SearchStep::Curvature;
   /// Each start begins with sweeps alone (cheap while they cut the error fast); the SEARCH step
@@ -107,14 +117,25 @@ struct SolverOptions {
   long max_evaluations = 100000000;  ///< evaluation budget over all starts
   long max_iterations = 100000000;   ///< iteration budget over all starts
   double max_time = 0.02;          ///< wall-clock budget (s)
-  int restarts = 1000;             ///< new starts allowed after the first (random restarts or annealing moves)
+  int max_restarts = 1000;         ///< new starts allowed after the first (random restarts or annealing moves)
   Strategy strategy = Strategy::Restarts;  ///< how a new start is chosen
   double annealing_step = 0.3;     ///< Annealing: largest move, as a fraction of each joint's range
   double annealing_cooling = 0.8;  ///< Annealing: temperature factor per new start
   Objective objective = Objective::First;  ///< what the remaining freedom is used for
   Eigen::VectorXd objective_weights;       ///< Distance: per-joint weights w_i >= 0 (empty: all 1)
   std::uint64_t rng_seed = 0;      ///< seed of the restart generator (same seed -> same result)
+
+  // Old names, kept for one release: when set, the Solver takes them over (and clears them).
+  /// Deprecated: use error_function (SolveResult::error is the error value, a number).
+  [[deprecated("use SolverOptions::error_function")]] std::optional<ErrorFunction> error;
+  /// Deprecated: use max_restarts (SolveResult::restarts is the count used).
+  [[deprecated("use SolverOptions::max_restarts")]] std::optional<int> restarts;
 };
+#if defined(__GNUC__)
+#pragma GCC diagnostic pop
+#elif defined(_MSC_VER)
+#pragma warning(pop)
+#endif
 
 /// Outcome of one solve.
 struct SolveResult {
@@ -137,14 +158,14 @@ struct SolveResult {
 
 /// Direct-search IK solver for one model. Owns its workspace (allocated in the constructor);
 /// solve() allocates nothing except in the by-value overload's result. Not thread-safe: use
-/// one Solver per thread (the Model may be shared); a solve that overlaps another on the same
+/// one Solver per thread (the Robot may be shared); a solve that overlaps another on the same
 /// Solver throws InvalidArgument instead of racing on the workspace.
 class Solver {
  public:
   /// @throws InvalidArgument on invalid options (non-positive tolerance, contraction outside (0, 1),
   ///         expansion < 1, a tree pattern above its joint count limit, ExactCoordinate without the
   ///         squared error, negative budgets, ...).
-  Solver(std::shared_ptr<const Model> model, const SolverOptions& options = SolverOptions());
+  Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options = SolverOptions());
 
   /// Solves for the flange pose target (world frame) from seed (size n, within limits).
   /// @throws InvalidArgument on a wrong-size, non-finite or out-of-limits seed.
@@ -164,7 +185,9 @@ class Solver {
   void set_stop_flag(const std::atomic<bool>* flag) { stop_ = flag; }
 
   const SolverOptions& options() const { return options_; }
-  const Model& model() const { return *model_; }
+  const Robot& robot() const { return *model_; }
+  /// Deprecated: use robot() (kept for one release).
+  [[deprecated("use Solver::robot()")]] const Robot& model() const { return robot(); }
   /// The orientation scale c in use (m per rad), the automatic one resolved.
   double orientation_scale() const { return c_; }
   /// Value of the error function at q for target (the quantity the search minimises).
@@ -188,7 +211,7 @@ class Solver {
   void compute_scale(const Eigen::VectorXd& q);
   Status budget_status(const Attempt& a) const;
 
-  std::shared_ptr<const Model> model_;
+  std::shared_ptr<const Robot> model_;
   SolverOptions options_;
   double c_ = 0.2;
   double length_ = 1.0;

@@ -4,7 +4,7 @@
 /// bounds), a position only, or a position and one pointing axis. Every solver entry point that
 /// takes a target pose also takes a Task; a pose T means Task::pose(T).
 
-#include "directik/error_function.hpp"
+#include "directik/detail/error_target.hpp"
 #include "directik/transform.hpp"
 
 #include <vector>

@@ -11,6 +11,8 @@ using Matrix4 = Eigen::Matrix4d;
 using Matrix3 = Eigen::Matrix3d;
 using Vector3 = Eigen::Vector3d;
 using Vector6 = Eigen::Matrix<double, 6, 1>;
+using Matrix6Xd = Eigen::Matrix<double, 6, Eigen::Dynamic>;
+using RowMatrixXd = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 
 /// Largest orthonormality defect max|R^T R - I| of a pose's rotation block that is accepted (and
 /// projected onto SO(3)) wherever a pose enters the library: float32 round-off of a rotation

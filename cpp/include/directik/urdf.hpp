@@ -1,6 +1,6 @@
 #pragma once
 /// @file urdf.hpp
-/// URDF loader: the serial chain between two links of a URDF, in the one Model form.
+/// URDF loader: the serial chain between two links of a URDF, in the one Robot form.
 ///
 /// Each moving joint (revolute, continuous, prismatic) becomes one Link whose fixed transform is
 /// (everything since the previous moving joint) · origin · R_axis, where R_axis turns local z
@@ -38,7 +38,7 @@
 #include <string>
 #include <vector>
 
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 namespace directik {
 
@@ -49,7 +49,7 @@ namespace directik {
 /// @param tip_link     the chain's last link: its frame is the flange
 /// @param warnings     when not null, receives one message per warning (see above)
 /// @throws InvalidArgument as described above
-Model load_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+Robot load_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
                 std::vector<std::string>* warnings = nullptr);
 
 }  // namespace directik

@@ -6,8 +6,8 @@
 #include <Eigen/Core>
 #include <vector>
 
-#include "directik/error_function.hpp"
-#include "directik/model.hpp"
+#include "directik/detail/error_target.hpp"
+#include "directik/robot.hpp"
 
 namespace directik::detail {
 
@@ -20,8 +20,8 @@ struct PointError {
 
 /// Work buffers for the search on one model.
 struct SearchWorkspace {
-  explicit SearchWorkspace(const Model& model)
-      : n(model.dof()),
+  explicit SearchWorkspace(const Robot& robot)
+      : n(robot.dof()),
         before(static_cast<std::size_t>(n)),
         after(static_cast<std::size_t>(n)),
         stack(static_cast<std::size_t>(n)),
@@ -49,7 +49,7 @@ struct SearchWorkspace {
         hessian(n, n),
         damped(n, n),
         cholesky(n) {
-    for (int i = 0; i < n; ++i) continuous[static_cast<std::size_t>(i)] = model.is_continuous(i) ? 1 : 0;
+    for (int i = 0; i < n; ++i) continuous[static_cast<std::size_t>(i)] = robot.is_continuous(i) ? 1 : 0;
     // A computed factorisation: Eigen's LLT leaves its status uninitialised until compute(), and
     // copying or moving a Solver (std::vector<Solver>) copies it (UBSan).
     hessian.setIdentity();

@@ -9,7 +9,7 @@
 #include <string>
 
 #include "directik/error.hpp"
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 namespace directik::detail {
 
@@ -20,10 +20,10 @@ inline constexpr double kSeedLimitSlack = 1e-12;
 /// Throws InvalidArgument("<what>: expected joint i within [lo, hi], got v") for the first joint
 /// (1-based, as Solver::solve reports it) outside its limits by more than kSeedLimitSlack, and for
 /// a wrong size or a non-finite value.
-inline void check_seed(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& seed, const std::string& what) {
-  model.check_configuration(seed, what.c_str());
-  for (int i = 0; i < model.dof(); ++i) {
-    const double lo = model.lower()[i], hi = model.upper()[i];
+inline void check_seed(const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& seed, const std::string& what) {
+  robot.check_configuration(seed, what.c_str());
+  for (int i = 0; i < robot.dof(); ++i) {
+    const double lo = robot.lower()[i], hi = robot.upper()[i];
     if (seed[i] < lo - kSeedLimitSlack || seed[i] > hi + kSeedLimitSlack) {
       char buf[160];
       std::snprintf(buf, sizeof buf, ": expected joint %d within [%g, %g], got %.17g", i + 1, lo, hi, seed[i]);

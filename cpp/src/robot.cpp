@@ -1,4 +1,4 @@
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
@@ -84,7 +84,7 @@ std::string inertia_problem(const Inertia& I) {
   return {};
 }
 
-void throw_missing_inertias(const Model& model) {
+void throw_missing_inertias(const Robot& model) {
   if (!model.inertia_problem().empty()) {
     throw MissingData("model '" + model.name() + "' has no usable link inertias (dynamics needs them; kinematics and IK "
                       "do not): " + model.inertia_problem());
@@ -94,7 +94,7 @@ void throw_missing_inertias(const Model& model) {
 
 }  // namespace detail
 
-Model::Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
+Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
              Transform tool, Vector3 gravity, std::optional<std::vector<Inertia>> inertias, std::string name)
     : links_(std::move(links)),
       lower_(std::move(lower)),
@@ -150,17 +150,17 @@ Model::Model(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
   }
 }
 
-const std::vector<Inertia>& Model::inertias() const {
+const std::vector<Inertia>& Robot::inertias() const {
   if (!inertias_) detail::throw_missing_inertias(*this);
   return *inertias_;
 }
 
-bool Model::is_continuous(int i) const {
+bool Robot::is_continuous(int i) const {
   return links_[static_cast<std::size_t>(i)].type == JointType::Revolute && !std::isfinite(lower_[i]) &&
          !std::isfinite(upper_[i]);
 }
 
-std::pair<double, double> Model::sample_interval(int i) const {
+std::pair<double, double> Robot::sample_interval(int i) const {
   const double lo = lower_[i], hi = upper_[i];
   if (std::isfinite(lo) && std::isfinite(hi)) return {lo, hi};
   // Unlimited sides: one turn for a revolute joint, one metre for a prismatic one.
@@ -170,7 +170,7 @@ std::pair<double, double> Model::sample_interval(int i) const {
   return {-0.5 * span, 0.5 * span};
 }
 
-Eigen::VectorXd Model::mid_configuration() const {
+Eigen::VectorXd Robot::mid_configuration() const {
   Eigen::VectorXd q(dof());
   for (int i = 0; i < dof(); ++i) {
     const bool lo = std::isfinite(lower_[i]), hi = std::isfinite(upper_[i]);
@@ -179,12 +179,12 @@ Eigen::VectorXd Model::mid_configuration() const {
   return q;
 }
 
-void Model::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what) const {
+void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what) const {
   detail::check_size(what, dof(), q.size());
   detail::check_finite(what, q.data(), q.size());
 }
 
-bool Model::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol) const {
+bool Robot::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol) const {
   for (int i = 0; i < dof(); ++i) {
     if (q[i] < lower_[i] - tol || q[i] > upper_[i] + tol) return false;
   }

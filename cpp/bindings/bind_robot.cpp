@@ -1,11 +1,11 @@
-// Model, Link, Inertia, JointType and the DH conversion.
+// Robot, Link, Inertia, JointType and the DH conversion.
 
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "directik/dh.hpp"
-#include "directik/model.hpp"
+#include "directik/robot.hpp"
 
 namespace directik::bindings {
 
@@ -32,7 +32,7 @@ Transform transform_or_identity(const py::object& obj, const char* what) {
 
 }  // namespace
 
-void bind_model(py::module_& m) {
+void bind_robot(py::module_& m) {
   py::enum_<JointType>(m, "JointType", "Joint motion about/along the link's local z axis.")
       .value("Revolute", JointType::Revolute, "rotation about z by q (rad)")
       .value("Prismatic", JointType::Prismatic, "translation along z by q (m)");
@@ -98,8 +98,8 @@ void bind_model(py::module_& m) {
       py::arg("rows"), py::arg("convention"), py::arg("inertias"),
       "Link inertias given in the convention's DH frames, re-expressed in the model's link frames.");
 
-  py::class_<Model, std::shared_ptr<Model>>(
-      m, "Model",
+  py::class_<Robot, std::shared_ptr<Robot>>(
+      m, "Robot",
       "Immutable serial-chain robot model (shareable across threads).\n\n"
       "Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.")
       .def(py::init([](std::vector<Link> links, const py::object& lower, const py::object& upper,
@@ -111,7 +111,7 @@ void bind_model(py::module_& m) {
                DoubleArray ga = DoubleArray::ensure(gravity);
                g = to_vector(ga, 3, "gravity");
              }
-             auto model = std::make_shared<Model>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
+             auto model = std::make_shared<Robot>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
                                                   limits_or(upper, n, INFINITY, "upper limits"),
                                                   transform_or_identity(base, "base transform"),
                                                   transform_or_identity(tool, "tool transform"), g,
@@ -129,39 +129,39 @@ void bind_model(py::module_& m) {
            "inertias : list[Inertia] or None\n    One per link, in the link frames.\nname : str\n\n"
            "Raises\n------\nInvalidArgumentError\n    Empty chain, size mismatch, NaN, lower > upper, non-rigid transform.\n\n"
            "Warns\n-----\nModelWarning\n    Link inertias unusable for dynamics (the model still serves kinematics and IK).")
-      .def(py::init([](const Model& model) { return std::make_shared<Model>(model); }), py::arg("model"),
+      .def(py::init([](const Robot& model) { return std::make_shared<Robot>(model); }), py::arg("model"),
            "A copy of a model (Robot(model) wraps what the loaders return).")
-      .def_property_readonly("dof", &Model::dof, "Number of joints n.")
-      .def_property_readonly("name", &Model::name, "Display name.")
-      .def_property_readonly("lower", [](const Model& mo) { return Eigen::VectorXd(mo.lower()); },
+      .def_property_readonly("dof", &Robot::dof, "Number of joints n.")
+      .def_property_readonly("name", &Robot::name, "Display name.")
+      .def_property_readonly("lower", [](const Robot& mo) { return Eigen::VectorXd(mo.lower()); },
                              "(n,) lower joint limits (-inf for unlimited).")
-      .def_property_readonly("upper", [](const Model& mo) { return Eigen::VectorXd(mo.upper()); },
+      .def_property_readonly("upper", [](const Robot& mo) { return Eigen::VectorXd(mo.upper()); },
                              "(n,) upper joint limits (+inf for unlimited).")
-      .def_property_readonly("base", [](const Model& mo) { return to_array(mo.base()); }, "(4, 4) world_T_frame0.")
-      .def_property_readonly("tool", [](const Model& mo) { return to_array(mo.tool()); }, "(4, 4) frame_n_T_flange.")
-      .def_property_readonly("gravity", [](const Model& mo) { return Eigen::Vector3d(mo.gravity()); },
+      .def_property_readonly("base", [](const Robot& mo) { return to_array(mo.base()); }, "(4, 4) world_T_frame0.")
+      .def_property_readonly("tool", [](const Robot& mo) { return to_array(mo.tool()); }, "(4, 4) frame_n_T_flange.")
+      .def_property_readonly("gravity", [](const Robot& mo) { return Eigen::Vector3d(mo.gravity()); },
                              "(3,) gravity in the world frame (m/s^2).")
-      .def_property_readonly("links", &Model::links, "The links of the chain.")
-      .def_property_readonly("joint_types", [](const Model& mo) {
+      .def_property_readonly("links", &Robot::links, "The links of the chain.")
+      .def_property_readonly("joint_types", [](const Robot& mo) {
         std::vector<JointType> t;
         for (const Link& l : mo.links()) t.push_back(l.type);
         return t;
       }, "Joint type per joint.")
-      .def_property_readonly("joint_names", [](const Model& mo) {
+      .def_property_readonly("joint_names", [](const Robot& mo) {
         std::vector<std::string> t;
         for (const Link& l : mo.links()) t.push_back(l.joint_name);
         return t;
       }, "Joint name per joint.")
-      .def_property_readonly("has_inertias", &Model::has_inertias, "True when usable link inertias are present.")
-      .def_property_readonly("inertia_problem", &Model::inertia_problem,
+      .def_property_readonly("has_inertias", &Robot::has_inertias, "True when usable link inertias are present.")
+      .def_property_readonly("inertia_problem", &Robot::inertia_problem,
                              "Why the given link inertias are unusable for dynamics ('' when usable or absent).")
-      .def_property_readonly("inertias", [](const Model& mo) -> py::object {
+      .def_property_readonly("inertias", [](const Robot& mo) -> py::object {
         if (!mo.has_inertias()) return py::none();
         return py::cast(mo.inertias());
       }, "Link inertias (list[Inertia]) or None.")
-      .def("mid_configuration", &Model::mid_configuration,
+      .def("mid_configuration", &Robot::mid_configuration,
            "Mid-point of the joint limits (0 for unlimited joints): the default IK seed.")
-      .def("within_limits", [](const Model& mo, const DoubleArray& q, double tol) {
+      .def("within_limits", [](const Robot& mo, const DoubleArray& q, double tol) {
         return mo.within_limits(to_vector(q, mo.dof(), "q"), tol);
       }, py::arg("q"), py::arg("tol") = 0.0, "True when lower - tol <= q <= upper + tol.");
 }

@@ -1,0 +1,201 @@
+#pragma once
+/// @file robot.hpp
+/// The one robot representation: a serial chain of links, each a fixed rigid transform
+/// followed by one joint motion about/along its local z axis. Loaders (modified DH,
+/// standard DH, URDF, model files) all produce this form; nothing downstream knows
+/// which was used.
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "directik/detail/link_form.hpp"
+#include "directik/transform.hpp"
+
+namespace directik {
+
+/// Joint motion type. Revolute: rotation about local z by q (rad). Prismatic:
+/// translation along local z by q (m).
+enum class JointType { Revolute, Prismatic };
+
+/// One link of the chain: frame i = frame (i-1) * fixed * Motion(q_i).
+struct Link {
+  Transform fixed;                         ///< rigid transform from frame i-1 (after joint i-1)
+  JointType type = JointType::Revolute;    ///< motion of joint i about/along local z
+  std::string joint_name;                  ///< optional name (URDF joint name, "q1", ...)
+};
+
+/// Rigid-body inertia of one link, expressed in that link's frame (frame i, after joint i).
+struct Inertia {
+  double mass = 0.0;                              ///< kg
+  Vector3 com = Vector3::Zero();                  ///< centre of mass in frame i (m)
+  Matrix3 inertia_com = Matrix3::Zero();          ///< 3x3 inertia about the COM, axes of frame i (kg m^2)
+};
+
+namespace detail {
+/// Relative tolerance of the inertia checks (see inertia_problem).
+inline constexpr double kInertiaTolerance = 1e-9;
+
+/// Why a rigid-body inertia cannot be used for dynamics, or "" when it can. The rule: mass and
+/// every entry finite, mass >= 0, and the inertia about the COM symmetric and positive
+/// semi-definite to within kInertiaTolerance * s, where s is the body's inertia scale
+/// s = max(largest |principal moment|, m |com|^2, m (1 mm)^2) - the size of the inertia the
+/// joint feels about the link frame origin (parallel-axis term included), with the mass spread
+/// over at least a millimetre. Round-off in a file (-5e-20 against s = 5e-4) is zero; a tensor
+/// that is negative on the scale of the body is not. The triangle inequality between principal
+/// moments is not required: the dynamics (RNEA, CRBA) need only m >= 0 and a positive
+/// semi-definite tensor, and published models lump rotor inertia about the joint axis into the
+/// link and break it (the PUMA 560's links 1 and 3).
+std::string inertia_problem(const Inertia& inertia);
+
+}  // namespace detail
+
+struct DynamicsWorkspace;
+struct DHRow;
+
+/// A serial robot: immutable, shareable across threads (the one model representation; Python
+/// `directik.Robot`).
+///
+/// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(q_i)) * tool.
+/// Joint limits: lower <= q <= upper; a continuous joint has lower = -inf, upper = +inf.
+class Robot {
+ public:
+  /// Builds and validates a model.
+  /// @param links    the chain, at least one link
+  /// @param lower    lower joint limits, size n (-inf allowed for continuous joints)
+  /// @param upper    upper joint limits, size n (+inf allowed)
+  /// @param base     world_T_frame0
+  /// @param tool     frame_n_T_flange
+  /// @param gravity  gravity acceleration in the world frame (m/s^2)
+  /// @param inertias optional link inertias, size n when given
+  /// @param name     display name
+  /// @throws InvalidArgument on an empty chain, size mismatch (inertias included), NaN, lower > upper,
+  ///         a translation over 1e6 m or a non-rigid transform.
+  /// Unusable link inertias (see detail::inertia_problem) do not throw: the model is built for
+  /// kinematics and IK, has_inertias() is false, inertia_problem() says which link and why, and
+  /// every dynamics function throws MissingData with that message.
+  Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper,
+        Transform base = Transform::identity(), Transform tool = Transform::identity(),
+        Vector3 gravity = Vector3(0.0, 0.0, -9.81),
+        std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+
+  // Loaders: the names of Python's Robot.from_* (dh.cpp, urdf.cpp, model_file.cpp). Each
+  // throws InvalidArgument with the reason (malformed table or file, missing link, ...).
+
+  /// Robot from Craig's modified DH table (dh.hpp: DHRow); tool is frame_n_T_flange.
+  static Robot from_modified_dh(const std::vector<DHRow>& rows, Eigen::VectorXd lower, Eigen::VectorXd upper,
+                                Transform base = Transform::identity(), Transform tool = Transform::identity(),
+                                Vector3 gravity = Vector3(0.0, 0.0, -9.81),
+                                std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+  /// Robot from a standard (distal) DH table; tool is relative to the distal frame n, inertias
+  /// are given in the distal frames.
+  static Robot from_standard_dh(const std::vector<DHRow>& rows, Eigen::VectorXd lower, Eigen::VectorXd upper,
+                                Transform base = Transform::identity(), Transform tool = Transform::identity(),
+                                Vector3 gravity = Vector3(0.0, 0.0, -9.81),
+                                std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+  /// Robot from the chain base_link -> tip_link of a URDF (path or XML text): load_urdf in urdf.hpp.
+  static Robot from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+                         std::vector<std::string>* warnings = nullptr);
+  /// Robot from a directik model file (JSON): load_model_file in model_file.hpp.
+  static Robot from_file(const std::string& path);
+
+  /// Number of joints n.
+  int dof() const { return static_cast<int>(links_.size()); }
+  const std::vector<Link>& links() const { return links_; }
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  const Transform& base() const { return base_; }
+  const Transform& tool() const { return tool_; }
+  const Vector3& gravity() const { return gravity_; }
+  /// True when the model has usable link inertias (dynamics can run).
+  bool has_inertias() const { return inertias_.has_value(); }
+  /// Why the link inertias given to the constructor are unusable for dynamics ("inertia of link 2
+  /// (joint 'j2'): expected ..."); empty when they are usable or none were given.
+  const std::string& inertia_problem() const { return inertia_problem_; }
+  /// Link inertias; throws MissingData (naming the link when they were unusable) when the model has none.
+  const std::vector<Inertia>& inertias() const;
+  const std::string& name() const { return name_; }
+  /// True when joint i is revolute with no finite limits (it wraps to (-pi, pi]).
+  bool is_continuous(int i) const;
+  /// Finite interval that random restarts draw joint i from: its limits where both are
+  /// finite, otherwise one turn (revolute) or one metre (prismatic) next to the finite limit,
+  /// or centred on 0 when the joint has none.
+  std::pair<double, double> sample_interval(int i) const;
+  /// Mid-point of the limits — the default IK seed: the finite limit of a one-sided joint, 0 for
+  /// a joint with neither limit.
+  Eigen::VectorXd mid_configuration() const;
+  /// Throws InvalidArgument if q has the wrong size or is not finite.
+  void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what = "q") const;
+  /// True when every q_i lies in [lower_i - tol, upper_i + tol].
+  bool within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol = 0.0) const;
+
+  // Kinematics (kinematics.cpp). Allocation-free: q is not validated here (the API edge does:
+  // check_configuration); it must have dof() entries.
+
+  /// Flange pose T_base_flange(q) (world frame = the frame base is expressed in).
+  Transform fk(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// All frames: frames[0] = base, frames[i] = frame of link i after joint i (i = 1..n),
+  /// frames[n+1] = flange. frames must hold n + 2 entries.
+  void link_frames(const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) const;
+  /// Geometric Jacobian of the flange origin in the world frame, rows [v; omega], 6 x n (see
+  /// docs/architecture.md): revolute column [z_i x (p_e - p_i); z_i], prismatic [z_i; 0].
+  void jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const;
+  /// J̇(q, q̇)·q̇: classical linear acceleration of the flange origin and angular acceleration
+  /// at q̈ = 0, world frame, rows [a; alpha].
+  Vector6 jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) const;
+
+  // Dynamics (dynamics.hpp for DynamicsWorkspace and the conventions). Inputs are validated
+  // (size, finiteness); nothing allocates: every buffer lives in the workspace, one per thread.
+  // Each throws InvalidArgument on a wrong size or non-finite input or a workspace of the wrong
+  // size, and MissingData when the robot has no usable link inertias.
+
+  /// Inverse dynamics by recursive Newton–Euler: tau = M(q) q̈ + C(q, q̇) q̇ + g(q).
+  /// @param q, qd, qdd  joint positions (rad | m), velocities, accelerations; n entries each
+  /// @param tau         output joint torques / forces (N·m | N), n entries
+  void inverse_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
+                        Eigen::Ref<Eigen::VectorXd> tau) const;
+  /// Bias torque C(q, q̇) q̇ (Coriolis and centripetal terms; no gravity): RNEA at q̈ = 0, g = 0.
+  void bias(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+            const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) const;
+  /// Gravity torque g(q): the torque that holds the arm still against the robot's gravity.
+  void gravity_torque(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                      Eigen::Ref<Eigen::VectorXd> g) const;
+  /// Nonlinear effects C(q, q̇) q̇ + g(q) in one RNEA pass (q̈ = 0, with gravity).
+  void nonlinear_effects(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                         const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) const;
+  /// Joint-space inertia matrix M(q) by the composite-rigid-body algorithm, O(n²), symmetric (n x n).
+  void mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                   Eigen::Ref<Eigen::MatrixXd> M) const;
+  /// Computes M(q) into ws.M and its Cholesky factor into ws.llt.
+  /// @return false when M is not numerically positive definite (a joint that moves no inertia)
+  bool factorize_mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  /// Forward dynamics q̈ = M(q)⁻¹ (tau − C(q, q̇) q̇ − g(q)) through the Cholesky factor of M, which
+  /// stays in ws.llt (and M in ws.M) for further solves at the same q.
+  /// @return false (qdd set to NaN) when M is not positive definite
+  bool forward_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                        const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
+                        Eigen::Ref<Eigen::VectorXd> qdd) const;
+
+ private:
+  friend struct detail::RobotAccess;
+  std::vector<Link> links_;
+  Eigen::VectorXd lower_, upper_;
+  Transform base_, tool_;
+  Vector3 gravity_;
+  std::optional<std::vector<Inertia>> inertias_;
+  std::string inertia_problem_;
+  std::string name_;
+  std::vector<detail::LinkForm> forms_;  // cached from links_ (see detail::LinkForm)
+  bool base_identity_ = false, tool_identity_ = false;
+};
+
+namespace detail {
+/// Throws MissingData for a model without usable inertias: "model 'x' has no link inertias ..."
+/// or, when they were unusable, "model 'x' has no usable link inertias ...: <inertia_problem()>".
+[[noreturn]] void throw_missing_inertias(const Robot& robot);
+}  // namespace detail
+
+}  // namespace directik
