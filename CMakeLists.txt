@@ -18,7 +18,7 @@ if(NOT TARGET Eigen3::Eigen)
   find_package(Eigen3 3.4 CONFIG REQUIRED)
 endif()
 
-# Model loaders: TinyXML-2 parses URDF (linked, so exported as a dependency of the installed
+# Robot loaders: TinyXML-2 parses URDF (linked, so exported as a dependency of the installed
 # package), nlohmann/json parses model files (header-only, private to the build).
 find_package(tinyxml2 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)

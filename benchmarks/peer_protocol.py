@@ -121,7 +121,7 @@ def exploration_cost(ns=range(2, 9)):
             rng = np.random.default_rng(n)
             target = robot.fk(rng.uniform(-2, 2, n))
             r = [directik.solve(robot, target, pattern=pattern, decision="steepest_descent",
-                                max_iterations=k, restarts=0, tolerance=1e-12) for k in (1, 2)]
+                                max_iterations=k, max_restarts=0, tolerance=1e-12) for k in (1, 2)]
             evals.append(r[1].evaluations - r[0].evaluations)
             prods.append(getattr(r[1], "link_products", np.nan) - getattr(r[0], "link_products", np.nan))
         out[pattern] = (list(ns), evals, prods)

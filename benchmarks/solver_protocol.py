@@ -33,8 +33,8 @@ CONFIGS = {
     "exact/steepest": {"decision": "steepest_descent"},
     "exact/opportunistic": {"decision": "opportunistic"},
     "simple/pattern_move": {"pattern": "simple", "decision": "pattern_move"},
-    "simple/pattern_move/sum9": {"pattern": "simple", "decision": "pattern_move", "error": "sum_rotation_elements"},
-    "simple/pattern_move/xyz": {"pattern": "simple", "decision": "pattern_move", "error": "sum_xyz_angles"},
+    "simple/pattern_move/sum9": {"pattern": "simple", "decision": "pattern_move", "error_function": "sum_rotation_elements"},
+    "simple/pattern_move/xyz": {"pattern": "simple", "decision": "pattern_move", "error_function": "sum_xyz_angles"},
 }
 
 

@@ -41,7 +41,7 @@ def test_exploration_cost(benchmark, pattern, n, kind):
     rng = np.random.default_rng(n)
     q0, q1 = rng.uniform(-1, 1, size=(2, n))
     T = robot.fk(q1)
-    solver = directik.Solver(robot, pattern=pattern, decision="steepest_descent", max_iterations=1, restarts=0)
+    solver = directik.Solver(robot, pattern=pattern, decision="steepest_descent", max_iterations=1, max_restarts=0)
     benchmark.group = f"exploration-{pattern}"
     res = benchmark(solver.solve, T, q0)
     trials = res.evaluations - 1
@@ -81,7 +81,7 @@ def test_time_budget_overshoot(benchmark, max_time):
     robot = directik.robots.load("puma560")
     T = robot.fk(robot.mid_configuration())
     T[:3, 3] += 5.0  # out of reach: every solve runs for its whole budget
-    solver = directik.Solver(robot, max_time=max_time, restarts=10**6)
+    solver = directik.Solver(robot, max_time=max_time, max_restarts=10**6)
     benchmark.group = "time-budget"
     res = benchmark.pedantic(solver.solve, args=(T,), rounds=3, iterations=1)
     assert res.status == directik.Status.TimeLimit

@@ -227,7 +227,7 @@ def report(results: list[FileResult], elapsed_s: float, version: str) -> str:
         "so a user can choose a chain without it. A joint with lower == upper stays a joint of the model",
         "(one q entry per URDF joint, as ROS joint states have it), held still by its limits. Link",
         "inertias that are unusable for dynamics (negative on the scale of the body, not round-off:",
-        "see `detail::inertia_problem` in `cpp/include/directik/model.hpp`) do not block loading;",
+        "see `detail::inertia_problem` in `cpp/include/directik/robot.hpp`) do not block loading;",
         "that robot's dynamics raise `MissingDataError` naming the link.",
     ]
     errors = [(r.name, chain, msg) for r in results for chain, msg in r.errors]
