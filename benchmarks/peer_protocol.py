@@ -1,15 +1,15 @@
-"""The peer protocol (directik.protocol) for directik and every installed peer, in one run.
+"""directik vs the peers (KDL, Pinocchio, robotics-toolbox) on the peer protocol, plus FK timings.
 
-    PYTHONPATH=build/<dir>/site python3 benchmarks/peer_protocol.py [--full] [--robots puma560,ur5]
+    PYTHONPATH=build/dev/site python3 benchmarks/peer_protocol.py [--full] [--robots puma560,ur5]
         [--out DIR] [--count N] [--no-random] [--no-plot]
 
 Same targets and seeds for every solver (benchmarks/protocol.py: fixed-seed targets,
 mid-point seed, then a second run with random seeds), success decided by
 protocol.is_success only, single thread, 5 ms budget. Prints and writes (DIR/peer_protocol.md)
 the table robot x solver -> solve rate, mean µs, median µs, and FK ns per call:
-directik in a C++ loop (benchmarks/kdl/directik_fk_bench), through its batch call (per
+directik in a C++ loop (benchmarks/native/directik_fk_bench), through its batch call (per
 configuration) and per call from Python; KDL's ChainFkSolverPos_recursive and Pinocchio's
-forwardKinematics in C++ loops by the same harness (benchmarks/kdl); Pinocchio per call
+forwardKinematics in C++ loops by the same harness (benchmarks/native); Pinocchio per call
 from Python. Saves DIR/peer_protocol.png: the
 exploration cost (evaluations per exploration) vs n for the simple / factorial /
 exhaustive patterns beside the source's 2n / 2^n / 3^n - 1 claim, and the solve-time

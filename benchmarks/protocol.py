@@ -1,6 +1,7 @@
-"""The peer protocol (TRAC-IK's), shared by every solver in the suite; implemented in the
-package (`directik.protocol`, also run by `directik bench`) and re-exported here with the
-suite's target count.
+"""The peer protocol (TRAC-IK's): targets, seeds and success rule shared by the benchmark scripts.
+
+Implemented in the package (`directik.protocol`, also run by `directik bench`) and
+re-exported here with the suite's target count and the scripts' key=value parser.
 
 Per robot: `count` joint vectors uniform within limits (fixed seed) -> targets by FK;
 seed = mid-point of the limits (or a random configuration, second run); success =

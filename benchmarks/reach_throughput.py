@@ -1,6 +1,7 @@
-"""Throughput of a reachability map (poses per second): local 1 thread, local 2 threads and a
-dask.distributed LocalCluster of 2 worker processes x 1 thread, on the same map, checking
-that all three maps are identical.
+"""Reachability-map throughput (poses/s): local threads vs a dask.distributed LocalCluster.
+
+Local 1 thread, local 2 threads and a LocalCluster of 2 worker processes x 1 thread, on the
+same map, checking that all three maps are identical.
 
     python benchmarks/reach_throughput.py [--robot ur5] [--resolution 0.1] [--orientations 32]
                                           [--repeat 1] [--chunk-size 4096]

@@ -1,6 +1,6 @@
 """Completeness of directik.solve_all on the PUMA 560 against its closed-form solution set.
 
-    PYTHONPATH=build/<dir>/site python3 benchmarks/solve_all_completeness.py
+    PYTHONPATH=build/dev/site python3 benchmarks/solve_all_completeness.py
         [--count 200] [--times 5,10,20,50,100] [--starts 16,32,64] [--out DIR] [key=value ...]
 
 Targets: `count` joint vectors uniform within the limits (fixed seed) -> fk, so every target

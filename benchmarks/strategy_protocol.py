@@ -1,5 +1,4 @@
-"""Random restarts vs simulated annealing (the `strategy` option) on the peer protocol and on a
-hard set of our own.
+"""directik's random restarts vs simulated annealing (`strategy`) on uniform and near-limit targets.
 
     PYTHONPATH=build/dev/site python3 benchmarks/strategy_protocol.py [--count 300] [--robots ...] [key=value ...]
 

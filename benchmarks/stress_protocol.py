@@ -1,4 +1,4 @@
-"""Stress protocol: where solvers differ once the easy cases are solved.
+"""Stress protocol: near-singular, singular and tight-tolerance targets, directik vs ik_LM and KDL.
 
     PYTHONPATH=build/dev/site python3 benchmarks/stress_protocol.py [--uniform 300] [--singular 100]
         [--samples 3000] [--eps 1e-5,1e-9,1e-12] [--seeds mid,random] [--robots puma560,ur5,...]

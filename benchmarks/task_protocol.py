@@ -1,15 +1,15 @@
-"""Partial tasks and objectives, measured (figures of README "Tasks and objectives").
+"""directik on partial tasks (position, pointing, free yaw) and with objectives; no peers.
 
     PYTHONPATH=build/dev/site python3 benchmarks/task_protocol.py [--count 300]
 
-Tasks: on arms of 5 (the PUMA 560's first five joints), 6 (PUMA 560), 7 (iiwa 14) and 9 joints
-(the test suite's nine-joint arm), targets from joint vectors uniform within limits; the full
-pose, Task.position, Task.pointing (flange z) and, on 6 and 7 joints, the pose turned by a random
-angle about its own z axis with that rotation free (bounds [0, 0, 0, 0, 0, inf]). tolerance
-1e-6, 5 ms, mid-point seed; rate, median and p99 µs (success re-checked from q). Objectives, on
-the iiwa 14 (seed = the generating configuration plus N(0, 0.3) per joint, 20 ms): the share
-of solutions no farther from the seed than the generating configuration (distance), and the
-mean manipulability against objective='none'.
+The figures of README "Tasks and objectives". Tasks: on arms of 5 (the PUMA 560's first five
+joints), 6 (PUMA 560), 7 (iiwa 14) and 9 joints (the test suite's nine-joint arm), targets from
+joint vectors uniform within limits; the full pose, Task.position, Task.pointing (flange z) and,
+on 6 and 7 joints, the pose turned by a random angle about its own z axis with that rotation
+free (bounds [0, 0, 0, 0, 0, inf]). tolerance 1e-6, 5 ms, mid-point seed; rate, median and p99
+µs (success re-checked from q). Objectives, on the iiwa 14 (seed = the generating configuration
+plus N(0, 0.3) per joint, 20 ms): the share of solutions no farther from the seed than the
+generating configuration (distance), and the mean manipulability against objective='none'.
 """
 
 from __future__ import annotations

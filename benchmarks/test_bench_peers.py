@@ -9,7 +9,7 @@ Groups:
 - ``fk``: directik per call from Python, directik batch (reported per configuration in
   extra_info), Pinocchio per call from Python (forwardKinematics + flange SE3; its Python
   API has no batch FK). KDL's and Pinocchio's C++ FK loops are timed by the programs in
-  benchmarks/kdl; their ns per call land in the KDL protocol rows' extra_info and in
+  benchmarks/native; their ns per call land in the KDL protocol rows' extra_info and in
   benchmarks/peer_protocol.py's table.
 - ``protocol-<robot>``: one protocol run per solver (directik default; KDL NR_JL and LMA,
   each from the seed only and with random restarts; Pinocchio damped Newton;

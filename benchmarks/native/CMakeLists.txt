@@ -1,9 +1,10 @@
-# Peer benchmark program for KDL (orocos_kdl): forward kinematics and the NR_JL / LMA
-# position IK solvers on the chains and targets written by benchmarks/peers.py.
-# Built on demand by benchmarks/peers.py; never part of the installed directik package.
+# Native (C++) timing programs for the benchmarks. kdl_bench: KDL's (orocos_kdl) forward
+# kinematics and its NR_JL / LMA position IK solvers on the chains and targets written by
+# benchmarks/peers/native.py, which builds these programs on demand; never part of the
+# installed directik package.
 #
-#   cmake -S benchmarks/kdl -B build/kdl_bench -DCMAKE_BUILD_TYPE=Release
-#   cmake --build build/kdl_bench
+#   cmake -S benchmarks/native -B build/native_bench -DCMAKE_BUILD_TYPE=Release
+#   cmake --build build/native_bench
 #
 # Two more programs time the other C++ FK loops on the same chains and inputs:
 # pin_fk_bench (Pinocchio's forwardKinematics, when its headers are found, e.g. in the PyPI
@@ -18,7 +19,7 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE Release)
 endif()
 
-# peer_bench_status.txt tells benchmarks/peers.py why a program was left out.
+# peer_bench_status.txt tells benchmarks/peers/native.py why a program was left out.
 set(status_file ${CMAKE_BINARY_DIR}/peer_bench_status.txt)
 file(WRITE ${status_file} "")
 

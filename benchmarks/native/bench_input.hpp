@@ -1,4 +1,4 @@
-// Reader for the plain-text benchmark input written by benchmarks/peers.py
+// Reader for the plain-text benchmark input written by benchmarks/peers/native.py
 // (write_bench_input). Format, whitespace separated, '#' starts a comment line:
 //
 //   directik-peer-bench 1

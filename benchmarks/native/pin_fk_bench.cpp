@@ -1,6 +1,6 @@
 // Pinocchio C++ forward-kinematics timing on the same chains as kdl_bench (optional;
-// built when Pinocchio's CMake package is found). Pinocchio's Python API has no batch
-// FK, so this is the C++-side figure the FK target compares against.
+// built when Pinocchio's headers are found, e.g. in the PyPI pin wheel). Pinocchio's
+// Python API has no batch FK, so this is the C++-side figure directik's FK is compared with.
 //
 //   pin_fk_bench INPUT OUTPUT
 //

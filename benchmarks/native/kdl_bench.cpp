@@ -3,7 +3,7 @@
 //
 //   kdl_bench INPUT OUTPUT [--solvers nr_jl,lma,nr_jl_rr,lma_rr]
 //
-// INPUT is written by benchmarks/peers.py (format in bench_input.hpp). Two readings of
+// INPUT is written by benchmarks/peers/native.py (format in bench_input.hpp). Two readings of
 // each solver, as in TRAC-IK's comparison (its "KDL" and "KDL-RR" columns):
 //   nr_jl, lma        from the given seed only. NR_JL iterates until it converges or the
 //                     time limit passes (one iteration per call from its last iterate,

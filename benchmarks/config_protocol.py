@@ -1,11 +1,14 @@
-"""Peer protocol (benchmarks/protocol.py) for directik's own solver configurations.
+"""directik's solver configurations compared on the peer protocol's targets (no peers).
 
-    PYTHONPATH=build/solve/site python3 benchmarks/solver_protocol.py [--count N] [--random-seed]
+    PYTHONPATH=build/dev/site python3 benchmarks/config_protocol.py [--count N] [--random-seed]
         [--robots puma560,ur5] [--config default] [--all-combinations] [key=value ...]
 
-Prints solve rate, mean and median µs (failures included, 5 ms budget) per robot and
-configuration. Extra key=value pairs are solver options applied to every configuration
-(e.g. orientation_scale=0.2 stall_iterations=6).
+The targets, seeds and success rule of benchmarks/peer_protocol.py (benchmarks/protocol.py),
+run only for directik, once per configuration: the named ones in CONFIGS (--config,
+repeatable) or every pattern x decision (--all-combinations). Prints solve rate, mean and
+median µs (failures included, 5 ms budget) per robot and configuration. Extra key=value
+pairs are solver options applied to every configuration (e.g. orientation_scale=0.2
+stall_iterations=6). The pytest-benchmark counterpart is benchmarks/test_bench_solver.py.
 """
 
 from __future__ import annotations
@@ -15,13 +18,11 @@ import itertools
 import sys
 import time
 
-import numpy as np
-
 import directik
 
 try:
     from protocol import COUNT, ROBOTS, TIME_LIMIT_S, make_targets, parse_options, random_seeds, run_protocol
-except ImportError:  # imported as benchmarks.solver_protocol
+except ImportError:  # imported as benchmarks.config_protocol
     from benchmarks.protocol import (COUNT, ROBOTS, TIME_LIMIT_S, make_targets, parse_options, random_seeds,
                                      run_protocol)
 
