@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <memory>
 
@@ -226,5 +227,39 @@ TEST_CASE("messages print numbers with one formatter: 1e-12 reads 1e-12") {
     FAIL("expected InvalidArgument");
   } catch (const InvalidArgument& e) {
     CHECK(std::string(e.what()).find("got inf at index 1") != std::string::npos);
+  }
+}
+
+TEST_CASE("NumberFormat::Exact prints the shortest decimal that reads back as the same double") {
+  using detail::NumberFormat;
+  CHECK(detail::format_number(3.2, NumberFormat::Exact) == "3.2");  // not %.17g's 3.2000000000000002
+  CHECK(detail::format_number(0.1 + 0.2, NumberFormat::Exact) == "0.30000000000000004");
+  CHECK(detail::format_number(M_PI, NumberFormat::Exact) == "3.141592653589793");
+  CHECK(detail::format_number(M_PI) == "3.14159");
+  CHECK(detail::format_number(1e-12, NumberFormat::Exact) == "1e-12");
+  CHECK(detail::format_number(-std::numeric_limits<double>::infinity(), NumberFormat::Exact) == "-inf");
+  CHECK(detail::format_number(std::nan(""), NumberFormat::Exact) == "nan");
+  for (double v : {M_PI, 1.0 / 3.0, 3.0 + 1e-11, -2.5e-300, 1.7976931348623157e308, 5e-324}) {
+    CHECK(std::strtod(detail::format_number(v, NumberFormat::Exact).c_str(), nullptr) == v);
+  }
+}
+
+TEST_CASE("a seed just past its limit is reported with the digits that put it there") {
+  // Limits [-3, 3], slack 1e-12: 3 + 1e-11 is rejected, and Short's six digits would print "got 3".
+  Solver solver(puma());
+  Eigen::VectorXd seed = Eigen::VectorXd::Zero(6);
+  seed[1] = 3.0 + 1e-11;
+  try {
+    solver.solve(Transform::identity(), seed);
+    FAIL("expected InvalidArgument");
+  } catch (const InvalidArgument& e) {
+    CHECK(std::string(e.what()) == "seed: expected joint 2 within [-3, 3], got 3.00000000001");
+  }
+  seed[1] = 3.2;  // and no more digits than that: not %.17g's 3.2000000000000002
+  try {
+    solver.solve(Transform::identity(), seed);
+    FAIL("expected InvalidArgument");
+  } catch (const InvalidArgument& e) {
+    CHECK(std::string(e.what()) == "seed: expected joint 2 within [-3, 3], got 3.2");
   }
 }

@@ -30,9 +30,18 @@ class Interrupted : public std::runtime_error {
 };
 
 namespace detail {
-/// A number as error messages print it: %g (so 1e-12 reads "1e-12", not std::to_string's
-/// "0.000000"; "nan", "inf").
-std::string format_number(double v);
+/// How format_number prints a number.
+enum class NumberFormat {
+  /// %g, six significant digits: "3.14159", "1e-12" (not std::to_string's "0.000000"), "nan",
+  /// "inf". For limits and option values.
+  Short,
+  /// The shortest decimal that reads back as the same double (at most 17 significant digits):
+  /// "3.2", "3.00000000001". For a value rejected against a bound it may miss by less than six
+  /// digits show (a seed 1e-11 past its limit must not read "got 3" against "[-3, 3]").
+  Exact,
+};
+/// A number as error messages print it (see NumberFormat).
+std::string format_number(double v, NumberFormat format = NumberFormat::Short);
 /// Throws InvalidArgument("<what>: expected <expected>, got <actual>") when they differ.
 void check_size(const char* what, long expected, long actual);
 /// Throws InvalidArgument when any of the n values at data is NaN or infinite.

@@ -5,7 +5,6 @@
 /// solve so that a bad seed is reported with its index and nothing has been solved yet.
 
 #include <Eigen/Core>
-#include <cstdio>
 #include <string>
 
 #include "directik/error.hpp"
@@ -19,15 +18,15 @@ inline constexpr double kSeedLimitSlack = 1e-12;
 
 /// Throws InvalidArgument("<what>: expected joint i within [lo, hi], got v") for the first joint
 /// (1-based, as Solver::solve reports it) outside its limits by more than kSeedLimitSlack, and for
-/// a wrong size or a non-finite value.
+/// a wrong size or a non-finite value. The limits print as NumberFormat::Short, v as
+/// NumberFormat::Exact: v may lie past a limit by less than Short's six digits show.
 inline void check_seed(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& seed, const std::string& what) {
   model.check_configuration(seed, what.c_str());
   for (int i = 0; i < model.dof(); ++i) {
     const double lo = model.lower()[i], hi = model.upper()[i];
     if (seed[i] < lo - kSeedLimitSlack || seed[i] > hi + kSeedLimitSlack) {
-      char buf[160];
-      std::snprintf(buf, sizeof buf, ": expected joint %d within [%g, %g], got %.17g", i + 1, lo, hi, seed[i]);
-      throw InvalidArgument(what + buf);
+      throw InvalidArgument(what + ": expected joint " + std::to_string(i + 1) + " within [" + format_number(lo) +
+                            ", " + format_number(hi) + "], got " + format_number(seed[i], NumberFormat::Exact));
     }
   }
 }
