@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # The whole test suite on a fresh machine: installs what it needs (Debian + PyPI packages),
 # builds and runs the C++ tests (ctest), installs the C++ package into a temporary prefix
-# and builds/runs the consumer project against it, installs the Python package, runs the
-# Python tests (pytest) and the benchmark suite in short mode.
+# and builds/runs the consumer project, the examples and README.md's C++ blocks against it,
+# installs the Python package, runs the Python tests (pytest) and the benchmark suite in
+# short mode.
 #
 #   bash scripts/test.sh            # everything
 #   DIRECTIK_SKIP_PEERS=1 bash scripts/test.sh   # without installing the benchmark peers
@@ -66,6 +67,10 @@ cmake -S examples -B "$PREFIX/examples" -G Ninja -DCMAKE_PREFIX_PATH="$PREFIX/in
 cmake --build "$PREFIX/examples" -j "$JOBS"
 for exe in "$PREFIX"/examples/[0-9][0-9]_*; do echo "--- $(basename "$exe")"; "$exe" >/dev/null; done
 
+step "README C++ blocks (each built against the installed package and run; negative control first)"
+"$PY" scripts/readme_blocks.py --cpp "$PREFIX/install" --build "$PREFIX/readme_selftest" --jobs "$JOBS" --self-test
+"$PY" scripts/readme_blocks.py --cpp "$PREFIX/install" --build "$PREFIX/readme_cpp" --jobs "$JOBS" README.md
+
 step "Python package (pip install .)"
 "$PY" -m pip install -q --disable-pip-version-check --no-build-isolation .
 
@@ -80,7 +85,7 @@ PYTHON="$PY" bash scripts/stubs.sh --check
 step "Python examples"
 for ex in examples/[0-9][0-9]_*.py; do echo "--- $ex"; "$PY" "$ex" >/dev/null; done
 
-step "README code blocks (every python block, in order, from the repository root)"
+step "README python blocks (every python block, in order, from the repository root)"
 "$PY" scripts/readme_blocks.py README.md
 
 step "Python tests (pytest)"

@@ -1,6 +1,8 @@
 """scripts/readme_blocks.py, the CI check that runs README.md's python blocks: it fails on a
 failing block, runs blocks in order in one namespace, honours the skip marker, and refuses a
-file without python blocks."""
+file without python blocks. For its C++ mode (--cpp PREFIX, which needs an installed package):
+the rule that turns a block into a program; scripts/test.sh runs its --self-test (broken
+blocks reported with their lines) against the package it installs."""
 
 import pathlib
 import subprocess
@@ -40,12 +42,49 @@ def test_no_python_blocks_is_a_failure(tmp_path):
     assert "no python blocks found" in out.stderr
 
 
-def test_readme_has_runnable_blocks():
-    readme = SCRIPT.parent.parent / "README.md"
+def script_module():
     sys.path.insert(0, str(SCRIPT.parent))
     try:
         import readme_blocks
     finally:
         sys.path.pop(0)
-    blocks = readme_blocks.python_blocks(readme.read_text(encoding="utf-8"))
+    return readme_blocks
+
+
+def test_readme_has_runnable_blocks():
+    readme = SCRIPT.parent.parent / "README.md"
+    text = readme.read_text(encoding="utf-8")
+    blocks = script_module().python_blocks(text)
     assert len([b for b in blocks if not b[2]]) >= 4
+    cpp = script_module().cpp_blocks(text)
+    assert len([b for b in cpp if not b[2]]) >= 2
+
+
+def test_cpp_blocks_and_their_lines():
+    text = "# t\n\n```cpp\nint a;\n```\n\n<!-- readme-blocks: skip (shape) -->\n```c++\n...\n```\n```python\nx=1\n```\n"
+    assert script_module().cpp_blocks(text) == [(4, "int a;", False), (9, "...", True)]
+
+
+def test_cpp_fragment_becomes_main_after_its_leading_includes():
+    code = "#include <directik/urdf.hpp>\n// a comment\n\nint n = 2;\n#ifdef X\nn = 3;\n#endif"
+    program = script_module().cpp_program(code, 10, "README.md")
+    assert program.split("\n") == [
+        '#line 10 "README.md"', "#include <directik/urdf.hpp>", "// a comment", "",
+        "int main() {",
+        '#line 13 "README.md"', "int n = 2;", "#ifdef X", "n = 3;", "#endif",
+        '#line 17 "README.md"', "return 0; }", ""]
+
+
+def test_cpp_block_with_main_is_built_as_written():
+    code = "#include <cstdio>\nint main(int argc, char**) { return argc - 1; }"
+    program = script_module().cpp_program(code, 5, "doc.md")
+    assert program == '#line 5 "doc.md"\n' + code + "\n"
+
+
+def test_cpp_mode_refuses_a_file_without_cpp_blocks(tmp_path):
+    md = tmp_path / "doc.md"
+    md.write_text("```python\nx = 1\n```\n", encoding="utf-8")
+    out = subprocess.run([sys.executable, str(SCRIPT), "--cpp", str(tmp_path / "no_prefix"), "--build",
+                          str(tmp_path / "b"), str(md)], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 1
+    assert "no cpp blocks found" in out.stderr
