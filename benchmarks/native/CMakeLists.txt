@@ -9,7 +9,7 @@
 # Two more programs time the other C++ FK loops on the same chains and inputs:
 # pin_fk_bench (Pinocchio's forwardKinematics, when its headers are found, e.g. in the PyPI
 # pin wheel: -DPEER_BENCH_PIN_PREFIX=<cmeel.prefix>) and directik_fk_bench (directik's
-# forward_kinematics, built from this source tree with the same flags).
+# Robot::fk, built from this source tree with the same flags).
 cmake_minimum_required(VERSION 3.18)
 project(directik_peer_bench LANGUAGES CXX)
 

@@ -48,15 +48,15 @@ int main(int argc, char** argv) {
                     r.prismatic ? directik::JointType::Prismatic : directik::JointType::Revolute});
   const Eigen::VectorXd lower = Eigen::Map<const Eigen::VectorXd>(in.lower.data(), n);
   const Eigen::VectorXd upper = Eigen::Map<const Eigen::VectorXd>(in.upper.data(), n);
-  const directik::Model model = directik::model_from_dh(rows, directik::DHConvention::Modified, lower, upper,
-                                                        to_transform(in.base), to_transform(in.tool));
+  const directik::Robot robot = directik::Robot::from_modified_dh(rows, lower, upper, to_transform(in.base),
+                                                                   to_transform(in.tool));
 
   std::FILE* out = std::fopen(argv[2], "w");
   if (!out) return 2;
   std::fprintf(out, "fk_check %zu\n", in.seeds.size());
   for (const auto& s : in.seeds) {
     const Eigen::VectorXd q = Eigen::Map<const Eigen::VectorXd>(s.data(), n);
-    const directik::Matrix4 T = directik::forward_kinematics(model, q).matrix();
+    const directik::Matrix4 T = robot.fk(q).matrix();
     for (int r = 0; r < 4; ++r)
       for (int c = 0; c < 4; ++c) std::fprintf(out, "%.17g ", T(r, c));
     std::fprintf(out, "\n");
@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
   double sink = 0.0;
   const long calls = in.fk_calls > 0 ? in.fk_calls : 100000;
   const double best = peer_bench::best_ns_per_call(
-      calls, [&](long k) { sink += directik::forward_kinematics(model, qs[k & 255]).p(0); });
+      calls, [&](long k) { sink += robot.fk(qs[k & 255]).p(0); });
   if (sink == 1234.5678) std::cerr << "";
   std::fprintf(out, "fk_ns %.6g\n", best);
   std::fclose(out);
