@@ -276,7 +276,7 @@ void bind_search(py::module_& m) {
     auto warn = [message]() {
       if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 2) != 0) throw py::error_already_set();
     };
-    py::cpp_function getter([warn, new_name](const py::object& self) {
+    py::cpp_function getter([warn, new_name](const py::object& self) -> py::object {
       warn();
       return self.attr(new_name.c_str());
     });

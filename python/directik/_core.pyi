@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'Model', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'load_model_file', 'load_urdf', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'solve_batch', 'solve_path']
+__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'load_model_file', 'load_urdf', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'solve_batch', 'solve_path']
 class InvalidArgumentError(ValueError):
     pass
 class MissingDataError(RuntimeError):
@@ -194,7 +194,7 @@ class DHRow:
     @property
     def type(self) -> JointType:
         ...
-class Model:
+class Robot:
     """
     Immutable serial-chain robot model (shareable across threads).
     
@@ -230,7 +230,7 @@ class Model:
             Link inertias unusable for dynamics (the model still serves kinematics and IK).
         """
     @typing.overload
-    def __init__(self, model: Model) -> None:
+    def __init__(self, model: Robot) -> None:
         """
         A copy of a model (Robot(model) wraps what the loaders return).
         """
@@ -480,11 +480,15 @@ class ModelWarning(UserWarning):
     """
 class ModelFile:
     """
-    A validated directik model file (JSON), before it becomes a Model.
+    A validated directik model file (JSON), before it becomes a Robot.
     """
-    def model(self) -> Model:
+    def model(self) -> typing.Any:
         """
-        The Model the file describes.
+        Deprecated: use robot().
+        """
+    def robot(self) -> Robot:
+        """
+        The Robot the file describes (a bare directik._core.Robot; Robot.from_file wraps it).
         """
     @property
     def base(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"] | None:
@@ -1048,8 +1052,8 @@ class SolverOptions:
     """
     Options of the direct-search solver (see directik.Solver).
     """
+    __deprecated_aliases__: typing.ClassVar[dict] = {'error': 'error_function', 'restarts': 'max_restarts'}
     decision: Decision
-    error: ErrorFunction
     objective: Objective
     pattern: Pattern
     scaling: JointScaling
@@ -1084,6 +1088,22 @@ class SolverOptions:
     def contraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def error(self) -> typing.Any:
+        """
+        Deprecated: use error_function.
+        """
+    @error.setter
+    def error(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def error_function(self) -> ErrorFunction:
+        """
+        error function the search minimises (SolveResult.error is its value)
+        """
+    @error_function.setter
+    def error_function(self, arg0: ErrorFunction) -> None:
+        ...
+    @property
     def expansion(self) -> float:
         ...
     @expansion.setter
@@ -1108,6 +1128,14 @@ class SolverOptions:
         ...
     @max_iterations.setter
     def max_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def max_restarts(self) -> int:
+        """
+        new starts allowed after the first (SolveResult.restarts counts those used)
+        """
+    @max_restarts.setter
+    def max_restarts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
     def max_scale_adaptations(self) -> int:
@@ -1148,10 +1176,12 @@ class SolverOptions:
     def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def restarts(self) -> int:
-        ...
+    def restarts(self) -> typing.Any:
+        """
+        Deprecated: use max_restarts.
+        """
     @restarts.setter
-    def restarts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def restarts(self, arg1: typing.Any) -> None:
         ...
     @property
     def rng_seed(self) -> int:
@@ -1262,11 +1292,11 @@ class Solver:
     Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:
     one Solver per thread (the model may be shared); an overlapping second solve raises.
     """
-    def __init__(self, model: Model, options: SolverOptions = ...) -> None:
+    def __init__(self, model: Robot, options: SolverOptions = ...) -> None:
         """
         Parameters
         ----------
-        model : Model
+        model : Robot
         options : SolverOptions
         
         Raises
@@ -1331,16 +1361,16 @@ def links_from_dh(rows: collections.abc.Sequence[DHRow], convention: DHConventio
     (links, tail) : (list[Link], (4, 4) array)
         tail is the transform that must precede the tool (identity for modified DH).
     """
-def load_model_file(path: str) -> Model:
+def load_model_file(path: str) -> Robot:
     """
-    The Model a model file describes.
+    The Robot a model file describes.
     
     Raises
     ------
     InvalidArgumentError
         Unreadable file, malformed JSON, a schema violation or an invalid model.
     """
-def load_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Model:
+def load_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Robot:
     """
     The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself).
     
@@ -1351,19 +1381,19 @@ def load_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Model:
     InvalidArgumentError
         Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.
     """
-def min_joint_acceleration(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def min_joint_acceleration(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
     """
     Compiled entry point of directik.rates.min_joint_acceleration; see that function's documentation.
     """
-def min_joint_speed(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def min_joint_speed(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
     """
     Compiled entry point of directik.rates.min_joint_speed; see that function's documentation.
     """
-def min_joint_torque(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
+def min_joint_torque(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
     Compiled entry point of directik.rates.min_joint_torque; see that function's documentation.
     """
-def min_kinetic_energy(model: Model, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def min_kinetic_energy(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
     """
     Compiled entry point of directik.rates.min_kinetic_energy; see that function's documentation.
     """
@@ -1395,13 +1425,13 @@ def read_model_file(path: str) -> ModelFile:
     InvalidArgumentError
         Unreadable file, malformed JSON or a schema violation (the message names the key).
     """
-def solve_batch(model: Model, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
+def solve_batch(model: Robot, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
     """
     Core of directik.solve_batch: solves (N, 4, 4) targets (or a list of Tasks) on a thread pool; returns a dict of arrays.
     Ctrl-C raises KeyboardInterrupt (threads joined first); progress(k), if given, is called with the
     number of targets finished since its last call.
     """
-def solve_path(model: Model, options: SolverOptions, targets: typing.Any, seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_joint_step: typing.SupportsFloat | typing.SupportsIndex, progress: typing.Any = None) -> dict:
+def solve_path(model: Robot, options: SolverOptions, targets: typing.Any, seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_joint_step: typing.SupportsFloat | typing.SupportsIndex, progress: typing.Any = None) -> dict:
     """
     Core of directik.solve_path: warm-started solves along (N, 4, 4) targets (or a list of Tasks); returns a dict of arrays.
     Ctrl-C raises KeyboardInterrupt; progress(k) as for solve_batch.
