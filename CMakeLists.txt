@@ -49,7 +49,7 @@ endif()
 
 if(DIRECTIK_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-  find_package(pybind11 2.11 CONFIG REQUIRED)
+  find_package(pybind11 3.0 CONFIG REQUIRED)  # py::native_enum
   file(GLOB DIRECTIK_BINDINGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cpp/bindings/*.cpp)
   pybind11_add_module(_core ${DIRECTIK_BINDINGS})
   target_link_libraries(_core PRIVATE directik::directik)

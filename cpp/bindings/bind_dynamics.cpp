@@ -24,7 +24,7 @@ struct OutVector {
   Eigen::Map<Eigen::VectorXd> view;
 };
 
-py::array_t<double> inverse_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
+Shaped<shape::Joints> inverse_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
                                         const DoubleArg& qdd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
@@ -35,7 +35,7 @@ py::array_t<double> inverse_dynamics_py(const Robot& model, const DoubleArg& q, 
   return out.array;
 }
 
-py::array_t<double> mass_matrix_py(const Robot& model, const DoubleArg& q) {
+Shaped<shape::JointMatrix> mass_matrix_py(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   py::array_t<double> out = new_array({n, n});
@@ -45,7 +45,7 @@ py::array_t<double> mass_matrix_py(const Robot& model, const DoubleArg& q) {
   return out;
 }
 
-py::array_t<double> bias_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
+Shaped<shape::Joints> bias_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
@@ -54,7 +54,7 @@ py::array_t<double> bias_py(const Robot& model, const DoubleArg& q, const Double
   return out.array;
 }
 
-py::array_t<double> gravity_torque_py(const Robot& model, const DoubleArg& q) {
+Shaped<shape::Joints> gravity_torque_py(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   OutVector out(n);
@@ -62,7 +62,7 @@ py::array_t<double> gravity_torque_py(const Robot& model, const DoubleArg& q) {
   return out.array;
 }
 
-py::array_t<double> nonlinear_effects_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
+Shaped<shape::Joints> nonlinear_effects_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
@@ -71,7 +71,7 @@ py::array_t<double> nonlinear_effects_py(const Robot& model, const DoubleArg& q,
   return out.array;
 }
 
-py::array_t<double> forward_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
+Shaped<shape::Joints> forward_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
                                         const DoubleArg& tau) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");

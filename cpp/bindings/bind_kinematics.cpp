@@ -26,7 +26,7 @@ void check_result(const char* what, const double* data, long count, const double
   }
 }
 
-py::array_t<double> fk(const Robot& model, const DoubleArg& q) {
+Shaped<shape::PoseOrPoses> fk(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   if (q.ndim() == 1) {
     Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, n, "q");
@@ -62,7 +62,7 @@ void bind_kinematics(py::module_& m) {
           "Raises\n------\nInvalidArgumentError\n    Wrong shape or non-finite values.");
   cls.def(
       "link_frames",
-      [](const Robot& model, const DoubleArg& q) {
+      [](const Robot& model, const DoubleArg& q) -> Shaped<shape::Frames> {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
         const std::size_t count = static_cast<std::size_t>(model.dof()) + 2;
         // Frames on the stack for common chain lengths; longer chains take the heap.
@@ -112,14 +112,16 @@ void bind_kinematics(py::module_& m) {
   // Pose input: the acceptance rule every pose argument goes through, and the repair helpers.
   m.attr("ROTATION_TOLERANCE") = kRotationTolerance;
   m.def(
-      "checked_pose", [](const DoubleArray& T, const std::string& what) { return to_array(to_transform(T, what.c_str())); },
+      "checked_pose", [](const DoubleArray& T, const std::string& what) -> Shaped<shape::Pose> {
+        return to_array(to_transform(T, what.c_str()));
+      },
       py::arg("T"), py::arg("what") = "pose",
       "The (4, 4) pose as every function taking a pose accepts it: a rotation block within\n"
       "ROTATION_TOLERANCE of orthonormal projected onto SO(3), anything else refused.\n\n"
       "Raises\n------\nInvalidArgumentError\n    Not finite, last row not [0 0 0 1], defect above the tolerance, det < 0.");
   m.def(
       "orthonormalize",
-      [](const DoubleArray& T) {
+      [](const DoubleArray& T) -> Shaped<shape::Pose> {
         check_shape("T", T, {4, 4});
         return to_array(orthonormalize(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T.data()), "T"));
       },
@@ -129,7 +131,7 @@ void bind_kinematics(py::module_& m) {
       "Raises\n------\nInvalidArgumentError\n    Not finite, last row not [0 0 0 1], det of the rotation block <= 0.");
   m.def(
       "nearest_rotation",
-      [](const DoubleArray& R) {
+      [](const DoubleArray& R) -> Shaped<shape::Rotation> {
         check_shape("R", R, {3, 3});
         const Matrix3 out = nearest_rotation(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data()), "R");
         py::array_t<double> a = new_array({3, 3});

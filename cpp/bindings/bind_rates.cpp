@@ -53,16 +53,16 @@ py::array_t<double> velocity_rate_py(const char* name, const Robot& model, const
   return out;
 }
 
-py::array_t<double> min_joint_speed_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd, double damping) {
+Shaped<shape::Joints> min_joint_speed_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd, double damping) {
   return velocity_rate_py<&min_joint_speed>("min_joint_speed", model, q, xd, damping);
 }
 
-py::array_t<double> min_kinetic_energy_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd,
+Shaped<shape::Joints> min_kinetic_energy_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd,
                                           double damping) {
   return velocity_rate_py<&min_kinetic_energy>("min_kinetic_energy", model, q, xd, damping);
 }
 
-py::array_t<double> min_joint_acceleration_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
+Shaped<shape::Joints> min_joint_acceleration_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
                                               const DoubleArg& xdd, double damping) {
   const long n = model.dof();
   auto qv = to_vector(q, n, "q");

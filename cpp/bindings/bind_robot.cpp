@@ -33,13 +33,15 @@ Transform transform_or_identity(const py::object& obj, const char* what) {
 }  // namespace
 
 void bind_robot(py::module_& m) {
-  py::enum_<JointType>(m, "JointType", "Joint motion about/along the link's local z axis.")
+  py::native_enum<JointType>(m, "JointType", "enum.Enum", "Joint motion about/along the link's local z axis.")
       .value("Revolute", JointType::Revolute, "rotation about z by q (rad)")
-      .value("Prismatic", JointType::Prismatic, "translation along z by q (m)");
+      .value("Prismatic", JointType::Prismatic, "translation along z by q (m)")
+      .finalize();
 
-  py::enum_<DHConvention>(m, "DHConvention", "Denavit-Hartenberg convention of a table.")
+  py::native_enum<DHConvention>(m, "DHConvention", "enum.Enum", "Denavit-Hartenberg convention of a table.")
       .value("Modified", DHConvention::Modified, "Craig's proximal DH: row i = a_{i-1}, alpha_{i-1}, d_i, offset_i")
-      .value("Standard", DHConvention::Standard, "distal DH: row i = a_i, alpha_i, d_i, offset_i");
+      .value("Standard", DHConvention::Standard, "distal DH: row i = a_i, alpha_i, d_i, offset_i")
+      .finalize();
 
   py::class_<Link>(m, "Link", "One link: a fixed rigid transform followed by one joint motion about/along local z.")
       .def(py::init([](const DoubleArray& fixed, JointType type, std::string joint_name) {
@@ -48,7 +50,7 @@ void bind_robot(py::module_& m) {
            py::arg("fixed"), py::arg("type") = JointType::Revolute, py::arg("joint_name") = "",
            "Parameters\n----------\nfixed : (4, 4) array\n    Rigid transform from the previous link frame.\n"
            "type : JointType\n    Joint motion after the fixed transform.\njoint_name : str\n    Optional name.")
-      .def_property_readonly("fixed", [](const Link& l) { return to_array(l.fixed); }, "(4, 4) fixed transform.")
+      .def_property_readonly("fixed", [](const Link& l) -> Shaped<shape::Pose> { return to_array(l.fixed); }, "(4, 4) fixed transform.")
       .def_readonly("type", &Link::type, "Joint type.")
       .def_readonly("joint_name", &Link::joint_name, "Joint name.");
 
@@ -137,8 +139,8 @@ void bind_robot(py::module_& m) {
                              "(n,) lower joint limits (-inf for unlimited).")
       .def_property_readonly("upper", [](const Robot& mo) { return Eigen::VectorXd(mo.upper()); },
                              "(n,) upper joint limits (+inf for unlimited).")
-      .def_property_readonly("base", [](const Robot& mo) { return to_array(mo.base()); }, "(4, 4) world_T_frame0.")
-      .def_property_readonly("tool", [](const Robot& mo) { return to_array(mo.tool()); }, "(4, 4) frame_n_T_flange.")
+      .def_property_readonly("base", [](const Robot& mo) -> Shaped<shape::Pose> { return to_array(mo.base()); }, "(4, 4) world_T_frame0.")
+      .def_property_readonly("tool", [](const Robot& mo) -> Shaped<shape::Pose> { return to_array(mo.tool()); }, "(4, 4) frame_n_T_flange.")
       .def_property_readonly("gravity", [](const Robot& mo) { return Eigen::Vector3d(mo.gravity()); },
                              "(3,) gravity in the world frame (m/s^2).")
       .def_property_readonly("links", &Robot::links, "The links of the chain.")

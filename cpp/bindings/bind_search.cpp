@@ -123,53 +123,62 @@ SolveResult solve_py(Solver& solver, const py::object& target, const std::option
 }  // namespace
 
 void bind_search(py::module_& m) {
-  py::enum_<Pattern>(m, "Pattern", "Exploration pattern of the direct search (source §3.2.2).")
+  py::native_enum<Pattern>(m, "Pattern", "enum.Enum", "Exploration pattern of the direct search (source §3.2.2).")
       .value("Simple", Pattern::Simple, "one joint at a time, +-step: 2n trials")
       .value("Factorial", Pattern::Factorial, "every joint perturbed, all sign combinations: 2^n trials")
       .value("Exhaustive", Pattern::Exhaustive, "all combinations of -, 0, +: 3^n - 1 trials")
       .value("ExactCoordinate", Pattern::ExactCoordinate,
-             "each joint in turn to its exact best value from the one-joint closed form: n trials");
-  py::enum_<Decision>(m, "Decision", "Decision rule choosing the next base point (source §3.2.3).")
+             "each joint in turn to its exact best value from the one-joint closed form: n trials")
+      .finalize();
+  py::native_enum<Decision>(m, "Decision", "enum.Enum", "Decision rule choosing the next base point (source §3.2.3).")
       .value("SteepestDescent", Decision::SteepestDescent, "evaluate all trials, take the best")
       .value("Opportunistic", Decision::Opportunistic, "take the first improving trial")
-      .value("PatternMove", Decision::PatternMove, "Hooke-Jeeves: repeat a successful move while it pays");
-  py::enum_<ErrorFunction>(m, "ErrorFunction", "Cartesian error minimised by the search (source eqs. 3.47-3.54).")
+      .value("PatternMove", Decision::PatternMove, "Hooke-Jeeves: repeat a successful move while it pays")
+      .finalize();
+  py::native_enum<ErrorFunction>(m, "ErrorFunction", "enum.Enum", "Cartesian error minimised by the search (source eqs. 3.47-3.54).")
       .value("Squared", ErrorFunction::Squared, "E_p^2 + (c^2/2) sum (r_ij - r_ijD)^2 (smooth; the default)")
       .value("SumRotationElements", ErrorFunction::SumRotationElements, "E_p + c E_o, E_o of eq. 3.54")
-      .value("SumXYZAngles", ErrorFunction::SumXYZAngles, "E_p + c E_o, E_o of eq. 3.49 / 3.53");
-  py::enum_<SearchStep>(m, "SearchStep", "SEARCH step of the exact-coordinate search (search/poll).")
+      .value("SumXYZAngles", ErrorFunction::SumXYZAngles, "E_p + c E_o, E_o of eq. 3.49 / 3.53")
+      .finalize();
+  py::native_enum<SearchStep>(m, "SearchStep", "enum.Enum", "SEARCH step of the exact-coordinate search (search/poll).")
       .value("Off", SearchStep::Off, "poll only: coordinate sweeps and the decision's move")
       .value("Curvature", SearchStep::Curvature,
              "damped Newton step on the quadratic model whose Hessian is exact from the per-joint closed forms")
-      .value("Secant", SearchStep::Secant, "quasi-Newton step: exact curvatures, BFGS-updated from the closed-form slopes");
-  py::enum_<Strategy>(m, "Strategy", "How a new start is chosen after a local minimum or a stall.")
+      .value("Secant", SearchStep::Secant, "quasi-Newton step: exact curvatures, BFGS-updated from the closed-form slopes")
+      .finalize();
+  py::native_enum<Strategy>(m, "Strategy", "enum.Enum", "How a new start is chosen after a local minimum or a stall.")
       .value("Restarts", Strategy::Restarts, "uniformly within the limits")
-      .value("Annealing", Strategy::Annealing, "simulated annealing over the starts' end points");
-  py::enum_<Objective>(m, "Objective", "What the freedom left by the task is used for.")
+      .value("Annealing", Strategy::Annealing, "simulated annealing over the starts' end points")
+      .finalize();
+  py::native_enum<Objective>(m, "Objective", "enum.Enum", "What the freedom left by the task is used for.")
       .value("First", Objective::First, "the first configuration within tolerance (objective='none')")
       .value("Distance", Objective::Distance, "closest to the seed in joint space (weighted)")
       .value("Manipulability", Objective::Manipulability, "largest sqrt(det(J J^T)) (J for scoring only)")
-      .value("JointCentering", Objective::JointCentering, "farthest from the joint limits");
-  py::enum_<JointScaling>(m, "JointScaling", "Per-joint scale factors of the step.")
+      .value("JointCentering", Objective::JointCentering, "farthest from the joint limits")
+      .finalize();
+  py::native_enum<JointScaling>(m, "JointScaling", "enum.Enum", "Per-joint scale factors of the step.")
       .value("Uniform", JointScaling::Uniform, "same step on every joint")
-      .value("LeverArm", JointScaling::LeverArm, "revolute step ~ 1 / lever arm to the flange");
-  py::enum_<Status>(m, "Status", "How a solve ended.")
+      .value("LeverArm", JointScaling::LeverArm, "revolute step ~ 1 / lever arm to the flange")
+      .finalize();
+  py::native_enum<Status>(m, "Status", "enum.Enum", "How a solve ended.")
       .value("Converged", Status::Converged, "within tolerance")
       .value("LocalMinimum", Status::LocalMinimum, "no better trial at the step resolution, on every start")
       .value("Stalled", Status::Stalled, "progress too slow on every start")
       .value("MaxEvaluations", Status::MaxEvaluations, "evaluation budget spent")
       .value("MaxIterations", Status::MaxIterations, "iteration budget spent")
       .value("TimeLimit", Status::TimeLimit, "wall-clock budget spent")
-      .value("Interrupted", Status::Interrupted, "stopped by the caller (Ctrl-C)");
+      .value("Interrupted", Status::Interrupted, "stopped by the caller (Ctrl-C)")
+      .finalize();
 
   py::class_<Task> task(m, "Task",
                         "What the flange must achieve: Task.pose(T, bounds=None), Task.position(p),\n"
                         "Task.pointing(p, direction, axis=(0, 0, 1)). A 4x4 pose where a task is expected means\n"
                         "Task.pose(T).");
-  py::enum_<Task::Kind>(task, "Kind", "Which kind of task.")
-      .value("Pose", Task::Kind::Pose)
-      .value("Position", Task::Kind::Position)
-      .value("Pointing", Task::Kind::Pointing);
+  py::native_enum<Task::Kind>(task, "Kind", "enum.Enum", "Which kind of task.")
+      .value("Pose", Task::Kind::Pose, "the whole pose, optionally with bounds (Task.pose)")
+      .value("Position", Task::Kind::Position, "the flange origin only (Task.position)")
+      .value("Pointing", Task::Kind::Pointing, "the origin and one flange axis along a direction (Task.pointing)")
+      .finalize();
   task.def_static(
           "pose",
           [](const DoubleArray& T, const std::optional<DoubleArray>& bounds) {
@@ -198,7 +207,7 @@ void bind_search(py::module_& m) {
           "The flange origin at p and the flange's axis (flange frame) parallel to direction (base frame);\n"
           "free rotation about it.")
       .def_property_readonly("kind", &Task::kind)
-      .def_property_readonly("target", [](const Task& t) { return to_array(t.target()); },
+      .def_property_readonly("target", [](const Task& t) -> Shaped<shape::Pose> { return to_array(t.target()); },
                              "(4, 4): the pose (Pose) or the point in target[:3, 3]")
       .def_property_readonly("bounds", [](const Task& t) { return Eigen::VectorXd(t.bounds()); })
       .def_property_readonly("axis", [](const Task& t) { return Eigen::Vector3d(t.axis()); })

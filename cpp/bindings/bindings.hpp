@@ -2,6 +2,7 @@
 // One registration function per area; module.cpp calls them in order.
 
 #include <pybind11/pybind11.h>
+#include <pybind11/native_enum.h>
 
 #include <stdexcept>
 #include <string>

@@ -77,6 +77,29 @@ struct ArrayAs {
   py::array_t<double> array;
 };
 
+/// A result array returned under an annotated signature (its shape, in the stubs and in help()):
+/// Shaped<shape::Pose> reads typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"].
+template <typename Shape>
+struct Shaped {
+  Shaped(py::array_t<double> a) : array(std::move(a)) {}  // NOLINT: implicit, so `return out;` works
+  py::array_t<double> array;
+};
+
+namespace shape {
+#define DIRECTIK_SHAPE(tag, text)                                                                                 \
+  struct tag {                                                                                                    \
+    static constexpr auto name = py::detail::const_name("typing.Annotated[numpy.typing.NDArray[numpy.float64], \"" \
+                                                        text "\"]");                                            \
+  }
+DIRECTIK_SHAPE(Pose, "[4, 4]");
+DIRECTIK_SHAPE(PoseOrPoses, "[4, 4] or [N, 4, 4]");
+DIRECTIK_SHAPE(Frames, "[n + 2, 4, 4]");
+DIRECTIK_SHAPE(Rotation, "[3, 3]");
+DIRECTIK_SHAPE(Joints, "[n]");
+DIRECTIK_SHAPE(JointMatrix, "[n, n]");
+#undef DIRECTIK_SHAPE
+}  // namespace shape
+
 /// A 4x4 homogeneous matrix -> Transform (validated: finite, last row, orthonormal, det +1).
 Transform to_transform(const DoubleArray& a, const char* what);
 
@@ -119,5 +142,15 @@ struct type_caster<directik::bindings::ArrayAs<E>> {
   static handle cast(const directik::bindings::ArrayAs<E>& src, return_value_policy, handle) {
     return src.array.inc_ref();
   }
+};
+/// Shaped<S> hands its array to Python under S's signature text.
+template <typename S>
+struct type_caster<directik::bindings::Shaped<S>> {
+  using Value = directik::bindings::Shaped<S>;
+  static constexpr auto name = S::name;
+  bool load(handle, bool) { return false; }
+  static handle cast(const Value& src, return_value_policy, handle) { return src.array.inc_ref(); }
+  template <typename T>
+  using cast_op_type = Value;
 };
 }  // namespace pybind11::detail

@@ -3,6 +3,7 @@ directik compiled core: model, kinematics, direct-search IK, dynamics and rate-l
 """
 from __future__ import annotations
 import collections.abc
+import enum
 import numpy
 import numpy.typing
 import typing
@@ -13,99 +14,37 @@ class MissingDataError(RuntimeError):
     pass
 class SingularJacobianError(ArithmeticError):
     pass
-class JointType:
+class JointType(enum.Enum):
     """
     Joint motion about/along the link's local z axis.
     
-    Members:
-    
-      Revolute : rotation about z by q (rad)
-    
-      Prismatic : translation along z by q (m)
+    Members
+    -------
+    Revolute
+        rotation about z by q (rad)
+    Prismatic
+        translation along z by q (m)
     """
     Prismatic: typing.ClassVar[JointType]
     Revolute: typing.ClassVar[JointType]
-    __members__: typing.ClassVar[dict[str, JointType]]
-    @typing.overload
-    def __eq__(self, other: JointType) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: JointType) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class DHConvention:
+class DHConvention(enum.Enum):
     """
     Denavit-Hartenberg convention of a table.
     
-    Members:
-    
-      Modified : Craig's proximal DH: row i = a_{i-1}, alpha_{i-1}, d_i, offset_i
-    
-      Standard : distal DH: row i = a_i, alpha_i, d_i, offset_i
+    Members
+    -------
+    Modified
+        Craig's proximal DH: row i = a_{i-1}, alpha_{i-1}, d_i, offset_i
+    Standard
+        distal DH: row i = a_i, alpha_i, d_i, offset_i
     """
     Modified: typing.ClassVar[DHConvention]
     Standard: typing.ClassVar[DHConvention]
-    __members__: typing.ClassVar[dict[str, DHConvention]]
-    @typing.overload
-    def __eq__(self, other: DHConvention) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: DHConvention) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
+    @classmethod
+    def __new__(cls, value):
         ...
 class Link:
     """
@@ -127,7 +66,7 @@ class Link:
     def __setstate__(self, arg0: typing.Any) -> None:
         ...
     @property
-    def fixed(self) -> numpy.typing.NDArray[numpy.float64]:
+    def fixed(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4) fixed transform.
         """
@@ -236,7 +175,7 @@ class Robot:
         """
     def __setstate__(self, arg0: typing.Any) -> None:
         ...
-    def bias(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def bias(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
         """
         Bias torque C(q, qd) qd: Coriolis and centripetal terms, no gravity.
         
@@ -255,7 +194,7 @@ class Robot:
         MissingDataError
             The robot has no link inertias.
         """
-    def fk(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def fk(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4] or [N, 4, 4]"]:
         """
         Flange pose T_base_flange(q).
         
@@ -273,7 +212,7 @@ class Robot:
         InvalidArgumentError
             Wrong shape or non-finite values.
         """
-    def forward_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def forward_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tau: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
         """
         Forward dynamics qdd = M(q)^-1 (tau - C(q, qd) qd - g(q)) (eq. 3.40), through a Cholesky
         factorisation of M (never an explicit inverse).
@@ -295,7 +234,7 @@ class Robot:
             The robot has no link inertias.
             Also raised (InvalidArgumentError) when M(q) is not positive definite.
         """
-    def gravity_torque(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def gravity_torque(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
         """
         Gravity torque g(q): the torque that holds the arm still against the robot's gravity.
         
@@ -314,7 +253,7 @@ class Robot:
         MissingDataError
             The robot has no link inertias.
         """
-    def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
         """
         Inverse dynamics by recursive Newton-Euler: tau = M(q) qdd + C(q, qd) qd + g(q) (eq. 3.39).
         
@@ -352,7 +291,7 @@ class Robot:
         -------
         (6,) array
         """
-    def link_frames(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def link_frames(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n + 2, 4, 4]"]:
         """
         All frames in the world frame.
         
@@ -362,7 +301,7 @@ class Robot:
             [0] the base frame, [i] the frame of link i after joint i (z = joint axis i; for modified DH
             this is Craig's frame i), [n + 1] the flange.
         """
-    def mass_matrix(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def mass_matrix(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n, n]"]:
         """
         Joint-space inertia matrix M(q) (the source's I*) by the composite-rigid-body algorithm.
         
@@ -386,7 +325,7 @@ class Robot:
         """
         Mid-point of the joint limits (0 for unlimited joints): the default IK seed.
         """
-    def nonlinear_effects(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+    def nonlinear_effects(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
         """
         C(q, qd) qd + g(q) in one Newton-Euler pass.
         
@@ -410,7 +349,7 @@ class Robot:
         True when lower - tol <= q <= upper + tol.
         """
     @property
-    def base(self) -> numpy.typing.NDArray[numpy.float64]:
+    def base(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4) world_T_frame0.
         """
@@ -465,7 +404,7 @@ class Robot:
         Display name.
         """
     @property
-    def tool(self) -> numpy.typing.NDArray[numpy.float64]:
+    def tool(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4) frame_n_T_flange.
         """
@@ -535,375 +474,159 @@ class ModelFile:
         """
         (n,) upper joint limits, or None (unlimited).
         """
-class Pattern:
+class Pattern(enum.Enum):
     """
     Exploration pattern of the direct search (source §3.2.2).
     
-    Members:
-    
-      Simple : one joint at a time, +-step: 2n trials
-    
-      Factorial : every joint perturbed, all sign combinations: 2^n trials
-    
-      Exhaustive : all combinations of -, 0, +: 3^n - 1 trials
-    
-      ExactCoordinate : each joint in turn to its exact best value from the one-joint closed form: n trials
+    Members
+    -------
+    Simple
+        one joint at a time, +-step: 2n trials
+    Factorial
+        every joint perturbed, all sign combinations: 2^n trials
+    Exhaustive
+        all combinations of -, 0, +: 3^n - 1 trials
+    ExactCoordinate
+        each joint in turn to its exact best value from the one-joint closed form: n trials
     """
     ExactCoordinate: typing.ClassVar[Pattern]
     Exhaustive: typing.ClassVar[Pattern]
     Factorial: typing.ClassVar[Pattern]
     Simple: typing.ClassVar[Pattern]
-    __members__: typing.ClassVar[dict[str, Pattern]]
-    @typing.overload
-    def __eq__(self, other: Pattern) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: Pattern) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class Decision:
+class Decision(enum.Enum):
     """
     Decision rule choosing the next base point (source §3.2.3).
     
-    Members:
-    
-      SteepestDescent : evaluate all trials, take the best
-    
-      Opportunistic : take the first improving trial
-    
-      PatternMove : Hooke-Jeeves: repeat a successful move while it pays
+    Members
+    -------
+    SteepestDescent
+        evaluate all trials, take the best
+    Opportunistic
+        take the first improving trial
+    PatternMove
+        Hooke-Jeeves: repeat a successful move while it pays
     """
     Opportunistic: typing.ClassVar[Decision]
     PatternMove: typing.ClassVar[Decision]
     SteepestDescent: typing.ClassVar[Decision]
-    __members__: typing.ClassVar[dict[str, Decision]]
-    @typing.overload
-    def __eq__(self, other: Decision) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: Decision) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class ErrorFunction:
+class ErrorFunction(enum.Enum):
     """
     Cartesian error minimised by the search (source eqs. 3.47-3.54).
     
-    Members:
-    
-      Squared : E_p^2 + (c^2/2) sum (r_ij - r_ijD)^2 (smooth; the default)
-    
-      SumRotationElements : E_p + c E_o, E_o of eq. 3.54
-    
-      SumXYZAngles : E_p + c E_o, E_o of eq. 3.49 / 3.53
+    Members
+    -------
+    Squared
+        E_p^2 + (c^2/2) sum (r_ij - r_ijD)^2 (smooth; the default)
+    SumRotationElements
+        E_p + c E_o, E_o of eq. 3.54
+    SumXYZAngles
+        E_p + c E_o, E_o of eq. 3.49 / 3.53
     """
     Squared: typing.ClassVar[ErrorFunction]
     SumRotationElements: typing.ClassVar[ErrorFunction]
     SumXYZAngles: typing.ClassVar[ErrorFunction]
-    __members__: typing.ClassVar[dict[str, ErrorFunction]]
-    @typing.overload
-    def __eq__(self, other: ErrorFunction) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: ErrorFunction) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class SearchStep:
+class SearchStep(enum.Enum):
     """
     SEARCH step of the exact-coordinate search (search/poll).
     
-    Members:
-    
-      Off : poll only: coordinate sweeps and the decision's move
-    
-      Curvature : damped Newton step on the quadratic model whose Hessian is exact from the per-joint closed forms
-    
-      Secant : quasi-Newton step: exact curvatures, BFGS-updated from the closed-form slopes
+    Members
+    -------
+    Off
+        poll only: coordinate sweeps and the decision's move
+    Curvature
+        damped Newton step on the quadratic model whose Hessian is exact from the per-joint closed forms
+    Secant
+        quasi-Newton step: exact curvatures, BFGS-updated from the closed-form slopes
     """
     Curvature: typing.ClassVar[SearchStep]
     Off: typing.ClassVar[SearchStep]
     Secant: typing.ClassVar[SearchStep]
-    __members__: typing.ClassVar[dict[str, SearchStep]]
-    @typing.overload
-    def __eq__(self, other: SearchStep) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: SearchStep) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class Strategy:
+class Strategy(enum.Enum):
     """
     How a new start is chosen after a local minimum or a stall.
     
-    Members:
-    
-      Restarts : uniformly within the limits
-    
-      Annealing : simulated annealing over the starts' end points
+    Members
+    -------
+    Restarts
+        uniformly within the limits
+    Annealing
+        simulated annealing over the starts' end points
     """
     Annealing: typing.ClassVar[Strategy]
     Restarts: typing.ClassVar[Strategy]
-    __members__: typing.ClassVar[dict[str, Strategy]]
-    @typing.overload
-    def __eq__(self, other: Strategy) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: Strategy) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class Objective:
+class Objective(enum.Enum):
     """
     What the freedom left by the task is used for.
     
-    Members:
-    
-      First : the first configuration within tolerance (objective='none')
-    
-      Distance : closest to the seed in joint space (weighted)
-    
-      Manipulability : largest sqrt(det(J J^T)) (J for scoring only)
-    
-      JointCentering : farthest from the joint limits
+    Members
+    -------
+    First
+        the first configuration within tolerance (objective='none')
+    Distance
+        closest to the seed in joint space (weighted)
+    Manipulability
+        largest sqrt(det(J J^T)) (J for scoring only)
+    JointCentering
+        farthest from the joint limits
     """
     Distance: typing.ClassVar[Objective]
     First: typing.ClassVar[Objective]
     JointCentering: typing.ClassVar[Objective]
     Manipulability: typing.ClassVar[Objective]
-    __members__: typing.ClassVar[dict[str, Objective]]
-    @typing.overload
-    def __eq__(self, other: Objective) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: Objective) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class JointScaling:
+class JointScaling(enum.Enum):
     """
     Per-joint scale factors of the step.
     
-    Members:
-    
-      Uniform : same step on every joint
-    
-      LeverArm : revolute step ~ 1 / lever arm to the flange
+    Members
+    -------
+    Uniform
+        same step on every joint
+    LeverArm
+        revolute step ~ 1 / lever arm to the flange
     """
     LeverArm: typing.ClassVar[JointScaling]
     Uniform: typing.ClassVar[JointScaling]
-    __members__: typing.ClassVar[dict[str, JointScaling]]
-    @typing.overload
-    def __eq__(self, other: JointScaling) -> bool:
+    @classmethod
+    def __new__(cls, value):
         ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: JointScaling) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class Status:
+class Status(enum.Enum):
     """
     How a solve ended.
     
-    Members:
-    
-      Converged : within tolerance
-    
-      LocalMinimum : no better trial at the step resolution, on every start
-    
-      Stalled : progress too slow on every start
-    
-      MaxEvaluations : evaluation budget spent
-    
-      MaxIterations : iteration budget spent
-    
-      TimeLimit : wall-clock budget spent
-    
-      Interrupted : stopped by the caller (Ctrl-C)
+    Members
+    -------
+    Converged
+        within tolerance
+    LocalMinimum
+        no better trial at the step resolution, on every start
+    Stalled
+        progress too slow on every start
+    MaxEvaluations
+        evaluation budget spent
+    MaxIterations
+        iteration budget spent
+    TimeLimit
+        wall-clock budget spent
+    Interrupted
+        stopped by the caller (Ctrl-C)
     """
     Converged: typing.ClassVar[Status]
     Interrupted: typing.ClassVar[Status]
@@ -912,40 +635,8 @@ class Status:
     MaxIterations: typing.ClassVar[Status]
     Stalled: typing.ClassVar[Status]
     TimeLimit: typing.ClassVar[Status]
-    __members__: typing.ClassVar[dict[str, Status]]
-    @typing.overload
-    def __eq__(self, other: Status) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: Status) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
+    @classmethod
+    def __new__(cls, value):
         ...
 class Task:
     """
@@ -953,55 +644,24 @@ class Task:
     Task.pointing(p, direction, axis=(0, 0, 1)). A 4x4 pose where a task is expected means
     Task.pose(T).
     """
-    class Kind:
+    class Kind(enum.Enum):
         """
         Which kind of task.
         
-        Members:
-        
-          Pose
-        
-          Position
-        
-          Pointing
+        Members
+        -------
+        Pose
+            the whole pose, optionally with bounds (Task.pose)
+        Position
+            the flange origin only (Task.position)
+        Pointing
+            the origin and one flange axis along a direction (Task.pointing)
         """
         Pointing: typing.ClassVar[Task.Kind]
         Pose: typing.ClassVar[Task.Kind]
         Position: typing.ClassVar[Task.Kind]
-        __members__: typing.ClassVar[dict[str, Task.Kind]]
-        @typing.overload
-        def __eq__(self, other: Task.Kind) -> bool:
-            ...
-        @typing.overload
-        def __eq__(self, other: typing.Any) -> bool:
-            ...
-        def __getstate__(self) -> int:
-            ...
-        def __hash__(self) -> int:
-            ...
-        def __index__(self) -> int:
-            ...
-        def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-            ...
-        def __int__(self) -> int:
-            ...
-        @typing.overload
-        def __ne__(self, other: Task.Kind) -> bool:
-            ...
-        @typing.overload
-        def __ne__(self, other: typing.Any) -> bool:
-            ...
-        def __repr__(self) -> str:
-            ...
-        def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-            ...
-        def __str__(self) -> str:
-            ...
-        @property
-        def name(self) -> str:
-            ...
-        @property
-        def value(self) -> int:
+        @classmethod
+        def __new__(cls, value):
             ...
     @staticmethod
     def pointing(p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], direction: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], axis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = (0, 0, 1)) -> Task:
@@ -1044,7 +704,7 @@ class Task:
     def kind(self) -> Task.Kind:
         ...
     @property
-    def target(self) -> numpy.typing.NDArray[numpy.float64]:
+    def target(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4): the pose (Pose) or the point in target[:3, 3]
         """
@@ -1338,7 +998,7 @@ class Solver:
         """
         c in use (m/rad)
         """
-def checked_pose(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], what: str = 'pose') -> numpy.typing.NDArray[numpy.float64]:
+def checked_pose(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], what: str = 'pose') -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     The (4, 4) pose as every function taking a pose accepts it: a rotation block within
     ROTATION_TOLERANCE of orthonormal projected onto SO(3), anything else refused.
@@ -1381,11 +1041,11 @@ def load_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Robot:
     InvalidArgumentError
         Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.
     """
-def min_joint_acceleration(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def min_joint_acceleration(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
     """
     Compiled entry point of directik.rates.min_joint_acceleration; see that function's documentation.
     """
-def min_joint_speed(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def min_joint_speed(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
     """
     Compiled entry point of directik.rates.min_joint_speed; see that function's documentation.
     """
@@ -1393,11 +1053,11 @@ def min_joint_torque(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, n
     """
     Compiled entry point of directik.rates.min_joint_torque; see that function's documentation.
     """
-def min_kinetic_energy(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+def min_kinetic_energy(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
     """
     Compiled entry point of directik.rates.min_kinetic_energy; see that function's documentation.
     """
-def nearest_rotation(R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+def nearest_rotation(R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 3]"]:
     """
     Nearest rotation matrix to a (3, 3) matrix (Frobenius norm): U V^T of its SVD.
     
@@ -1406,7 +1066,7 @@ def nearest_rotation(R: typing.Annotated[numpy.typing.ArrayLike, numpy.float64])
     InvalidArgumentError
         Not finite, or det <= 0 (a reflection or singular).
     """
-def orthonormalize(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> numpy.typing.NDArray[numpy.float64]:
+def orthonormalize(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     Nearest rigid transform to a (4, 4) matrix: the rotation block replaced by its nearest
     rotation (polar decomposition), the translation kept.
