@@ -21,7 +21,7 @@ void check_result(const char* what, const double* data, long count, const double
       double largest = 0.0;
       for (long k = 0; k < n; ++k) largest = std::max(largest, std::abs(input[k]));
       throw InvalidArgument(std::string(what) + ": expected a finite result, got an overflow (largest |input| = " +
-                            std::to_string(largest) + ")");
+                            detail::format_number(largest) + ")");
     }
   }
 }

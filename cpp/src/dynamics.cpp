@@ -40,11 +40,6 @@ void check_dynamics(const Robot& model, const DynamicsWorkspace& ws) {
 
 namespace {
 
-void check_vector(const Robot& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
-  check_size(what, model.dof(), static_cast<long>(v.size()));
-  check_finite(what, v.data(), static_cast<long>(v.size()));
-}
-
 // X[i] = fixed_i · Motion(q_i): frame i expressed in frame i−1.
 void joint_transforms(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const auto& links = model.links();
@@ -194,9 +189,9 @@ void Robot::inverse_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen
                       Eigen::Ref<Eigen::VectorXd> tau) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
-  detail::check_vector(model, qd, "qd");
-  detail::check_vector(model, qdd, "qdd");
+  model.check_configuration(q, "q");
+  model.check_configuration(qd, "qd");
+  model.check_configuration(qdd, "qdd");
   detail::check_size("tau", model.dof(), static_cast<long>(tau.size()));
   detail::rnea(model, ws, q, qd.data(), qdd.data(), true, tau);
 }
@@ -205,8 +200,8 @@ void Robot::bias(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>&
           const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
-  detail::check_vector(model, qd, "qd");
+  model.check_configuration(q, "q");
+  model.check_configuration(qd, "qd");
   detail::check_size("bias", model.dof(), static_cast<long>(c.size()));
   detail::rnea(model, ws, q, qd.data(), nullptr, false, c);
 }
@@ -215,7 +210,7 @@ void Robot::gravity_torque(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::
                     Eigen::Ref<Eigen::VectorXd> g) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
+  model.check_configuration(q, "q");
   detail::check_size("gravity torque", model.dof(), static_cast<long>(g.size()));
   detail::rnea(model, ws, q, nullptr, nullptr, true, g);
 }
@@ -224,8 +219,8 @@ void Robot::nonlinear_effects(DynamicsWorkspace& ws, const Eigen::Ref<const Eige
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
-  detail::check_vector(model, qd, "qd");
+  model.check_configuration(q, "q");
+  model.check_configuration(qd, "qd");
   detail::check_size("nonlinear effects", model.dof(), static_cast<long>(h.size()));
   detail::rnea(model, ws, q, qd.data(), nullptr, true, h);
 }
@@ -234,7 +229,7 @@ void Robot::mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::Vec
                  Eigen::Ref<Eigen::MatrixXd> M) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
+  model.check_configuration(q, "q");
   detail::check_size("M rows", model.dof(), static_cast<long>(M.rows()));
   detail::check_size("M cols", model.dof(), static_cast<long>(M.cols()));
   detail::crba(model, ws, q, M);
@@ -243,7 +238,7 @@ void Robot::mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::Vec
 bool Robot::factorize_mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
+  model.check_configuration(q, "q");
   detail::crba(model, ws, q, ws.M);
   ws.llt.compute(ws.M);
   return ws.llt.info() == Eigen::Success;
@@ -254,9 +249,9 @@ bool Robot::forward_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen
                       Eigen::Ref<Eigen::VectorXd> qdd) const {
   const Robot& model = *this;
   detail::check_dynamics(model, ws);
-  detail::check_vector(model, q, "q");
-  detail::check_vector(model, qd, "qd");
-  detail::check_vector(model, tau, "tau");
+  model.check_configuration(q, "q");
+  model.check_configuration(qd, "qd");
+  model.check_configuration(tau, "tau");
   detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
   detail::crba(model, ws, q, ws.M);
   ws.llt.compute(ws.M);

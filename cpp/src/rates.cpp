@@ -39,11 +39,6 @@ void check_workspace(const Robot& model, const RateWorkspace& ws) {
   }
 }
 
-void check_joint_vector(const Robot& model, const Eigen::Ref<const Eigen::VectorXd>& v, const char* what) {
-  detail::check_size(what, model.dof(), static_cast<long>(v.size()));
-  detail::check_finite(what, v.data(), static_cast<long>(v.size()));
-}
-
 int check_task(const Eigen::Ref<const Eigen::VectorXd>& x, const char* what) {
   if (x.size() != 3 && x.size() != 6) {
     throw InvalidArgument(std::string(what) + ": expected 3 (position) or 6 (position and orientation) entries, got " +
@@ -152,7 +147,7 @@ void factorize_or_throw(const Robot& model, RateWorkspace& ws, const Eigen::Ref<
 RateInfo min_joint_speed(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& xd, double damping, Eigen::Ref<Eigen::VectorXd> qd) {
   check_workspace(model, ws);
-  check_joint_vector(model, q, "q");
+  model.check_configuration(q, "q");
   const int m = check_task(xd, "xd");
   check_damping(damping);
   detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
@@ -168,7 +163,7 @@ RateInfo min_kinetic_energy(const Robot& model, RateWorkspace& ws, const Eigen::
                             Eigen::Ref<Eigen::VectorXd> qd) {
   check_workspace(model, ws);
   detail::check_dynamics(model, ws.dyn);
-  check_joint_vector(model, q, "q");
+  model.check_configuration(q, "q");
   const int m = check_task(xd, "xd");
   check_damping(damping);
   detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
@@ -195,8 +190,8 @@ RateInfo min_joint_acceleration(const Robot& model, RateWorkspace& ws, const Eig
                                 const Eigen::Ref<const Eigen::VectorXd>& xdd, double damping,
                                 Eigen::Ref<Eigen::VectorXd> qdd) {
   check_workspace(model, ws);
-  check_joint_vector(model, q, "q");
-  check_joint_vector(model, qd, "qd");
+  model.check_configuration(q, "q");
+  model.check_configuration(qd, "qd");
   const int m = check_task(xdd, "xdd");
   check_damping(damping);
   detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
@@ -213,8 +208,8 @@ RateInfo min_joint_torque(const Robot& model, RateWorkspace& ws, const Eigen::Re
                           double damping, Eigen::Ref<Eigen::VectorXd> tau, Eigen::Ref<Eigen::VectorXd> qdd) {
   check_workspace(model, ws);
   detail::check_dynamics(model, ws.dyn);
-  check_joint_vector(model, q, "q");
-  check_joint_vector(model, qd, "qd");
+  model.check_configuration(q, "q");
+  model.check_configuration(qd, "qd");
   const int m = check_task(xdd, "xdd");
   check_damping(damping);
   detail::check_size("tau", model.dof(), static_cast<long>(tau.size()));
