@@ -1,4 +1,5 @@
 #include "directik/batch.hpp"
+#include "directik/detail/batch_poller.hpp"
 
 #include <algorithm>
 #include <atomic>

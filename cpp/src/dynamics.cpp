@@ -1,4 +1,5 @@
 #include "directik/dynamics.hpp"
+#include "directik/detail/dynamics_kernels.hpp"
 #include "directik/detail/kinematics_kernels.hpp"
 
 #include <limits>

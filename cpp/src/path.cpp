@@ -1,4 +1,5 @@
 #include "directik/path.hpp"
+#include "directik/detail/batch_poller.hpp"
 
 #include <chrono>
 #include <cmath>

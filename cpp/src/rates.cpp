@@ -1,4 +1,5 @@
 #include "directik/rates.hpp"
+#include "directik/detail/dynamics_kernels.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -197,6 +197,7 @@ TEST_CASE("a set stop flag ends a solve with Interrupted; a clear one changes no
   far.p = Vector3(10, 0, 0);  // unreachable: without the flag the solve runs to its budget
   SolverOptions o;
   o.max_iterations = 200;
+  o.max_time = std::numeric_limits<double>::infinity();  // counts, not the clock (sanitised builds are slow)
   Solver solver(model, o);
   std::atomic<bool> stop{false};
   solver.set_stop_flag(&stop);

@@ -8,7 +8,6 @@
 
 #include <Eigen/Core>
 #include <atomic>
-#include <chrono>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -50,25 +49,6 @@ struct BatchControl {
   std::function<bool()> poll;
   double poll_interval = 0.01;  ///< s
 };
-
-namespace detail {
-/// The loops' side of a BatchControl (which may be null): stop test, progress count, the
-/// calling thread's throttled poll, and the final Interrupted.
-class BatchPoller {
- public:
-  explicit BatchPoller(BatchControl* control);
-  bool stopped() const;
-  void solved();
-  /// Runs control->poll when poll_interval has passed since the last one (or always, if force).
-  void poll(bool force);
-  /// Throws Interrupted("<what>: stopped after k of total targets") if stopped before the end.
-  void finish(const char* what, long total) const;
-
- private:
-  BatchControl* control_;
-  std::chrono::steady_clock::time_point last_;
-};
-}  // namespace detail
 
 /// Solves N targets. seeds: (N, n) or empty (then every solve starts at the mid-point of the
 /// limits). threads <= 0 means std::thread::hardware_concurrency(); at most 4 per core and one per

@@ -98,15 +98,4 @@ struct DynamicsWorkspace {
   return robot.forward_dynamics(ws, q, qd, tau, qdd);
 }
 
-namespace detail {
-/// Throws MissingData unless the model has inertias, InvalidArgument unless ws fits the model.
-void check_dynamics(const Robot& robot, const DynamicsWorkspace& ws);
-/// RNEA core without validation. qd / qdd may be null (= zero); gravity on or off.
-void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
-          const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau);
-/// CRBA core without validation (writes the full symmetric M).
-void crba(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-          Eigen::Ref<Eigen::MatrixXd> M);
-}  // namespace detail
-
 }  // namespace directik
