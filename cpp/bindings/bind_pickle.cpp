@@ -12,6 +12,7 @@
 #include "directik/robot.hpp"
 #include "directik/search.hpp"
 #include "pickle.hpp"
+#include "directik/detail/kinematics_kernels.hpp"
 
 namespace directik::bindings {
 
@@ -82,10 +83,12 @@ void bind_pickle(py::module_& m) {
         const Robot& mo = self.cast<const Robot&>();
         py::list links;
         for (const Link& l : mo.links()) links.append(link_state(l));
+        // The inertias as given, unusable ones included: the restored robot re-derives the same
+        // inertia_problem() (and, like any robot built from them, has no dynamics).
         py::object inertias = py::none();
-        if (mo.has_inertias()) {
+        if (const auto& given = detail::RobotAccess::given_inertias(mo)) {
           py::list list;
-          for (const Inertia& I : mo.inertias()) list.append(inertia_state(I));
+          for (const Inertia& I : *given) list.append(inertia_state(I));
           inertias = list;
         }
         py::tuple core = py::make_tuple(links, Eigen::VectorXd(mo.lower()), Eigen::VectorXd(mo.upper()),

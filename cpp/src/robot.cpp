@@ -143,6 +143,7 @@ Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
       if (!problem.empty()) {
         inertia_problem_ = "inertia of link " + std::to_string(i + 1) + " (joint '" +
                            links_[static_cast<std::size_t>(i)].joint_name + "'): " + problem;
+        rejected_inertias_ = std::move(inertias_);  // kept so that a copy or pickle says the same
         inertias_.reset();
         break;
       }

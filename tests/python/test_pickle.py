@@ -273,3 +273,22 @@ def test_robot_and_options_shipped_to_a_spawned_process_solve_identically():
     with concurrent.futures.ProcessPoolExecutor(max_workers=1, mp_context=ctx) as pool:
         there = pool.submit(_solve_in_child, robot, options, targets).result(timeout=120)
     assert _bits_equal(here, there)
+
+
+def test_a_robot_with_unusable_inertias_keeps_the_reason_through_pickling():
+    bad = directik.Inertia(1.0, np.zeros(3), np.array([[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 3.0]]))
+    good = directik.Inertia(1.0, np.zeros(3), np.eye(3))
+    with pytest.warns(directik.ModelWarning):
+        robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (0.3, 0, 0, 0, "R")], inertias=[good, bad])
+    assert robot.inertia_problem.startswith("inertia of link 2")
+    for protocol in PROTOCOLS:
+        back = pickle.loads(pickle.dumps(robot, protocol=protocol))
+        assert not back.has_inertias and back.inertias is None
+        assert back.inertia_problem == robot.inertia_problem
+        with pytest.raises(directik.MissingDataError, match="no usable link inertias.*link 2"):
+            back.gravity_torque(np.zeros(2))
+    # Negative control: usable inertias travel as inertias, and the dynamics run.
+    fine = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (0.3, 0, 0, 0, "R")], inertias=[good, good])
+    again = pickle.loads(pickle.dumps(fine))
+    assert again.has_inertias and again.inertia_problem == ""
+    np.testing.assert_array_equal(again.gravity_torque(np.zeros(2)), fine.gravity_torque(np.zeros(2)))

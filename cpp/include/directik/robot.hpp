@@ -187,6 +187,7 @@ class Robot {
   Vector3 gravity_;
   std::optional<std::vector<Inertia>> inertias_;
   std::string inertia_problem_;
+  std::optional<std::vector<Inertia>> rejected_inertias_;  // the unusable inertias given, if any
   std::string name_;
   std::vector<detail::LinkForm> forms_;  // cached from links_ (see detail::LinkForm)
   bool base_identity_ = false, tool_identity_ = false;

@@ -18,6 +18,12 @@ struct RobotAccess {
   /// True when the base / tool transform is exactly the identity (FK skips the product).
   static bool base_is_identity(const Robot& robot) { return robot.base_identity_; }
   static bool tool_is_identity(const Robot& robot) { return robot.tool_identity_; }
+  /// The link inertias the robot was built with: the usable ones, or the unusable ones it set
+  /// aside (inertia_problem() says why); nullopt when none were given. Rebuilding the robot
+  /// from them gives the same has_inertias() and inertia_problem().
+  static const std::optional<std::vector<Inertia>>& given_inertias(const Robot& robot) {
+    return robot.inertias_ ? robot.inertias_ : robot.rejected_inertias_;
+  }
 };
 
 /// The cached DH form of each link's fixed transform (see LinkForm).
