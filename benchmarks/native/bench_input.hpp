@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <iostream>
 #include <random>
 #include <sstream>
 #include <stdexcept>
@@ -125,6 +126,18 @@ inline Input read_input(const std::string& path) {
     in.seeds.push_back(q);
   }
   return in;
+}
+
+/// Reads the input file at `path` for the program `program`: true, or false after printing
+/// "<program>: <why>" (the caller exits with status 2).
+inline bool load_input(const char* program, const char* path, Input& in) {
+  try {
+    in = read_input(path);
+    return true;
+  } catch (const std::exception& e) {
+    std::cerr << program << ": " << e.what() << "\n";
+    return false;
+  }
 }
 
 /// Sampling range of joint i: its limits, or [-pi, pi] for a continuous joint

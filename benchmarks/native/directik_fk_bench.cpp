@@ -35,12 +35,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   peer_bench::Input in;
-  try {
-    in = peer_bench::read_input(argv[1]);
-  } catch (const std::exception& e) {
-    std::cerr << "directik_fk_bench: " << e.what() << "\n";
-    return 2;
-  }
+  if (!peer_bench::load_input("directik_fk_bench", argv[1], in)) return 2;
   const int n = in.dof;
   std::vector<directik::DHRow> rows;
   for (const auto& r : in.dh)

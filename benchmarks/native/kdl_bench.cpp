@@ -169,12 +169,7 @@ int main(int argc, char** argv) {
     }
   }
   peer_bench::Input in;
-  try {
-    in = peer_bench::read_input(argv[1]);
-  } catch (const std::exception& e) {
-    std::cerr << "kdl_bench: " << e.what() << "\n";
-    return 2;
-  }
+  if (!peer_bench::load_input("kdl_bench", argv[1], in)) return 2;
   std::FILE* out = std::fopen(argv[2], "w");
   if (!out) {
     std::cerr << "kdl_bench: cannot write " << argv[2] << "\n";

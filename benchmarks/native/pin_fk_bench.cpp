@@ -46,12 +46,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   peer_bench::Input in;
-  try {
-    in = peer_bench::read_input(argv[1]);
-  } catch (const std::exception& e) {
-    std::cerr << "pin_fk_bench: " << e.what() << "\n";
-    return 2;
-  }
+  if (!peer_bench::load_input("pin_fk_bench", argv[1], in)) return 2;
   const int n = in.dof;
   pinocchio::Model model;
   pinocchio::JointIndex parent = 0;
