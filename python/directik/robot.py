@@ -98,7 +98,7 @@ class Robot(_CoreRobot):
         gravity: Optional[Sequence[float]] = None,
         inertias: Optional[list] = None,
     ) -> "Robot":
-        """Robot from Craig's modified DH table.
+        """Robot from Craig's modified DH table (C++: `directik::Robot::from_modified_dh`).
 
         Parameters
         ----------
@@ -137,7 +137,7 @@ class Robot(_CoreRobot):
         gravity: Optional[Sequence[float]] = None,
         inertias: Optional[list] = None,
     ) -> "Robot":
-        """Robot from a standard (distal) DH table.
+        """Robot from a standard (distal) DH table (C++: `directik::Robot::from_standard_dh`).
 
         Parameters
         ----------
@@ -160,7 +160,7 @@ class Robot(_CoreRobot):
     @classmethod
     def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: str, tip_link: str) -> "Robot":
         """Robot from the serial chain of a URDF between two links (the C++ loader
-        `directik::load_urdf`, <directik/urdf.hpp>).
+        `directik::Robot::from_urdf`, i.e. `directik::load_urdf` of <directik/urdf.hpp>).
 
         Fixed joints are folded into the neighbouring transforms (and their links'
         inertials merged into the moving body); revolute, continuous and prismatic joints
@@ -195,7 +195,7 @@ class Robot(_CoreRobot):
     @classmethod
     def from_file(cls, path: PathOrStr) -> "Robot":
         """Robot from a directik model file (JSON; schema in README "Model-file format"; the
-        C++ loader `directik::load_model_file`, <directik/model_file.hpp>).
+        C++ loader `directik::Robot::from_file`, i.e. `directik::load_model_file` of <directik/model_file.hpp>).
 
         Raises
         ------
