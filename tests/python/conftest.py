@@ -49,5 +49,17 @@ def robot(request):
 
 
 @pytest.fixture(scope="session")
+def puma():
+    """The bundled PUMA 560 (robots are immutable: one per session)."""
+    return directik.robots.load("puma560")
+
+
+@pytest.fixture(scope="session")
+def ur5():
+    """The bundled UR5."""
+    return directik.robots.load("ur5")
+
+
+@pytest.fixture(scope="session")
 def data_dir() -> pathlib.Path:
     return DATA

@@ -19,11 +19,6 @@ PUMA_ROWS = [
 ]
 
 
-@pytest.fixture
-def puma():
-    return directik.robots.load("puma560")
-
-
 def test_error_is_a_value_error():
     assert issubclass(InvalidArgumentError, ValueError)
 

@@ -15,11 +15,6 @@ OPTS = dict(max_time=2.0, rng_seed=7)
 
 
 @pytest.fixture(scope="module")
-def ur5():
-    return directik.robots.load("ur5")
-
-
-@pytest.fixture(scope="module")
 def targets(ur5):
     return ur5.fk(random_configurations(ur5, 60, seed=11))
 

@@ -11,11 +11,6 @@ import directik
 from directik import InvalidArgumentError
 
 
-@pytest.fixture(scope="module")
-def puma():
-    return directik.robots.load("puma560")
-
-
 def test_model_is_now_robot():
     with pytest.warns(DeprecationWarning, match=r"directik\.Model is now directik\.Robot"):
         cls = directik.Model

@@ -16,11 +16,6 @@ SMALL = dict(resolution=0.25, orientations=6)
 
 
 @pytest.fixture(scope="module")
-def ur5():
-    return directik.robots.load("ur5")
-
-
-@pytest.fixture(scope="module")
 def local_map(ur5):
     return directik.reachability_map(ur5, threads=2, **SMALL)
 

@@ -18,11 +18,6 @@ MATCH = 1e-5  # rad: a returned solution "is" an analytic one when every joint a
 
 
 @pytest.fixture(scope="module")
-def puma():
-    return directik.robots.load("puma560")
-
-
-@pytest.fixture(scope="module")
 def table():
     return puma_table()
 
