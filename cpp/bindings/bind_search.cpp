@@ -5,11 +5,8 @@
 
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <exception>
-#include <mutex>
 #include <optional>
-#include <thread>
 
 #include "bindings.hpp"
 #include "convert.hpp"
@@ -59,54 +56,38 @@ bool to_tasks(const py::handle& targets, std::vector<Task>& tasks) {
 
 namespace {
 
-/// Runs solver.solve(task, q0, result). A solve allowed more than 0.1 s runs on a worker thread
-/// while this thread checks for Ctrl-C every 10 ms (a signal sets the solver's stop flag, the
-/// worker returns within an iteration, and KeyboardInterrupt is raised); shorter solves run
-/// inline with the GIL released (a thread start would cost more than the solve).
+/// Runs solver.solve(task, q0, result) with the GIL released. Every 10 ms of the solve the
+/// solving thread (the caller's) takes the GIL back for a Ctrl-C check (Solver::set_poll); a
+/// signal sets the solver's stop flag, the solve returns within an iteration, and
+/// KeyboardInterrupt is raised. A solve shorter than 10 ms never checks.
 void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd& q0, SolveResult& result) {
-  if (!(solver.options().max_time > 0.1)) {
-    py::gil_scoped_release release;
-    solver.solve(task, q0, result);
-    return;
-  }
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
-  bool done = false, interrupted = false;
-  std::mutex mutex;
-  std::condition_variable finished;
-  solver.set_stop_flag(&stop);
+  struct Watch {
+    std::atomic<bool> stop{false};
+    bool interrupted = false;
+    static void check(void* context) {
+      auto* watch = static_cast<Watch*>(context);
+      if (watch->interrupted) return;
+      py::gil_scoped_acquire gil;
+      if (PyErr_CheckSignals() != 0) {  // the KeyboardInterrupt stays set for the raise below
+        watch->interrupted = true;
+        watch->stop.store(true);
+      }
+    }
+  } watch;
+  solver.set_stop_flag(&watch.stop);
+  solver.set_poll(&Watch::check, &watch);
   struct Unset {
     Solver& s;
-    ~Unset() { s.set_stop_flag(nullptr); }
+    ~Unset() {
+      s.set_stop_flag(nullptr);
+      s.set_poll(nullptr, nullptr);
+    }
   } unset{solver};
   {
     py::gil_scoped_release release;
-    std::thread worker([&] {
-      try {
-        solver.solve(task, q0, result);
-      } catch (...) {
-        failure = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mutex);
-      done = true;
-      finished.notify_one();
-    });
-    for (;;) {
-      std::unique_lock<std::mutex> lock(mutex);
-      if (finished.wait_for(lock, std::chrono::milliseconds(10), [&] { return done; })) break;
-      lock.unlock();
-      if (!interrupted) {
-        py::gil_scoped_acquire gil;
-        if (PyErr_CheckSignals() != 0) {  // the KeyboardInterrupt stays set for the raise below
-          interrupted = true;
-          stop.store(true);
-        }
-      }
-    }
-    worker.join();
+    solver.solve(task, q0, result);
   }
-  if (interrupted) throw py::error_already_set();
-  if (failure) std::rethrow_exception(failure);
+  if (watch.interrupted) throw py::error_already_set();
 }
 
 SolveResult solve_py(Solver& solver, const py::object& target, const std::optional<DoubleArray>& seed) {

@@ -15,15 +15,18 @@ namespace {
 // Far beyond any robot, and far enough from overflow that chains of them stay finite.
 constexpr double kMaxTranslation = 1e6;  // m
 
-void check_rigid(const Transform& T, const char* what) {
-  Matrix4 M = T.matrix();
-  Transform::from_matrix(M, what);  // throws on a non-rigid transform
+/// T under the pose rule every transform entering the library follows (Transform::from_matrix:
+/// round-off-level rotations kept bit for bit, float32-level ones projected onto SO(3), anything
+/// else refused), with its translation bounded.
+Transform rigid(const Transform& T, const char* what) {
+  const Transform out = Transform::from_matrix(T.matrix(), what);
   const double t = T.p.cwiseAbs().maxCoeff();
   if (t > kMaxTranslation) {
     std::ostringstream msg;
     msg << what << ": expected translations within " << kMaxTranslation << " m, got " << t << " m";
     throw InvalidArgument(msg.str());
   }
+  return out;
 }
 
 // The DH form of a fixed transform when it has one: R = RotX(alpha) RotZ(theta0) and
@@ -124,13 +127,13 @@ Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
           << " > upper = " << upper_[i];
       throw InvalidArgument(msg.str());
     }
-    check_rigid(links_[i].fixed, ("fixed transform of link " + std::to_string(i + 1)).c_str());
+    links_[i].fixed = rigid(links_[i].fixed, ("fixed transform of link " + std::to_string(i + 1)).c_str());
     if (links_[i].joint_name.empty()) {
       links_[i].joint_name = "q" + std::to_string(i + 1);
     }
   }
-  check_rigid(base_, "base transform");
-  check_rigid(tool_, "tool transform");
+  base_ = rigid(base_, "base transform");
+  tool_ = rigid(tool_, "tool transform");
   forms_.reserve(links_.size());
   for (const Link& link : links_) forms_.push_back(link_form(link.fixed));
   base_identity_ = base_.R == Matrix3::Identity() && base_.p == Vector3::Zero();

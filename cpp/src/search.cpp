@@ -31,6 +31,7 @@ inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng()
 
 struct Solver::Attempt {
   Clock::time_point start;
+  mutable Clock::time_point next_poll;  ///< when budget_status calls the poll hook next
   double max_time = 0;
   detail::ErrorTarget objective;
   detail::PointError e;  ///< error at q_
@@ -45,9 +46,23 @@ struct Solver::Attempt {
   bool secant_ready = false;
   bool model_phase = false;  ///< the SEARCH step runs once a sweep no longer cuts the error fast
   long model_steps = 0;
-  long attempt_iterations = 0;
-  long attempt_evaluations = 0;  ///< ws_.evaluations when this start began
+  long attempt_first_iteration = 0;  ///< iterations when this start began
+  long attempt_evaluations = 0;      ///< ws_.evaluations when this start began
   long attempt_cap = std::numeric_limits<long>::max();  ///< iterations per start (objective refinement)
+
+  /// Iterations of the current start (every pattern counts them in iterations).
+  long attempt_iterations() const { return iterations - attempt_first_iteration; }
+  /// Starts a new start (a restart, an annealing move or a refinement trial): its counters and
+  /// the SEARCH step's state back to their initial values.
+  void begin_start(long evaluations, long cap = std::numeric_limits<long>::max()) {
+    attempt_first_iteration = iterations;
+    attempt_evaluations = evaluations;
+    attempt_cap = cap;
+    secant_ready = false;
+    model_phase = false;
+    damping = 1e-3;
+    damping_growth = 2.0;
+  }
 };
 
 namespace {
@@ -158,10 +173,15 @@ void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::Vector
 }
 
 Status Solver::budget_status(const Attempt& a) const {
+  const Clock::time_point now = Clock::now();
+  if (poll_ != nullptr && now >= a.next_poll) {
+    a.next_poll = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(poll_interval_));
+    poll_(poll_context_);
+  }
   if (stop_ != nullptr && stop_->load(std::memory_order_relaxed)) return Status::Interrupted;
   if (ws_.evaluations >= options_.max_evaluations) return Status::MaxEvaluations;
-  if (a.iterations >= options_.max_iterations || a.attempt_iterations >= a.attempt_cap) return Status::MaxIterations;
-  if (std::chrono::duration<double>(Clock::now() - a.start).count() >= a.max_time) return Status::TimeLimit;
+  if (a.iterations >= options_.max_iterations || a.attempt_iterations() >= a.attempt_cap) return Status::MaxIterations;
+  if (std::chrono::duration<double>(now - a.start).count() >= a.max_time) return Status::TimeLimit;
   return Status::Converged;  // "no budget spent"
 }
 
@@ -217,6 +237,7 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
 
   Attempt a;
   a.start = Clock::now();
+  a.next_poll = a.start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(poll_interval_));
   a.max_time = options_.max_time;
   a.task = &task;
   a.objective = task.objective(options_.error_function, c_);
@@ -244,12 +265,8 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
   for (;;) {
     a.e = detail::evaluate(model, a.objective, q_, ws_);
     ws_.step.setZero();
-    a.attempt_iterations = 0;
-    a.attempt_evaluations = ws_.evaluations;
-    a.secant_ready = false;
-    a.model_phase = false;
-    a.damping = 1e-3;
-    status = options_.pattern == Pattern::ExactCoordinate ? attempt_exact(a) : attempt_pattern(a);
+    a.begin_start(ws_.evaluations);
+    status = run_start(a);
     if (!have_best || (best_status != Status::Converged && (a.e.error < best.error || status == Status::Converged))) {
       have_best = true;
       best = a.e;
@@ -372,9 +389,7 @@ void Solver::refine(Attempt& a, const Eigen::Ref<const Eigen::VectorXd>& seed) {
   for (double h = 0.25; h >= 1e-3;) {
     bool improved = false;
     for (int t = 0; t < 2 * n + extra && !improved; ++t) {
-      a.attempt_cap = std::numeric_limits<long>::max();
-      a.attempt_iterations = 0;
-      a.attempt_evaluations = ws_.evaluations;
+      a.begin_start(ws_.evaluations);  // uncapped while the budget is checked
       if (budget_status(a) != Status::Converged) return;
       if (t < 3 && extra > 0) {
         const double f = 0.5 / static_cast<double>(1 << t);
@@ -391,11 +406,8 @@ void Solver::refine(Attempt& a, const Eigen::Ref<const Eigen::VectorXd>& seed) {
         q_[i] = detail::trial_coordinate(model, ws_, i, best_q_[i] + ((t - extra) % 2 == 0 ? h : -h));
       }
       a.e = detail::evaluate(model, a.objective, q_, ws_);
-        a.attempt_cap = 20;
-      a.secant_ready = false;
-      a.model_phase = false;
-      a.damping = 1e-3;
-      const Status status = options_.pattern == Pattern::ExactCoordinate ? attempt_exact(a) : attempt_pattern(a);
+      a.begin_start(ws_.evaluations, 20);  // a short projection back onto the task
+      const Status status = run_start(a);
       if (status != Status::Converged) continue;
       const double cost = objective_cost(q_, seed);
       if (cost < best - 1e-12 * (1.0 + std::abs(best))) {
@@ -406,7 +418,10 @@ void Solver::refine(Attempt& a, const Eigen::Ref<const Eigen::VectorXd>& seed) {
     }
     if (!improved) h *= 0.5;
   }
-  a.attempt_cap = std::numeric_limits<long>::max();
+}
+
+Status Solver::run_start(Attempt& a) {
+  return options_.pattern == Pattern::ExactCoordinate ? attempt_exact(a) : attempt_pattern(a);
 }
 
 bool Solver::converged(const detail::PointError& e, const Eigen::VectorXd& q, const Attempt& a) const {
@@ -515,7 +530,6 @@ Status Solver::attempt_exact(Attempt& a) {
     ws_.previous = q_;
     const detail::PointError previous = a.e;
     ++a.iterations;
-    ++a.attempt_iterations;
     // SEARCH: the model's proposal; POLL (the sweeps) only when it brings no decrease.
     if (search && a.model_phase && model_step(a)) {
       need_suffix = true;
@@ -592,7 +606,7 @@ Status Solver::attempt_exact(Attempt& a) {
         // that the decision, and so the result, is the same on any machine.
         const double needed = static_cast<double>(W) * std::log(a.goal / a.e.error) / std::log(ratio);
         const double per_iteration = static_cast<double>(ws_.evaluations - a.attempt_evaluations) /
-                                     static_cast<double>(a.attempt_iterations);
+                                     static_cast<double>(a.attempt_iterations());
         const double left = std::min(static_cast<double>(options_.max_evaluations - ws_.evaluations),
                                      options_.max_time * nominal_evaluation_rate - static_cast<double>(ws_.evaluations));
         const double left_iterations = static_cast<double>(options_.max_iterations - a.iterations);

@@ -20,6 +20,7 @@
 #include "directik/rates.hpp"
 #include "directik/search.hpp"
 #include "directik/task.hpp"
+#include "test_models.hpp"
 
 namespace {
 std::atomic<bool> counting{false};
@@ -113,51 +114,16 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   CHECK(allocations == 0);
   // Every SEARCH step, partial tasks, annealing restarts and objective refinement: no allocation
   // either, and each of those paths did run (model steps taken, restarts, an objective value).
-  const Task tasks[] = {Task::pose(target), Task::position(target.p), Task::pointing(target.p, target.R.col(2)),
-                        Task::pose(target, (Vector6() << 0, 0, 0, 0, 0, INFINITY).finished())};
-  for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant}) {
-    for (const Task& task : tasks) {
-      SolverOptions o;
-      o.search_step = step;
-      o.search_switch = 0.0;  // the SEARCH step from the second iteration on: it surely runs
-      o.tolerance = 1e-12;
-      Solver s(m, o);
-      {
-        CountAllocations guard;
-        s.solve(task, seed, result);
-      }
-      CHECK(allocations == 0);
-      CHECK(result.success);
-      CHECK(result.model_steps > 0);
-    }
-  }
-  {
-    Transform far = Transform::identity();
-    far.p = Vector3(10, 0, 0);
-    SolverOptions o;
-    o.strategy = Strategy::Annealing;
-    o.max_iterations = 300;
-    Solver s(m, o);
+  for (const test::SearchScenario& scenario : test::search_scenarios(target)) {
+    INFO(scenario.name);
+    Solver s(m, scenario.options);
     {
       CountAllocations guard;
-      s.solve(far, seed, result);
+      s.solve(scenario.task, seed, result);
     }
     CHECK(allocations == 0);
-    CHECK(result.restarts > 0);
-  }
-  for (const Objective objective : {Objective::Distance, Objective::Manipulability, Objective::JointCentering}) {
-    SolverOptions o;
-    o.objective = objective;
-    o.max_evaluations = 200000;
-    o.max_time = 10.0;
-    Solver s(m, o);
-    {
-      CountAllocations guard;
-      s.solve(target, seed, result);
-    }
-    CHECK(allocations == 0);
-    CHECK(result.success);
-    CHECK(std::isfinite(result.objective_value));
+    if (scenario.must_succeed) CHECK(result.success);
+    CHECK(scenario.ran(result));
   }
   {
     // The counter itself works: a std::vector allocates.

@@ -114,3 +114,24 @@ TEST_CASE("the inlined sin/cos matches libm to 2.3e-16 absolute") {
   CHECK(std::isnan(s));
   CHECK(std::isnan(c));
 }
+
+TEST_CASE("a robot stores its transforms under the pose rule: float32-level rotations projected, exact ones kept") {
+  Transform exact = Transform::rot_x(0.7) * Transform::rot_z(-0.4);
+  exact.p = Vector3(0.1, 0.2, 0.3);
+  Transform rounded = exact;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) rounded.R(r, c) = static_cast<double>(static_cast<float>(exact.R(r, c)));
+  const double defect = (rounded.R.transpose() * rounded.R - Matrix3::Identity()).cwiseAbs().maxCoeff();
+  REQUIRE(defect > 1e-14);  // the float32 copy really is off SO(3)
+  REQUIRE(defect < kRotationTolerance);
+  const Eigen::VectorXd lim = Eigen::VectorXd::Constant(1, 1.0);
+  const Robot robot({Link{rounded, JointType::Revolute, "j"}}, -lim, lim, rounded, rounded);
+  for (const Transform* T : {&robot.links()[0].fixed, &robot.base(), &robot.tool()}) {
+    CHECK((T->R.transpose() * T->R - Matrix3::Identity()).cwiseAbs().maxCoeff() < 1e-14);
+    CHECK((T->R - exact.R).cwiseAbs().maxCoeff() < 1e-6);
+  }
+  // Negative control: a rotation orthonormal to round-off is stored bit for bit.
+  const Robot kept({Link{exact, JointType::Revolute, "j"}}, -lim, lim, exact, exact);
+  CHECK(kept.links()[0].fixed.R == exact.R);
+  CHECK(kept.tool().R == exact.R);
+}

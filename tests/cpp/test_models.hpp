@@ -1,11 +1,13 @@
 #pragma once
-// Models shared by the C++ tests.
+// Models and solve scenarios shared by the C++ tests.
 
 #include <cmath>
 #include <memory>
 #include <vector>
 
 #include "directik/dh.hpp"
+#include "directik/search.hpp"
+#include "directik/task.hpp"
 
 namespace directik::test {
 
@@ -17,6 +19,53 @@ inline std::shared_ptr<const Robot> puma() {
                              {0, h, 0, 0, JointType::Revolute},            {0, -h, 0, 0, JointType::Revolute}};
   return std::make_shared<const Robot>(Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -3),
                                                      Eigen::VectorXd::Constant(6, 3)));
+}
+
+/// One solve the allocation guards run (the operator-new count in test_alloc_count.cpp and the
+/// live EIGEN_RUNTIME_NO_MALLOC check in test_no_malloc.cpp), with what shows its path ran.
+struct SearchScenario {
+  const char* name;
+  SolverOptions options;
+  Task task;
+  bool must_succeed;
+  bool (*ran)(const SolveResult&);
+};
+
+/// Every SEARCH step on every task kind, annealing restarts, and every objective (with both
+/// strategies), for a reachable target. Budgets are counts, not the clock (sanitised builds are slow).
+inline std::vector<SearchScenario> search_scenarios(const Transform& target) {
+  std::vector<SearchScenario> out;
+  const Task tasks[] = {Task::pose(target), Task::position(target.p), Task::pointing(target.p, target.R.col(2)),
+                        Task::pose(target, (Vector6() << 0, 0, 0, 0, 0, INFINITY).finished())};
+  for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant}) {
+    for (const Task& task : tasks) {
+      SolverOptions o;
+      o.search_step = step;
+      o.search_switch = 0.0;  // the SEARCH step from the second iteration on: it surely runs
+      o.tolerance = 1e-12;
+      o.max_time = INFINITY;
+      out.push_back({"SEARCH step", o, task, true, [](const SolveResult& r) { return r.model_steps > 0; }});
+    }
+  }
+  Transform far = Transform::identity();
+  far.p = Vector3(10, 0, 0);  // unreachable: every new start is an annealing move
+  SolverOptions annealing;
+  annealing.strategy = Strategy::Annealing;
+  annealing.max_iterations = 300;
+  annealing.max_time = INFINITY;
+  out.push_back({"annealing", annealing, Task::pose(far), false, [](const SolveResult& r) { return r.restarts > 0; }});
+  for (const Strategy strategy : {Strategy::Restarts, Strategy::Annealing}) {
+    for (const Objective objective : {Objective::Distance, Objective::Manipulability, Objective::JointCentering}) {
+      SolverOptions o;
+      o.objective = objective;
+      o.strategy = strategy;
+      o.max_evaluations = 100000;
+      o.max_time = INFINITY;
+      out.push_back({"objective", o, Task::pose(target), true,
+                     [](const SolveResult& r) { return std::isfinite(r.objective_value); }});
+    }
+  }
+  return out;
 }
 
 }  // namespace directik::test

@@ -12,6 +12,7 @@
 #include "directik/dh.hpp"
 #include "directik/kinematics.hpp"
 #include "directik/search.hpp"
+#include "test_models.hpp"
 
 using namespace directik;
 
@@ -117,26 +118,12 @@ TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate no
   SolveResult result;
   result.q.resize(7);
   result.step.resize(7);
-  const Task tasks[] = {Task::pose(target), Task::position(target.p), Task::pointing(target.p, target.R.col(2))};
-  for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant}) {
-    for (const Task& task : tasks) {
-      SolverOptions o;
-      o.search_step = step;
-      o.search_switch = 0.0;  // the SEARCH step from the second iteration on: it surely runs
-      o.tolerance = 1e-12;
-      Solver solver(m, o);
-      CHECK(forbidden_allocation_message([&] { solver.solve(task, seed, result); }) == "");
-      CHECK(result.model_steps > 0);  // the model step ran under the check
-    }
-  }
-  for (const Objective objective : {Objective::Distance, Objective::Manipulability, Objective::JointCentering}) {
-    SolverOptions o;
-    o.objective = objective;
-    o.strategy = Strategy::Annealing;
-    o.max_evaluations = 100000;
-    Solver solver(m, o);
-    CHECK(forbidden_allocation_message([&] { solver.solve(target, seed, result); }) == "");
-    CHECK(std::isfinite(result.objective_value));
+  for (const test::SearchScenario& scenario : test::search_scenarios(target)) {
+    INFO(scenario.name);
+    Solver solver(m, scenario.options);
+    CHECK(forbidden_allocation_message([&] { solver.solve(scenario.task, seed, result); }) == "");
+    if (scenario.must_succeed) CHECK(result.success);
+    CHECK(scenario.ran(result));  // the path ran under the check
   }
 }
 

@@ -212,6 +212,42 @@ TEST_CASE("a set stop flag ends a solve with Interrupted; a clear one changes no
   CHECK(solver.solve(far).status == Status::MaxIterations);
 }
 
+TEST_CASE("the poll hook runs on the solving thread during a solve and may stop it") {
+  auto model = puma();
+  Transform far = Transform::identity();
+  far.p = Vector3(10, 0, 0);
+  SolverOptions o;
+  o.max_iterations = 200;
+  o.max_time = std::numeric_limits<double>::infinity();
+  Solver solver(model, o);
+  struct Hook {
+    std::atomic<bool> stop{false};
+    int calls = 0;
+    int stop_after = -1;  // never
+    static void poll(void* context) {
+      auto* hook = static_cast<Hook*>(context);
+      if (++hook->calls == hook->stop_after) hook->stop.store(true);
+    }
+  } hook;
+  solver.set_stop_flag(&hook.stop);
+  solver.set_poll(&Hook::poll, &hook, 0.0);  // every iteration
+  // Negative control: a hook that sets nothing changes nothing, yet it was called.
+  CHECK(solver.solve(far).status == Status::MaxIterations);
+  CHECK(hook.calls > 100);
+  hook.calls = 0;
+  hook.stop_after = 3;
+  const SolveResult r = solver.solve(far);
+  CHECK(r.status == Status::Interrupted);
+  CHECK(hook.calls == 3);
+  CHECK(r.iterations == 2);
+  // A solve shorter than the interval never calls it.
+  hook.calls = 0;
+  hook.stop.store(false);
+  solver.set_poll(&Hook::poll, &hook, 3600.0);
+  CHECK(solver.solve(far).status == Status::MaxIterations);
+  CHECK(hook.calls == 0);
+}
+
 TEST_CASE("messages print numbers with one formatter: 1e-12 reads 1e-12") {
   CHECK(detail::format_number(1e-12) == "1e-12");
   CHECK(detail::format_number(0.25) == "0.25");

@@ -183,6 +183,14 @@ class Solver {
   /// A flag another thread may set to end the solve in progress (and later ones) at the next
   /// iteration with Status::Interrupted; nullptr (the default) for none. Not owned.
   void set_stop_flag(const std::atomic<bool>* flag) { stop_ = flag; }
+  /// A function the solving thread itself calls every `interval` seconds of a solve (at an
+  /// iteration boundary, before the stop flag is read), e.g. to check for Ctrl-C and set the stop
+  /// flag; a solve shorter than `interval` never calls it. nullptr (the default) for none.
+  void set_poll(void (*poll)(void* context), void* context, double interval = 0.01) {
+    poll_ = poll;
+    poll_context_ = context;
+    poll_interval_ = interval;
+  }
 
   const SolverOptions& options() const { return options_; }
   const Robot& robot() const { return *model_; }
@@ -202,6 +210,7 @@ class Solver {
 
  private:
   struct Attempt;
+  Status run_start(Attempt& a);  ///< attempt_exact or attempt_pattern, by the pattern
   Status attempt_pattern(Attempt& a);
   Status attempt_exact(Attempt& a);
   bool model_step(Attempt& a);
@@ -221,6 +230,9 @@ class Solver {
   std::vector<double> history_;
   std::mt19937_64 rng_;
   const std::atomic<bool>* stop_ = nullptr;
+  void (*poll_)(void*) = nullptr;
+  void* poll_context_ = nullptr;
+  double poll_interval_ = 0.01;
   /// Set while a solve runs: a second thread gets an error, not a data race. Copies and moves
   /// of a Solver start idle, so Solver stays copyable and movable (std::vector<Solver>).
   struct BusyFlag {
