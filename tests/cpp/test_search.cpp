@@ -91,7 +91,8 @@ TEST_CASE("trials per exploration: 2n, 2^n, 3^n - 1, and shared-prefix cost") {
     CHECK(ws.evaluations == expected);
     CHECK(static_cast<double>(ws.link_products) / static_cast<double>(expected) <= 2.0);
     // The chosen point's error is what full FK says.
-    if (r.improved) CHECK(r.best.error == doctest::Approx(detail::evaluate(*model, objective, out, ws).error).epsilon(1e-10));
+    REQUIRE(r.improved);  // from q = 0.1 toward qt every pattern finds a better trial
+    CHECK(r.best.error == doctest::Approx(detail::evaluate(*model, objective, out, ws).error).epsilon(1e-10));
   }
 }
 
@@ -172,6 +173,15 @@ TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot
   xd << 0.1, 0, 0, 0, 0, 0;
   min_joint_speed(*model, ws, qt, xd, 0.0, qd);
   CHECK(detail::jacobian_evaluations() > before + 2);
+  // ... and inside a solve: the manipulability objective scores candidates with the Jacobian
+  // (after the search has met the task), so the counter sees it through Solver too.
+  SolverOptions scored;
+  scored.objective = Objective::Manipulability;
+  scored.max_time = std::numeric_limits<double>::infinity();
+  scored.max_evaluations = 20000;
+  const long before_solve = detail::jacobian_evaluations();
+  Solver(model, scored).solve(model->fk(qt));
+  CHECK(detail::jacobian_evaluations() > before_solve);
 }
 
 TEST_CASE("success means every pose-error component below the tolerance") {

@@ -7,7 +7,7 @@ import warnings
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
@@ -17,6 +17,10 @@ from directik import InvalidArgumentError
 
 SETTINGS = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 PUMA = directik.robots.load("puma560")
+# Valid inputs the strategies below seldom draw: explicit examples make sure the checks after
+# each `except DOCUMENTED: return` run (they do for every example, random ones included).
+VALID_TARGETS = PUMA.fk(np.array([[0.3, -0.5, 0.4, 0.2, 0.6, -0.1], [0.0, 0.2, -0.3, 0.1, -0.4, 0.5],
+                                  [0.5, 0.1, 0.2, -0.6, 0.3, 0.2]]))
 DOCUMENTED = (InvalidArgumentError, TypeError)
 # Solves here are bounded by evaluations, not by the clock (max_time far away): the outcome is
 # the same on any machine, and "bounded" is checked on the evaluation count. The budget is
@@ -139,6 +143,8 @@ matrices_any = st.one_of(
 
 @SETTINGS
 @given(target=matrices_any, seed=st.none() | arrays_any)
+@example(target=VALID_TARGETS[0], seed=None)
+@example(target=VALID_TARGETS[1], seed=PUMA.mid_configuration())
 def test_solve_on_arbitrary_targets_and_seeds(target, seed):
     try:
         res = directik.solve(PUMA, target, seed, **BOUNDED)
@@ -177,6 +183,7 @@ def test_solver_on_arbitrary_options(name, value):
 @given(targets=hnp.arrays(np.float64, st.sampled_from([(3, 4, 4), (2, 3, 3), (5,), (0, 4, 4)]), elements=floats_any),
        seeds=st.none() | hnp.arrays(np.float64, st.sampled_from([(3, 6), (2, 6), (3, 5)]), elements=floats_any),
        threads=st.none() | st.integers(-2, 4))
+@example(targets=VALID_TARGETS, seeds=None, threads=2)
 def test_batch_on_arbitrary_arrays(targets, seeds, threads):
     try:
         res = directik.solve_batch(PUMA, targets, seeds, threads=threads, **BOUNDED)
@@ -188,6 +195,7 @@ def test_batch_on_arbitrary_arrays(targets, seeds, threads):
 @SETTINGS
 @given(targets=hnp.arrays(np.float64, st.sampled_from([(3, 4, 4), (2, 3, 3)]), elements=floats_any),
        seed=arrays_any, step=floats_any)
+@example(targets=VALID_TARGETS, seed=PUMA.mid_configuration(), step=1.0)
 def test_path_on_arbitrary_arrays(targets, seed, step):
     try:
         res = directik.solve_path(PUMA, targets, seed, max_joint_step=step, **BOUNDED)

@@ -142,7 +142,7 @@ def _non_default(value):
     if isinstance(value, int) and not hasattr(value, "__members__"):
         return value + 3
     if isinstance(value, float):
-        return value * 0.5 + 0.125 if np.isfinite(value) else 1.0
+        return value * 0.5 + 0.0625 if np.isfinite(value) else 1.0  # fixed point 0.125: no default
     if isinstance(value, np.ndarray):  # e.g. objective_weights (empty by default)
         return np.arange(1.0, value.size + 3.0)
     members = list(type(value).__members__.values())  # a pybind11 enum
@@ -156,13 +156,15 @@ def _changed_options():
     return opts
 
 
-def _same_options(a, b):
-    def same(x, y):
-        if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
-            return _bits_equal(x, y)
-        return _bits_equal(x, y) or x == y
+def _same_options_field(a, b, name):
+    x, y = getattr(a, name), getattr(b, name)
+    if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
+        return _bits_equal(x, y)
+    return _bits_equal(x, y) or x == y
 
-    return all(same(getattr(a, n), getattr(b, n)) for n in _properties(directik.SolverOptions, writable_only=True))
+
+def _same_options(a, b):
+    return all(_same_options_field(a, b, n) for n in _properties(directik.SolverOptions, writable_only=True))
 
 
 def test_solver_options_state_covers_every_bound_field():
@@ -173,7 +175,10 @@ def test_solver_options_state_covers_every_bound_field():
     for protocol in PROTOCOLS:
         back = pickle.loads(pickle.dumps(opts, protocol=protocol))
         assert _same_options(opts, back)
-    assert not _same_options(opts, directik.SolverOptions())  # every field was changed
+    fresh = directik.SolverOptions()
+    unchanged = [n for n in _properties(directik.SolverOptions, writable_only=True)
+                 if _same_options_field(opts, fresh, n)]
+    assert unchanged == []  # every field was changed, so the round trip above tested each
 
 
 def test_solver_options_round_trip_check_can_fail():

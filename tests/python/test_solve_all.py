@@ -56,7 +56,9 @@ def test_analytic_reference_fails_with_a_wrong_table(puma, table):
     wrong = {k: v.copy() for k, v in table.items()}
     wrong["d"][2] = 0.0  # d3 (shoulder offset) dropped
     q_true, targets = random_targets(puma, 5, seed=12)
-    assert all(not np.allclose(puma.fk(s), T, atol=1e-6) for T in targets for s in analytic_solutions(wrong, T))
+    wrong_solutions = [(T, s) for T in targets for s in analytic_solutions(wrong, T)]
+    assert len(wrong_solutions) > 0  # the wrong table does give solutions, and the check rejects them
+    assert all(not np.allclose(puma.fk(s), T, atol=1e-6) for T, s in wrong_solutions)
 
 
 # ---------------------------------------------------------------------- solve_all on the PUMA
@@ -137,13 +139,16 @@ def test_stops_at_max_time(puma):
     t = time.perf_counter()
     S = directik.solve_all(puma, T, max_time=0.05, max_starts=10**9, patience=10**9)
     assert time.perf_counter() - t < 2.0
+    assert len(S) > 0
     for s in S:
         assert within_tolerance(puma, T, s, 1e-6)
 
 
 def test_tolerance_option_is_applied(puma):
     T = random_targets(puma, 1, seed=18)[1][0]
-    for s in directik.solve_all(puma, T, max_time=0.5, tolerance=1e-10):
+    S = directik.solve_all(puma, T, max_time=0.5, tolerance=1e-10)
+    assert len(S) > 0
+    for s in S:
         assert within_tolerance(puma, T, s, 1e-10)
 
 

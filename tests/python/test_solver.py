@@ -120,7 +120,7 @@ def test_singular_targets_direct_search_vs_newton_convergence(case):
     seed = np.clip(q_true + 0.2 * np.array([1, -1, 1, -1, 1, -1])[: robot.dof], robot.lower, robot.upper)
 
     # Degenerate minima converge sublinearly: a patient progress test (the defaults restart
-    # after the error falls less than 2x in 12 iterations, tuned for regular targets).
+    # after the error falls by less than a factor 0.999 over 8 iterations, tuned for regular targets).
     res = directik.solve(robot, T, seed, tolerance=1e-9, max_time=0.5, stall_iterations=20, stall_factor=0.9)
     assert res.success and within_tolerance(robot, T, res.q, 1e-9)
 
