@@ -1,6 +1,7 @@
-"""Ctrl-C latency of a long solve_batch / solve_path: SIGINT is sent to this process while a
-batch of unreachable targets runs (each solve lasts max_time = 20 ms); the time from the
-signal to the KeyboardInterrupt reaching Python is recorded (target: < 0.2 s).
+"""Ctrl-C latency of a long solve_batch / solve_path / solve: SIGINT is sent to this process
+while a batch of unreachable targets runs (each solve lasts max_time = 20 ms), or while one
+solve of an unreachable target with a 60 s budget runs; the time from the signal to the
+KeyboardInterrupt reaching Python is recorded (target: < 0.2 s).
 
 Run:  PYTHONPATH=build/<dir>/site python3 -m pytest benchmarks/test_bench_interrupt.py -q
 The benchmarked time is DELAY (the signal is sent DELAY s after the call starts) plus the
@@ -38,8 +39,10 @@ def _interrupted_call(robot, kind, latencies):
     try:
         if kind == "batch":
             directik.solve_batch(robot, far, threads=2, max_time=0.02)
-        else:
+        elif kind == "path":
             directik.solve_path(robot, far, robot.mid_configuration(), max_time=0.02)
+        else:
+            directik.solve(robot, far[0], max_time=60.0, max_restarts=10**9)
     except KeyboardInterrupt:
         latencies.append(time.perf_counter() - sent[0])
     finally:
@@ -47,7 +50,7 @@ def _interrupted_call(robot, kind, latencies):
 
 
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to self")
-@pytest.mark.parametrize("kind", ["batch", "path"])
+@pytest.mark.parametrize("kind", ["batch", "path", "solve"])
 def test_interrupt_latency(benchmark, kind):
     robot = directik.robots.load("puma560")
     latencies: list = []

@@ -11,19 +11,15 @@ the one whose basin the start lies in, so completeness is a matter of starting i
   hypercube over the joint ranges (every joint's range cut into as many strata as the round
   has starts, each stratum used once, a uniform point within it).
 
-During development (PUMA 560, 150 random targets, one rng_seed per target) the share of
-targets whose full set was found after 16 starts was 59% with these starts, 63% with plain
-uniform ones (no difference beyond noise; both reach 99% by 64 starts) and only 33% when
-each new solution also queued starts derived from it (each revolute joint moved half a turn,
-the relation of the wrist and shoulder branches): those mostly fall back into the basins
-they came from.
+Starts derived from a solution found (each revolute joint moved half a turn, the relation of
+the wrist and shoulder branches) were tried and dropped: they mostly fall back into the basin
+they came from. How complete the set is against the number of starts and the time budget is
+measured by ``benchmarks/solve_all_completeness.py`` against an analytic PUMA 560 IK.
 
 Each start runs with ``max_restarts=0`` (the diversity is ours, not the solver's generator's),
-bounded by an iteration budget (``max_iterations``, default 500 here; converging starts on
-the PUMA 560 / UR5 / Panda needed at most 45 / 84 / 308 iterations in 3000 random ones) and
-by no time budget of its own: the solver's progress rule weighs the time a start would still
-need against the time it has left, so a per-start time budget would make results depend on
-the machine's speed. A start's result is kept only if it passes the check made here, not the
+bounded by an iteration budget (``max_iterations``, default 500 here, well above what a
+converging start takes) and by no time budget of its own, so that which start ends where
+does not depend on the machine's speed. A start's result is kept only if it passes the check made here, not the
 solver's flag: within the limits, and every pose-error component (position in m, rotation
 vector of R_target^T R in rad) below ``tolerance``. A new solution is first polished: solved
 again from itself to 10^-3 x tolerance (at least 1e-12), within the same iteration budget.
