@@ -100,11 +100,10 @@ void bind_batch(py::module_& m) {
          const py::object& seeds, int threads, py::object progress) {
         require_model(model.get(), "solve_batch");
         std::vector<Task> T;
-        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(targets.cast<DoubleArray>()));
+        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(to_double_array(targets, "targets", "an (N, 4, 4) array or a list of Tasks")));
         RowMatrixXd S;
         if (!seeds.is_none()) {
-          DoubleArray s = DoubleArray::ensure(seeds);
-          if (!s) throw InvalidArgument("seeds: expected a float array of shape (N, n)");
+          const DoubleArray s = to_double_array(seeds, "seeds", "an array of shape (N, n)");
           check_shape("seeds", s, {static_cast<py::ssize_t>(T.size()), model->dof()});
           S = Eigen::Map<const RowMatrixXd>(s.data(), s.shape(0), s.shape(1));
         }
@@ -130,10 +129,10 @@ void bind_batch(py::module_& m) {
   m.def(
       "solve_path",
       [](std::shared_ptr<Robot> model, const SolverOptions& options, const py::object& targets,
-         const DoubleArray& seed, double max_joint_step, py::object progress) {
+         const DoubleArg& seed, double max_joint_step, py::object progress) {
         require_model(model.get(), "solve_path");
         std::vector<Task> T;
-        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(targets.cast<DoubleArray>()));
+        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(to_double_array(targets, "targets", "an (N, 4, 4) array or a list of Tasks")));
         Eigen::VectorXd q0 = to_vector(seed, model->dof(), "seed");
         PathResult r;
         PythonWatch watch(std::move(progress));

@@ -32,6 +32,7 @@ Shaped<shape::Joints> inverse_dynamics_py(const Robot& model, const DoubleArg& q
   auto qddv = to_vector(qdd, n, "qdd");
   OutVector out(n);
   model.inverse_dynamics(workspace(model), qv, qdv, qddv, out.view);
+  check_result("inverse_dynamics", out.view.data(), n, {qv, qdv, qddv});
   return out.array;
 }
 
@@ -42,6 +43,7 @@ Shaped<shape::JointMatrix> mass_matrix_py(const Robot& model, const DoubleArg& q
   // M is symmetric, so its column-major image is also the row-major (C-order) array.
   Eigen::Map<Eigen::MatrixXd> M(out.mutable_data(), n, n);
   model.mass_matrix(workspace(model), qv, M);
+  check_result("mass_matrix", M.data(), n * n, {qv});
   return out;
 }
 
@@ -51,6 +53,7 @@ Shaped<shape::Joints> bias_py(const Robot& model, const DoubleArg& q, const Doub
   auto qdv = to_vector(qd, n, "qd");
   OutVector out(n);
   model.bias(workspace(model), qv, qdv, out.view);
+  check_result("bias", out.view.data(), n, {qv, qdv});
   return out.array;
 }
 
@@ -59,6 +62,7 @@ Shaped<shape::Joints> gravity_torque_py(const Robot& model, const DoubleArg& q) 
   auto qv = to_vector(q, n, "q");
   OutVector out(n);
   model.gravity_torque(workspace(model), qv, out.view);
+  check_result("gravity_torque", out.view.data(), n, {qv});
   return out.array;
 }
 
@@ -68,6 +72,7 @@ Shaped<shape::Joints> nonlinear_effects_py(const Robot& model, const DoubleArg& 
   auto qdv = to_vector(qd, n, "qd");
   OutVector out(n);
   model.nonlinear_effects(workspace(model), qv, qdv, out.view);
+  check_result("nonlinear_effects", out.view.data(), n, {qv, qdv});
   return out.array;
 }
 
@@ -82,11 +87,12 @@ Shaped<shape::Joints> forward_dynamics_py(const Robot& model, const DoubleArg& q
     throw InvalidArgument("forward_dynamics: expected a positive definite mass matrix M(q), got a non-positive "
                           "Cholesky pivot (a joint moves no inertia)");
   }
+  check_result("forward_dynamics", out.view.data(), n, {qv, qdv, tauv});
   return out.array;
 }
 
 constexpr const char* kRaisesDynamics =
-    "\n\nRaises\n------\nInvalidArgumentError\n    Wrong shape or non-finite values.\n"
+    "\n\nRaises\n------\nInvalidArgumentError\n    Wrong shape or non-finite values, or a result that overflows.\n"
     "MissingDataError\n    The robot has no link inertias.";
 
 }  // namespace

@@ -13,19 +13,6 @@ namespace directik::bindings {
 
 namespace {
 
-// Finite inputs can still overflow (prismatic joints near 1e308, qd near 1e154): refuse to
-// hand back inf/nan rather than return it silently.
-void check_result(const char* what, const double* data, long count, const double* input, long n) {
-  for (long i = 0; i < count; ++i) {
-    if (!std::isfinite(data[i])) {
-      double largest = 0.0;
-      for (long k = 0; k < n; ++k) largest = std::max(largest, std::abs(input[k]));
-      throw InvalidArgument(std::string(what) + ": expected a finite result, got an overflow (largest |input| = " +
-                            detail::format_number(largest) + ")");
-    }
-  }
-}
-
 Shaped<shape::PoseOrPoses> fk(const Robot& model, const DoubleArg& q) {
   const long n = model.dof();
   if (q.ndim() == 1) {
@@ -112,7 +99,7 @@ void bind_kinematics(py::module_& m) {
   // Pose input: the acceptance rule every pose argument goes through, and the repair helpers.
   m.attr("ROTATION_TOLERANCE") = kRotationTolerance;
   m.def(
-      "checked_pose", [](const DoubleArray& T, const std::string& what) -> Shaped<shape::Pose> {
+      "checked_pose", [](const DoubleArg& T, const std::string& what) -> Shaped<shape::Pose> {
         return to_array(to_transform(T, what.c_str()));
       },
       py::arg("T"), py::arg("what") = "pose",
@@ -121,7 +108,7 @@ void bind_kinematics(py::module_& m) {
       "Raises\n------\nInvalidArgumentError\n    Not finite, last row not [0 0 0 1], defect above the tolerance, det < 0.");
   m.def(
       "orthonormalize",
-      [](const DoubleArray& T) -> Shaped<shape::Pose> {
+      [](const DoubleArg& T) -> Shaped<shape::Pose> {
         check_shape("T", T, {4, 4});
         return to_array(orthonormalize(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T.data()), "T"));
       },
@@ -131,7 +118,7 @@ void bind_kinematics(py::module_& m) {
       "Raises\n------\nInvalidArgumentError\n    Not finite, last row not [0 0 0 1], det of the rotation block <= 0.");
   m.def(
       "nearest_rotation",
-      [](const DoubleArray& R) -> Shaped<shape::Rotation> {
+      [](const DoubleArg& R) -> Shaped<shape::Rotation> {
         check_shape("R", R, {3, 3});
         const Matrix3 out = nearest_rotation(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data()), "R");
         py::array_t<double> a = new_array({3, 3});

@@ -50,6 +50,7 @@ py::array_t<double> velocity_rate_py(const char* name, const Robot& model, const
   py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qd(out.mutable_data(), n);
   raise_if_singular(solution(model, workspace(model), qv, xv, damping, qd), name);
+  check_result(name, qd.data(), n, {qv, xv});
   return out;
 }
 
@@ -72,6 +73,7 @@ Shaped<shape::Joints> min_joint_acceleration_py(const Robot& model, const Double
   Eigen::Map<Eigen::VectorXd> qdd(out.mutable_data(), n);
   raise_if_singular(min_joint_acceleration(model, workspace(model), qv, qdv, xv, damping, qdd),
                     "min_joint_acceleration");
+  check_result("min_joint_acceleration", qdd.data(), n, {qv, qdv, xv});
   return out;
 }
 
@@ -84,6 +86,8 @@ py::tuple min_joint_torque_py(const Robot& model, const DoubleArg& q, const Doub
   py::array_t<double> tau_out = new_array({n}), qdd_out = new_array({n});
   Eigen::Map<Eigen::VectorXd> tau(tau_out.mutable_data(), n), qdd(qdd_out.mutable_data(), n);
   raise_if_singular(min_joint_torque(model, workspace(model), qv, qdv, xv, damping, tau, qdd), "min_joint_torque");
+  check_result("min_joint_torque", tau.data(), n, {qv, qdv, xv});
+  check_result("min_joint_torque", qdd.data(), n, {qv, qdv, xv});
   return py::make_tuple(tau_out, qdd_out);
 }
 

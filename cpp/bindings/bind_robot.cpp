@@ -13,8 +13,7 @@ namespace {
 
 Eigen::VectorXd limits_or(const py::object& obj, long n, double fill, const char* what) {
   if (obj.is_none()) return Eigen::VectorXd::Constant(n, fill);
-  DoubleArray a = DoubleArray::ensure(obj);
-  if (!a) throw InvalidArgument(std::string(what) + ": expected a float array of shape (" + std::to_string(n) + ",)");
+  const DoubleArray a = to_double_array(obj, what, ("a (" + std::to_string(n) + ",) array").c_str());
   check_shape(what, a, {static_cast<py::ssize_t>(n)});
   Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(a.data(), n);
   for (long i = 0; i < n; ++i) {
@@ -27,7 +26,7 @@ Eigen::VectorXd limits_or(const py::object& obj, long n, double fill, const char
 
 Transform transform_or_identity(const py::object& obj, const char* what) {
   if (obj.is_none()) return Transform::identity();
-  return to_transform(DoubleArray::ensure(obj), what);
+  return to_transform(to_double_array(obj, what, "a (4, 4) array"), what);
 }
 
 }  // namespace
@@ -44,7 +43,7 @@ void bind_robot(py::module_& m) {
       .finalize();
 
   py::class_<Link>(m, "Link", "One link: a fixed rigid transform followed by one joint motion about/along local z.")
-      .def(py::init([](const DoubleArray& fixed, JointType type, std::string joint_name) {
+      .def(py::init([](const DoubleArg& fixed, JointType type, std::string joint_name) {
              return Link{to_transform(fixed, "Link.fixed"), type, std::move(joint_name)};
            }),
            py::arg("fixed"), py::arg("type") = JointType::Revolute, py::arg("joint_name") = "",
@@ -55,7 +54,7 @@ void bind_robot(py::module_& m) {
       .def_readonly("joint_name", &Link::joint_name, "Joint name.");
 
   py::class_<Inertia>(m, "Inertia", "Rigid-body inertia of one link in its own frame.")
-      .def(py::init([](double mass, const DoubleArray& com, const DoubleArray& inertia_com) {
+      .def(py::init([](double mass, const DoubleArg& com, const DoubleArg& inertia_com) {
              check_shape("Inertia.com", com, {3});
              check_shape("Inertia.inertia_com", inertia_com, {3, 3});
              Inertia I;
@@ -110,8 +109,7 @@ void bind_robot(py::module_& m) {
              const long n = static_cast<long>(links.size());
              Vector3 g(0.0, 0.0, -9.81);
              if (!gravity.is_none()) {
-               DoubleArray ga = DoubleArray::ensure(gravity);
-               g = to_vector(ga, 3, "gravity");
+               g = to_vector(to_double_array(gravity, "gravity", "a (3,) array"), 3, "gravity");
              }
              auto model = std::make_shared<Robot>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
                                                   limits_or(upper, n, INFINITY, "upper limits"),
@@ -163,7 +161,7 @@ void bind_robot(py::module_& m) {
       }, "Link inertias (list[Inertia]) or None.")
       .def("mid_configuration", &Robot::mid_configuration,
            "Mid-point of the joint limits (0 for unlimited joints): the default IK seed.")
-      .def("within_limits", [](const Robot& mo, const DoubleArray& q, double tol) {
+      .def("within_limits", [](const Robot& mo, const DoubleArg& q, double tol) {
         return mo.within_limits(to_vector(q, mo.dof(), "q"), tol);
       }, py::arg("q"), py::arg("tol") = 0.0, "True when lower - tol <= q <= upper + tol.");
 }

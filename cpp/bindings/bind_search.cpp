@@ -90,7 +90,7 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
   if (watch.interrupted) throw py::error_already_set();
 }
 
-SolveResult solve_py(Solver& solver, const py::object& target, const std::optional<DoubleArray>& seed) {
+SolveResult solve_py(Solver& solver, const py::object& target, const std::optional<DoubleArg>& seed) {
   const Task T = to_task(target);
   const long n = solver.robot().dof();
   SolveResult result;
@@ -162,7 +162,7 @@ void bind_search(py::module_& m) {
       .finalize();
   task.def_static(
           "pose",
-          [](const DoubleArray& T, const std::optional<DoubleArray>& bounds) {
+          [](const DoubleArg& T, const std::optional<DoubleArg>& bounds) {
             const Transform target = to_transform(T, "target");
             Vector6 b = Vector6::Zero();
             if (bounds) {  // +inf allowed (a free component); NaN and negatives are refused by Task::pose
@@ -176,11 +176,11 @@ void bind_search(py::module_& m) {
           "frame [x, y, z, rx, ry, rz] (m, rad); inf frees one rotation axis (e.g. [0, 0, 0, 0, 0, inf]: free\n"
           "rotation about the target's z axis) or all three; free position components are not supported.")
       .def_static(
-          "position", [](const DoubleArray& p) { return Task::position(to_vector(p, 3, "position")); },
+          "position", [](const DoubleArg& p) { return Task::position(to_vector(p, 3, "position")); },
           py::arg("p"), "The flange origin at p (3,), base frame; orientation free.")
       .def_static(
           "pointing",
-          [](const DoubleArray& p, const DoubleArray& direction, const DoubleArray& axis) {
+          [](const DoubleArg& p, const DoubleArg& direction, const DoubleArg& axis) {
             return Task::pointing(to_vector(p, 3, "position"), to_vector(direction, 3, "direction"),
                                   to_vector(axis, 3, "axis"));
           },
@@ -194,7 +194,7 @@ void bind_search(py::module_& m) {
       .def_property_readonly("axis", [](const Task& t) { return Eigen::Vector3d(t.axis()); })
       .def_property_readonly("direction", [](const Task& t) { return Eigen::Vector3d(t.direction()); })
       .def("satisfied",
-           [](const Task& t, const DoubleArray& T, double tolerance) {
+           [](const Task& t, const DoubleArg& T, double tolerance) {
              return t.satisfied(to_transform(T, "T"), tolerance);
            },
            py::arg("T"), py::arg("tolerance"), "Every constrained component of the error of pose T below tolerance + bound.")
@@ -319,7 +319,7 @@ void bind_search(py::module_& m) {
            "Returns\n-------\nSolveResult\n\nRaises\n------\nInvalidArgumentError\n    Non-rigid or non-finite "
            "target, seed of the wrong length, non-finite or outside the limits.")
       .def("error_at",
-           [](const Solver& s, const py::object& target, const DoubleArray& q) {
+           [](const Solver& s, const py::object& target, const DoubleArg& q) {
              return s.error_at(to_task(target), to_vector(q, s.robot().dof(), "q"));
            },
            py::arg("target"), py::arg("q"), "Value of the error function at q (what the search minimises).")

@@ -1,5 +1,8 @@
 #include "convert.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 namespace directik::bindings {
 
 std::string shape_string(py::ssize_t ndim, const py::ssize_t* dims) {
@@ -64,6 +67,22 @@ bool DoubleArg::load(py::handle src, bool convert) {
   return true;
 }
 
+DoubleArray to_double_array(py::handle obj, const char* what, const char* expected) {
+  // py::array::ensure and DoubleArray::ensure return an empty handle (and clear the Python error)
+  // when numpy cannot convert obj.
+  py::array any = py::array::ensure(obj);
+  if (any) {
+    const char kind = any.dtype().kind();
+    if (kind == 'f' || kind == 'i' || kind == 'u') {
+      DoubleArray a = DoubleArray::ensure(any);
+      if (a) return a;
+    }
+  }
+  std::string got = py::str(py::type::handle_of(obj).attr("__name__"));
+  if (any) got += " (numpy dtype " + std::string(py::str(any.dtype())) + ")";
+  throw InvalidArgument(std::string(what) + ": expected " + expected + " of real numbers, got " + got);
+}
+
 py::array_t<double> new_array(std::initializer_list<py::ssize_t> dims, bool fortran) {
   auto& api = py::detail::npy_api::get();
   Py_intptr_t shape[3] = {0, 0, 0};
@@ -77,6 +96,12 @@ py::array_t<double> new_array(std::initializer_list<py::ssize_t> dims, bool fort
 }
 
 Transform to_transform(const DoubleArray& a, const char* what) {
+  check_shape(what, a, {4, 4});
+  Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(a.data());
+  return Transform::from_matrix(M, what);
+}
+
+Transform to_transform(const DoubleArg& a, const char* what) {
   check_shape(what, a, {4, 4});
   Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>> M(a.data());
   return Transform::from_matrix(M, what);
@@ -98,6 +123,19 @@ Eigen::Map<const Eigen::VectorXd> to_vector(const DoubleArg& a, long n, const ch
   check_shape(what, a, {static_cast<py::ssize_t>(n)});
   detail::check_finite(what, a.data(), n);
   return Eigen::Map<const Eigen::VectorXd>(a.data(), n);
+}
+
+void check_result(const char* what, const double* data, long count,
+                  std::initializer_list<Eigen::Map<const Eigen::VectorXd>> inputs) {
+  for (long i = 0; i < count; ++i) {
+    if (std::isfinite(data[i])) continue;
+    double largest = 0.0;
+    for (const auto& input : inputs) {
+      if (input.size() > 0) largest = std::max(largest, input.cwiseAbs().maxCoeff());
+    }
+    throw InvalidArgument(std::string(what) + ": expected a finite result, got an overflow (largest |input| = " +
+                          detail::format_number(largest) + ")");
+  }
 }
 
 }  // namespace directik::bindings

@@ -50,6 +50,12 @@ class DoubleArg {
   py::ssize_t ndim_ = 0;
 };
 
+/// obj as a C-contiguous float64 array, for arguments taken as py::object (optional ones, pickle
+/// states): real numbers only, as DoubleArg takes them (int, unsigned or float arrays, and lists of
+/// such numbers). Throws InvalidArgument "<what>: expected <expected>, got <type>" for anything
+/// else (strings, objects, bool, complex, ragged lists); never returns an empty handle.
+DoubleArray to_double_array(py::handle obj, const char* what, const char* expected);
+
 /// "(4, 4)" style shape string for messages.
 std::string shape_string(py::ssize_t ndim, const py::ssize_t* dims);
 inline std::string shape_string(const py::array& a) { return shape_string(a.ndim(), a.shape()); }
@@ -102,6 +108,7 @@ DIRECTIK_SHAPE(JointMatrix, "[n, n]");
 
 /// A 4x4 homogeneous matrix -> Transform (validated: finite, last row, orthonormal, det +1).
 Transform to_transform(const DoubleArray& a, const char* what);
+Transform to_transform(const DoubleArg& a, const char* what);
 
 /// Transform -> new (4, 4) float64 array.
 py::array_t<double> to_array(const Transform& T);
@@ -123,6 +130,16 @@ inline void write_matrix(const Transform& T, double* out) {
 /// 1-D array of length n as an Eigen map (no copy), validated for size and finiteness.
 Eigen::Map<const Eigen::VectorXd> to_vector(const DoubleArray& a, long n, const char* what);
 Eigen::Map<const Eigen::VectorXd> to_vector(const DoubleArg& a, long n, const char* what);
+
+/// Finite inputs can still overflow (prismatic joints near 1e308, qd near 1e154, a torque near
+/// 1e308): throws InvalidArgument "<what>: expected a finite result, got an overflow (largest
+/// |input| = x)" unless the count values at data are finite, rather than hand back inf or NaN.
+/// inputs are the arrays the result was computed from (read only for the message).
+void check_result(const char* what, const double* data, long count,
+                  std::initializer_list<Eigen::Map<const Eigen::VectorXd>> inputs);
+inline void check_result(const char* what, const double* data, long count, const double* input, long n) {
+  check_result(what, data, count, {Eigen::Map<const Eigen::VectorXd>(input, n)});
+}
 
 }  // namespace directik::bindings
 

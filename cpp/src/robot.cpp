@@ -72,6 +72,11 @@ std::string inertia_problem(const Inertia& I) {
   constexpr double kMinRadius = 1e-3;  // m: the mass spread over at least a millimetre
   const double scale =
       std::max({m.cwiseAbs().maxCoeff(), I.mass * I.com.squaredNorm(), I.mass * kMinRadius * kMinRadius});
+  if (!std::isfinite(scale)) {  // every entry finite, but m |com|^2 overflows: so would the dynamics
+    msg << "expected an inertia scale max(|principal moment|, m |com|^2) that is finite, got an overflow (mass "
+        << I.mass << " kg, largest |com| entry " << I.com.cwiseAbs().maxCoeff() << " m)";
+    return msg.str();
+  }
   const double tol = kInertiaTolerance * scale;
   const double asym = (I.inertia_com - I.inertia_com.transpose()).cwiseAbs().maxCoeff();
   if (asym > tol) {

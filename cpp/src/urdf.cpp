@@ -138,10 +138,14 @@ Body moved(const Body& b, const Transform& T) {
   return Body{b.mass, T.R * b.com + T.p, T.R * b.inertia * T.R.transpose()};
 }
 
-// Two bodies in one frame combined (parallel-axis theorem).
+// Two bodies in one frame combined (parallel-axis theorem). A negative mass is not averaged
+// away: the result keeps it (the most negative of the two), so that detail::inertia_problem
+// refuses the body, as it refuses a negative mass given directly (a +1 kg and a -1 kg link
+// must not merge into a massless body that passes the checks). NaN propagates.
 Body merged(const Body& a, const Body& b) {
+  if (a.mass < 0.0 || b.mass < 0.0) return a.mass <= b.mass ? a : b;
   const double m = a.mass + b.mass;
-  if (m <= 0.0) return Body{0.0, Vector3::Zero(), a.inertia + b.inertia};
+  if (m == 0.0) return Body{0.0, Vector3::Zero(), a.inertia + b.inertia};
   Body out;
   out.mass = m;
   out.com = (a.mass * a.com + b.mass * b.com) / m;
@@ -157,6 +161,16 @@ struct Source {
   std::string where;  // "URDF 'path'" or "URDF text"
   bool from_file = false;
 };
+
+// Refuses an element whose name is not valid UTF-8: the robot, joint and link names reach Python
+// as str (name, joint_names, repr, pickle), which could not decode it.
+void check_utf8_name(const Source& src, const XMLElement* e) {
+  const char* name = e->Attribute("name");
+  if (name && !detail::is_valid_utf8(name)) {
+    throw InvalidArgument(src.where + ": expected UTF-8 names, got a <" + e->Name() + "> named " + quoted(name) +
+                          " whose name is not valid UTF-8 (each invalid byte shown as '?'); re-save the file as UTF-8");
+  }
+}
 
 Source read_source(const std::string& path_or_xml) {
   const std::size_t first = path_or_xml.find_first_not_of(" \t\r\n");
@@ -239,6 +253,10 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
     throw InvalidArgument(src.where + ": expected root element <robot>, got <" + root->Name() + ">");
   }
 
+  check_utf8_name(src, root);
+  for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
+    if (std::strcmp(e->Name(), "link") == 0 || std::strcmp(e->Name(), "joint") == 0) check_utf8_name(src, e);
+  }
   std::map<std::string, const XMLElement*> links;
   for (const XMLElement* e = root->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     const char* name = e->Attribute("name");

@@ -15,6 +15,7 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
+from ._convert import real_array
 from ._core import InvalidArgumentError, Status
 from .solver import make_options, require_robot
 
@@ -92,10 +93,7 @@ def progress_bar(total: int, unit: str) -> Any:
 
 
 def _floats(value: Any, what: str) -> np.ndarray:
-    try:
-        return np.ascontiguousarray(np.asarray(value, dtype=float))
-    except (TypeError, ValueError) as exc:
-        raise InvalidArgumentError(f"{what}: expected an array of numbers, got {type(value).__name__} ({exc})") from exc
+    return np.ascontiguousarray(real_array(value, what))
 
 
 def _targets(targets: Any):

@@ -17,6 +17,7 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
+from ._convert import real_array
 from ._core import InvalidArgumentError
 
 __all__ = ["ROTATION_TOLERANCE", "orthonormalize", "pose", "quat_xyzw"]
@@ -27,10 +28,7 @@ projected onto SO(3)); also the tolerance on a quaternion's norm in `pose`."""
 
 
 def _numbers(value: Any, count: int, what: str) -> np.ndarray:
-    try:
-        a = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidArgumentError(f"{what}: expected {count} numbers, got {value!r}") from exc
+    a = real_array(value, what, f"{count} real numbers")
     if a.shape != (count,):
         raise InvalidArgumentError(f"{what}: expected shape ({count},), got {a.shape}")
     if not np.all(np.isfinite(a)):
@@ -120,10 +118,7 @@ def pose(
     elif rpy is not None:
         T[:3, :3] = _from_rpy(rpy)
     else:
-        try:
-            R = np.asarray(rotation, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise InvalidArgumentError(f"rotation: expected a (3, 3) array of numbers, got {rotation!r}") from exc
+        R = real_array(rotation, "rotation", "a (3, 3) array of real numbers")
         if R.shape != (3, 3):
             raise InvalidArgumentError(f"rotation: expected shape (3, 3), got {R.shape}")
         T[:3, :3] = R
@@ -134,8 +129,9 @@ def quat_xyzw(R: Any) -> np.ndarray:
     """The unit quaternion (x, y, z, w), w >= 0, of a rotation matrix: the inverse of
     ``pose(p, quat_xyzw=...)`` (Shepperd's method: the largest of w, x, y, z is computed first,
     so no branch divides by a small number)."""
-    M = _core.checked_pose(np.block([[np.asarray(R, dtype=float), np.zeros((3, 1))], [np.zeros((1, 3)), 1.0]])
-                           if np.shape(R) == (3, 3) else R, "R")[:3, :3]
+    if np.shape(R) == (3, 3):
+        R = np.block([[real_array(R, "R", "a (3, 3) array of real numbers"), np.zeros((3, 1))], [np.zeros((1, 3)), 1.0]])
+    M = _core.checked_pose(R, "R")[:3, :3]
     t = np.trace(M)
     if t > max(M[0, 0], M[1, 1], M[2, 2]):
         s = 2.0 * np.sqrt(1.0 + t)
@@ -166,10 +162,7 @@ def orthonormalize(T: Any) -> np.ndarray:
         Other shapes, non-finite values, a last row other than [0 0 0 1], a rotation block with
         det <= 0 (a reflection has no nearby rotation).
     """
-    try:
-        a = np.asarray(T, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise InvalidArgumentError(f"T: expected an array of numbers, got {T!r}") from exc
+    a = real_array(T, "T")
     if a.ndim < 2 or a.shape[-2:] not in ((4, 4), (3, 3)):
         raise InvalidArgumentError(f"T: expected shape (..., 4, 4) or (..., 3, 3), got {a.shape}")
     one = _core.orthonormalize if a.shape[-1] == 4 else _core.nearest_rotation

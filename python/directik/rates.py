@@ -27,7 +27,8 @@ Conventions
   everywhere; it trades constraint accuracy for boundedness (the residual ‖Jq̇ − ẋ‖
   shrinks as λ → 0).
 * ``damping`` must be finite and ≥ 0, shapes must match, values must be finite:
-  otherwise `directik.InvalidArgumentError`. The two dynamics-based solutions need link
+  otherwise `directik.InvalidArgumentError`; so does a result that overflows (finite inputs
+  such as ẋ = 1e308), as `Robot.fk` does, instead of returning inf or NaN. The two dynamics-based solutions need link
   inertias (`directik.MissingDataError` otherwise).
 
 Thread safety: calls may run concurrently on a shared robot (per-thread workspaces).

@@ -29,14 +29,19 @@ uint8 = ``np.packbits(reachable.ravel())`` (C order, big bit order: 1 bit per po
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import json
 import math
+import os
+import uuid
+import zipfile
 from typing import Any, Optional, Sequence
 
 import numpy as np
 
 from . import _core
+from ._convert import real_array
 from ._core import InvalidArgumentError, JointType
 from .batch import progress_bar
 from .solver import current_option_names, make_options, require_robot
@@ -49,6 +54,22 @@ MAP_VERSION = 1
 #: Solve options of a map unless overridden: the peer protocol's tolerance, a bounded number of
 #: restarts instead of a wall-clock budget (deterministic maps), a fixed restart seed.
 MAP_SOLVE_OPTIONS = {"tolerance": 1e-5, "max_restarts": 10, "max_time": math.inf, "rng_seed": 0}
+
+
+def _json_value(value: Any) -> Any:
+    """An option value as JSON holds it: numpy scalars and arrays as numbers and lists, enums by
+    name, non-finite floats as text ("inf"); TypeError for anything else JSON cannot hold."""
+    if isinstance(value, (np.ndarray, np.generic)):
+        value = value.tolist()
+    if isinstance(value, (list, tuple)):
+        return [_json_value(v) for v in value]
+    if hasattr(value, "name") and not isinstance(value, (str, int, float)):
+        return value.name
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if value is None or isinstance(value, (str, int, float, dict)):
+        return value
+    raise TypeError(f"{value!r} ({type(value).__name__}) is not JSON serializable")
 
 
 def approach_directions(count: int) -> np.ndarray:
@@ -144,30 +165,86 @@ class ReachabilityMap:
         return self.rotations[:, :, 2]
 
     def save(self, path: Any) -> None:
-        """Write the map as a compressed .npz, one bit per pose (format in the module docstring)."""
-        np.savez_compressed(
-            path, format=np.array(MAP_FORMAT), version=np.array(MAP_VERSION), shape=np.array(self.shape, dtype=np.int64),
+        """Write the map as a compressed .npz, one bit per pose (format in the module docstring).
+
+        A path (numpy appends ``.npz`` when it lacks it) is written atomically: to a temporary file
+        in the same folder, then renamed over the target, so a failed save leaves any earlier file
+        as it was. numpy scalars and arrays among `solve_options` are stored as JSON numbers and
+        lists; another value that JSON cannot hold raises InvalidArgumentError before anything is
+        written."""
+        try:
+            options = json.dumps(self.solve_options, sort_keys=True, default=_json_value)
+        except TypeError as exc:
+            raise InvalidArgumentError(f"solve_options: expected values JSON can hold, got {exc}") from exc
+        arrays = dict(
+            format=np.array(MAP_FORMAT), version=np.array(MAP_VERSION), shape=np.array(self.shape, dtype=np.int64),
             reachable_bits=np.packbits(self.reachable.ravel()), solved_bits=np.packbits(self.solved.ravel()),
             origin=np.asarray(self.origin, dtype=float), resolution=np.array(float(self.resolution)),
             rotations=np.asarray(self.rotations, dtype=float), robot_name=np.array(self.robot_name),
-            solve_options=np.array(json.dumps(self.solve_options, sort_keys=True)))
+            solve_options=np.array(options))
+        if not isinstance(path, (str, os.PathLike)):  # an open file: written in place
+            np.savez_compressed(path, **arrays)
+            return
+        target = os.fspath(path)
+        if not target.endswith(".npz"):
+            target += ".npz"
+        tmp = f"{target}.{uuid.uuid4().hex[:12]}.tmp"  # same folder (os.replace stays a rename), umask mode
+        f = open(tmp, "xb")
+        try:
+            with f:
+                np.savez_compressed(f, **arrays)
+            os.replace(tmp, target)
+        except BaseException:
+            os.unlink(tmp)
+            raise
 
     @classmethod
     def load(cls, path: Any) -> "ReachabilityMap":
-        """Read a map written by `save`; InvalidArgumentError for another file or version."""
-        with np.load(path, allow_pickle=False) as f:
-            fmt = str(f["format"]) if "format" in f.files else None
-            if fmt != MAP_FORMAT:
-                raise InvalidArgumentError(f"{path}: expected a {MAP_FORMAT} file, got format {fmt!r}")
-            version = int(f["version"])
-            if version != MAP_VERSION:
-                raise InvalidArgumentError(f"{path}: expected map version {MAP_VERSION}, got {version}")
-            shape = tuple(int(s) for s in f["shape"])
-            count = int(np.prod(shape))
-            reachable = np.unpackbits(f["reachable_bits"], count=count).astype(bool).reshape(shape)
-            solved = np.unpackbits(f["solved_bits"], count=count // shape[3]).astype(bool).reshape(shape[:3])
-            return cls(reachable, solved, f["origin"].copy(), float(f["resolution"]), f["rotations"].copy(),
-                       str(f["robot_name"]), json.loads(str(f["solve_options"])))
+        """Read a map written by `save`. InvalidArgumentError naming the file for another file or
+        version, or a damaged one: unreadable, an entry missing, or arrays whose sizes disagree
+        with the stored shape (a truncated bit array, K = 0)."""
+        try:
+            with contextlib.ExitStack() as stack:
+                # opened here, so that a damaged archive does not leave numpy's file handle open
+                source = stack.enter_context(open(path, "rb")) if isinstance(path, (str, os.PathLike)) else path
+                f = stack.enter_context(np.load(source, allow_pickle=False))
+                return cls._from_archive(f, path)
+        except InvalidArgumentError:
+            raise
+        except (OSError, EOFError, KeyError, ValueError, TypeError, zipfile.BadZipFile) as exc:
+            raise InvalidArgumentError(f"{path}: expected a {MAP_FORMAT} file, got one that cannot be read "
+                                       f"({type(exc).__name__}: {exc})") from exc
+
+    @classmethod
+    def _from_archive(cls, f: Any, path: Any) -> "ReachabilityMap":
+        fmt = str(f["format"]) if "format" in f.files else None
+        if fmt != MAP_FORMAT:
+            raise InvalidArgumentError(f"{path}: expected a {MAP_FORMAT} file, got format {fmt!r}")
+        version = int(f["version"])
+        if version != MAP_VERSION:
+            raise InvalidArgumentError(f"{path}: expected map version {MAP_VERSION}, got {version}")
+        stored = f["shape"]
+        if stored.shape != (4,) or stored.dtype.kind not in "iu" or np.any(stored < 1):
+            raise InvalidArgumentError(f"{path}: shape: expected 4 integers >= 1 (X, Y, Z, K), got {stored.tolist()}")
+        shape = tuple(int(s) for s in stored)
+        count = math.prod(shape)
+        entries = {"reachable_bits": count, "solved_bits": count // shape[3]}
+        bits = {}
+        for name, poses in entries.items():
+            bits[name] = f[name]
+            expected = (poses + 7) // 8
+            if bits[name].dtype != np.uint8 or bits[name].shape != (expected,):
+                raise InvalidArgumentError(f"{path}: {name}: expected {expected} bytes (uint8) for shape {shape}, got "
+                                           f"{bits[name].size} ({bits[name].dtype}, shape {bits[name].shape})")
+        origin, rotations = f["origin"], f["rotations"]
+        resolution = float(f["resolution"])
+        if origin.shape != (3,) or rotations.shape != (shape[3], 3, 3) or not resolution > 0.0:
+            raise InvalidArgumentError(f"{path}: expected origin (3,), rotations ({shape[3]}, 3, 3) and resolution "
+                                       f"> 0, got {origin.shape}, {rotations.shape} and {resolution}")
+        reachable = np.unpackbits(bits["reachable_bits"], count=count).astype(bool).reshape(shape)
+        solved = np.unpackbits(bits["solved_bits"], count=count // shape[3]).astype(bool).reshape(shape[:3])
+        return cls(reachable, solved, origin.copy(), resolution, rotations.copy(), str(f["robot_name"]),
+                   json.loads(str(f["solve_options"])))
 
     def layer(self, z: Optional[float] = None) -> int:
         """Index of the voxel layer containing height z (m); None: the layer of largest mean index."""
@@ -211,10 +288,7 @@ def _grid(robot: _core.Robot, resolution: float, extent: Optional[Sequence[Seque
         origin = centre - 0.5 * n * resolution
         shape = (n, n, n)
     else:
-        try:
-            ext = np.asarray(extent, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise InvalidArgumentError(f"extent: expected ((xmin, xmax), (ymin, ymax), (zmin, zmax)), got {extent!r}") from exc
+        ext = real_array(extent, "extent", "((xmin, xmax), (ymin, ymax), (zmin, zmax)) in real numbers")
         if ext.shape != (3, 2) or not np.all(np.isfinite(ext)) or np.any(ext[:, 1] <= ext[:, 0]):
             raise InvalidArgumentError(
                 f"extent: expected ((xmin, xmax), (ymin, ymax), (zmin, zmax)) with min < max, got {extent!r}")
@@ -371,8 +445,9 @@ def reachability_map(
     reachable = np.zeros((len(centers), K), dtype=bool)
     for idx, b in zip(chunks, bits):
         reachable[idx] = np.unpackbits(b, count=len(idx) * K).astype(bool).reshape(len(idx), K)
-    json_options = {k: (v.name if hasattr(v, "name") else v) for k, v in options_used.items()}
-    json_options = {k: (str(v) if isinstance(v, float) and not math.isfinite(v) else v) for k, v in json_options.items()}
+    # The values as the solver holds them (Python numbers, lists, enums), whatever the caller
+    # passed (numpy scalars and arrays included): JSON-able, and exactly what was solved with.
+    json_options = {k: _json_value(getattr(opts, k)) for k in options_used}
     return ReachabilityMap(reachable.reshape(tuple(shape) + (K,)), solved.reshape(shape), np.asarray(origin, float), res,
                            rotations, robot.name, json_options)
 

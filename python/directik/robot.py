@@ -12,6 +12,7 @@ from typing import Iterable, Optional, Sequence, Union
 
 import numpy as np
 
+from ._convert import real_array
 from ._core import Robot as _CoreRobot
 from ._core import DHConvention, DHRow, InvalidArgumentError, JointType, inertias_to_link_frames, links_from_dh
 
@@ -39,10 +40,8 @@ def _dh_rows(rows: Iterable[Sequence[object]]) -> list[DHRow]:
             raise InvalidArgumentError(
                 f"{where}: expected (a, alpha, d, theta_offset[, 'R'|'P']), got {len(row)} entries"
             )
-        try:
-            a, alpha, d, offset = (float(v) for v in row[:4])
-        except (TypeError, ValueError) as exc:
-            raise InvalidArgumentError(f"{where}: expected numbers, got {tuple(row[:4])!r}") from exc
+        values = real_array(list(row[:4]), f"{where} (a, alpha, d, theta_offset)", "4 real numbers")
+        a, alpha, d, offset = (float(v) for v in values)
         kind = _joint_type(row[4], where) if len(row) == 5 else JointType.Revolute
         out.append(DHRow(a, alpha, d, offset, kind))
     if not out:
@@ -68,10 +67,8 @@ class Robot(_CoreRobot):
         links, tail = links_from_dh(dh_rows, convention)
         if inertias is not None:
             inertias = inertias_to_link_frames(dh_rows, convention, list(inertias))
-        try:
-            tool_m = np.eye(4) if tool is None else np.asarray(tool, dtype=float)
-        except (TypeError, ValueError) as exc:
-            raise InvalidArgumentError(f"tool transform: expected a (4, 4) array of numbers, got {tool!r}") from exc
+        tool_m = np.eye(4) if tool is None else real_array(tool, "tool transform",
+                                                           "a (4, 4) array of real numbers")
         if tool_m.shape != (4, 4):
             raise InvalidArgumentError(f"tool transform: expected shape (4, 4), got {tool_m.shape}")
         return cls(

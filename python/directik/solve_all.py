@@ -45,6 +45,7 @@ from typing import Any, Optional
 import numpy as np
 
 from . import _core
+from ._convert import real_array
 from ._core import InvalidArgumentError, JointType
 from .protocol import pose_error
 from .solver import Solver, current_option_names, make_options, require_robot
@@ -88,11 +89,7 @@ def _pose_target(target: Any) -> np.ndarray:
         return _core.checked_pose(target.target, "target")
     if target is None:
         raise TypeError("solve_all: target: expected a (4, 4) array of real numbers or a directik.Task, got None")
-    try:
-        T = np.asarray(target, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"solve_all: target: expected a (4, 4) array of real numbers or a directik.Task, got "
-                        f"{type(target).__name__} ({target!r:.60})") from exc
+    T = real_array(target, "solve_all: target", "a (4, 4) array of real numbers or a directik.Task", error=TypeError)
     return _core.checked_pose(T, "target")
 
 
@@ -264,7 +261,7 @@ def solve_all(
     if seed is None:
         seed_q = np.asarray(robot.mid_configuration(), dtype=float)
     else:
-        seed_q = np.asarray(seed, dtype=float)
+        seed_q = real_array(seed, "seed", "an (n,) array of real numbers")
     first = solver.solve(T, seed_q)  # validates the seed (length, finiteness, limits) and the target
     try:
         rng = np.random.default_rng(int(rng_seed))

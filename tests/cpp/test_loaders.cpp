@@ -196,6 +196,65 @@ TEST_CASE("inertia rule: round-off relative to the body's scale is zero; a negat
   CHECK_THROWS_AS(bad.gravity_torque(ws1, Eigen::VectorXd::Zero(1), g), MissingData);
 }
 
+TEST_CASE("URDF: names that are not UTF-8 are refused at load, naming the element") {
+  // "\xE9" is Latin-1 e-acute: not UTF-8 on its own; "\xED\xA0\x80" encodes a surrogate, which UTF-8 forbids.
+  std::string msg = message_of([] {
+    load_urdf("<robot name=\"t\"><link name=\"a\"/><link name=\"b\"/><joint name=\"caf\xE9\" type=\"revolute\">"
+              "<parent link=\"a\"/><child link=\"b\"/><axis xyz=\"0 0 1\"/></joint></robot>", "a", "b");
+  });
+  CHECK(contains(msg, "URDF text: expected UTF-8 names, got a <joint> named 'caf?' whose name is not valid UTF-8"));
+  msg = message_of([] { load_urdf("<robot name=\"r\xED\xA0\x80\"><link name=\"a\"/></robot>", "a", "a"); });
+  CHECK(contains(msg, "got a <robot> named 'r\?\?\?'"));
+  // A link off the chain is refused too: the file is not UTF-8, whichever chain is asked for.
+  msg = message_of([] {
+    load_urdf("<robot name=\"t\"><link name=\"a\"/><link name=\"\xFF\"/><link name=\"b\"/><joint name=\"j1\" "
+              "type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/></joint></robot>", "a", "b");
+  });
+  CHECK(contains(msg, "got a <link> named '?'"));
+  // Negative control: UTF-8 names (e-acute as C3 A9, a 4-byte emoji) load and come back byte for byte.
+  const Robot ok = load_urdf("<robot name=\"r\xF0\x9F\xA4\x96\"><link name=\"a\"/><link name=\"b\"/>"
+                             "<joint name=\"caf\xC3\xA9\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+                             "</joint></robot>", "a", "b");
+  CHECK(ok.name() == "r\xF0\x9F\xA4\x96");
+  CHECK(ok.links()[0].joint_name == "caf\xC3\xA9");
+}
+
+TEST_CASE("URDF masses: a negative mass is refused, and does not cancel a positive one across a fixed joint") {
+  auto point = [](const std::string& mass) {
+    return "<inertial><origin xyz=\"0.1 0 0\"/><mass value=\"" + mass +
+           "\"/><inertia ixx=\"0.01\" ixy=\"0\" ixz=\"0\" iyy=\"0.01\" iyz=\"0\" izz=\"0.01\"/></inertial>";
+  };
+  auto pair = [&](const std::string& mb, const std::string& mc) {
+    return "<robot name=\"t\"><link name=\"a\"/><link name=\"b\">" + point(mb) + "</link><link name=\"c\">" +
+           point(mc) + "</link><joint name=\"j1\" type=\"continuous\"><parent link=\"a\"/><child link=\"b\"/>"
+           "</joint><joint name=\"f\" type=\"fixed\"><parent link=\"b\"/><child link=\"c\"/></joint></robot>";
+  };
+  for (const auto& [mb, mc] : {std::pair<std::string, std::string>{"-1", "0"}, {"1", "-1"}, {"-1", "1"}}) {
+    std::vector<std::string> warnings;
+    const Robot m = load_urdf(pair(mb, mc), "a", "c", &warnings);
+    REQUIRE(warnings.size() == 1);
+    CHECK(contains(warnings[0], "(URDF links 'b', 'c') is unusable for dynamics: expected mass >= 0, got -1 kg"));
+    CHECK_FALSE(m.has_inertias());
+    CHECK(contains(m.inertia_problem(), "inertia of link 1 (joint 'j1'): expected mass >= 0, got -1 kg"));
+  }
+  std::vector<std::string> warnings;
+  const Robot ok = load_urdf(pair("1", "2"), "a", "c", &warnings);  // negative control
+  CHECK(warnings.empty());
+  REQUIRE(ok.has_inertias());
+  CHECK(ok.inertias()[0].mass == 3.0);
+}
+
+TEST_CASE("inertia rule: a scale that overflows (com = 1e308) is unusable") {
+  Inertia I;
+  I.mass = 1.0;
+  I.com = Vector3(1e308, 0.0, 0.0);
+  I.inertia_com = Matrix3::Identity() * 0.01;
+  CHECK(contains(detail::inertia_problem(I), "expected an inertia scale max(|principal moment|, m |com|^2) that is "
+                                             "finite, got an overflow"));
+  I.com = Vector3(1e3, 0.0, 0.0);  // negative control: far, but m |com|^2 = 1e6 is finite
+  CHECK(detail::inertia_problem(I).empty());
+}
+
 TEST_CASE("inertia rule boundary: tolerance 1e-9 of the scale") {
   Inertia I;
   I.mass = 1.0;

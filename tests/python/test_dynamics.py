@@ -202,3 +202,54 @@ def test_standard_dh_inertias_give_the_same_dynamics_as_modified_dh():
         q, qd, qdd = (np.array(sample[k]) for k in ("q", "qd", "qdd"))
         np.testing.assert_allclose(sdh.fk(q), sample["flange_pose"], atol=1e-12)
         np.testing.assert_allclose(sdh.inverse_dynamics(q, qd, qdd), sample["tau"], atol=1e-9)
+
+
+def test_dynamics_and_rates_refuse_an_overflow_as_fk_does(puma):
+    # Finite inputs whose result overflows: each call raises, as fk/jacobian do, instead of
+    # returning inf or NaN.
+    z, q = np.zeros(6), np.array([0.1, -0.4, 0.3, 0.2, 0.5, -0.3])
+    fast, huge_tau, huge_x = np.full(6, 1e200), np.full(6, 1e308), np.full(6, 1e308)
+    calls = {
+        "inverse_dynamics": lambda v: puma.inverse_dynamics(q, v, z),
+        "bias": lambda v: puma.bias(q, v),
+        "nonlinear_effects": lambda v: puma.nonlinear_effects(q, v),
+        "forward_dynamics": lambda v: puma.forward_dynamics(q, z, huge_tau if v is fast else v),
+        "min_joint_speed": lambda v: directik.rates.min_joint_speed(puma, q, huge_x if v is fast else v),
+        "min_kinetic_energy": lambda v: directik.rates.min_kinetic_energy(puma, q, huge_x if v is fast else v),
+        "min_joint_acceleration": lambda v: directik.rates.min_joint_acceleration(puma, q, v, z),
+        "min_joint_torque": lambda v: directik.rates.min_joint_torque(puma, q, v, z),
+    }
+    for name, call in calls.items():
+        with pytest.raises(directik.InvalidArgumentError, match=f"{name}: expected a finite result, got an overflow"):
+            call(fast)
+        # negative control: moderate inputs give finite results
+        out = call(np.full(6, 0.5))
+        assert all(np.all(np.isfinite(o)) for o in (out if isinstance(out, tuple) else (out,)))
+
+
+def test_mass_matrix_and_gravity_refuse_an_overflow():
+    # usable inertias (m |com|^2 = 1e308 is finite) whose sums overflow: M11 = 2 (1e308 + 0.01),
+    # g1 = 2 * 1e308 * 9.81 * 1 m
+    big = directik.Inertia(1e308, [1.0, 0.0, 0.0], np.eye(3) * 0.01)
+    rows = [(0, 0, 0, 0, "R"), (0, 0, 0, 0, "R")]
+    robot = directik.Robot.from_modified_dh(rows, gravity=[0, -9.81, 0], inertias=[big, big])
+    assert robot.has_inertias
+    with pytest.raises(directik.InvalidArgumentError, match="mass_matrix: expected a finite result"):
+        robot.mass_matrix(np.zeros(2))
+    with pytest.raises(directik.InvalidArgumentError, match="gravity_torque: expected a finite result"):
+        robot.gravity_torque(np.zeros(2))
+    # negative control: 1 kg instead of 1e308 kg, against the point-mass reference
+    one = directik.Inertia(1.0, [1.0, 0.0, 0.0], np.eye(3) * 0.01)
+    ok = directik.Robot.from_modified_dh(rows, gravity=[0, -9.81, 0], inertias=[one, one])
+    np.testing.assert_allclose(ok.mass_matrix(np.zeros(2)), [[2.02, 1.01], [1.01, 1.01]], rtol=1e-12)
+    np.testing.assert_allclose(ok.gravity_torque(np.zeros(2)), [2 * 9.81, 9.81], rtol=1e-12)
+
+
+def test_an_inertia_whose_scale_overflows_is_unusable():
+    # com = 1e308: every entry finite, but m |com|^2 is not; dynamics must not run on it
+    far = directik.Inertia(1.0, [1e308, 0.0, 0.0], np.eye(3) * 0.01)
+    with pytest.warns(directik.ModelWarning, match="inertia scale .* that is finite, got an overflow"):
+        robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], inertias=[far])
+    assert not robot.has_inertias
+    with pytest.raises(directik.MissingDataError, match="no usable link inertias"):
+        robot.mass_matrix(np.zeros(1))

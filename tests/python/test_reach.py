@@ -3,6 +3,7 @@ chunks, a real dask.distributed LocalCluster giving the same map as local, the .
 the PNG slice, and the forward-kinematics check of what the map calls reachable."""
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -142,6 +143,85 @@ def test_save_load_round_trip_and_format(tmp_path, local_map):
     np.savez(tmp_path / "other.npz", format=np.array("something-else"))
     with pytest.raises(InvalidArgumentError, match="expected a directik-reachability-map file"):
         ReachabilityMap.load(tmp_path / "other.npz")
+
+
+def test_maps_with_numpy_option_values_save_and_load(tmp_path, ur5, local_map):
+    # a map computed with numpy option values records them as the solver held them
+    m = directik.reachability_map(ur5, resolution=0.5, orientations=1, rng_seed=np.int64(3),
+                                  tolerance=np.float64(1e-5), max_restarts=np.int32(2))
+    m.save(tmp_path / "numpy.npz")
+    back = ReachabilityMap.load(tmp_path / "numpy.npz")
+    assert back.solve_options == {"max_time": "inf", "max_restarts": 2, "rng_seed": 3, "tolerance": 1e-05}
+    np.testing.assert_array_equal(back.reachable, m.reachable)
+    # a map whose options were set by hand: numpy scalars and arrays become numbers and lists
+    import dataclasses
+
+    hand = dataclasses.replace(local_map, solve_options={"rng_seed": np.int64(3), "w": np.array([1.0, 2.0])})
+    hand.save(tmp_path / "hand.npz")
+    assert ReachabilityMap.load(tmp_path / "hand.npz").solve_options == {"rng_seed": 3, "w": [1.0, 2.0]}
+
+
+def test_save_is_atomic(tmp_path, local_map, monkeypatch):
+    import dataclasses
+
+    path = tmp_path / "map.npz"
+    local_map.save(path)
+    before = path.read_bytes()
+    # an option JSON cannot hold: refused before anything is written
+    bad = dataclasses.replace(local_map, solve_options={"x": object()})
+    with pytest.raises(InvalidArgumentError, match="solve_options: expected values JSON can hold"):
+        bad.save(path)
+    assert path.read_bytes() == before
+
+    def fails_midway(file, **arrays):  # a disk that fills up after a few bytes
+        (open(file, "wb") if isinstance(file, (str, os.PathLike)) else file).write(b"partial")
+        raise OSError("No space left on device")
+
+    monkeypatch.setattr(np, "savez_compressed", fails_midway)
+    with pytest.raises(OSError, match="No space left"):
+        local_map.save(path)
+    assert path.read_bytes() == before  # the earlier map is intact
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["map.npz"]  # no temporary file left
+    monkeypatch.undo()
+    # negative control: a successful save does replace the file
+    dataclasses.replace(local_map, robot_name="other").save(path)
+    assert path.read_bytes() != before and ReachabilityMap.load(path).robot_name == "other"
+
+
+def _tampered(tmp_path, local_map, **changes):
+    path = tmp_path / "map.npz"
+    local_map.save(path)
+    with np.load(path) as f:
+        arrays = {k: f[k] for k in f.files}
+    arrays.update(changes)
+    for k in [k for k, v in changes.items() if v is None]:
+        del arrays[k]
+    out = tmp_path / "tampered.npz"
+    np.savez(out, **arrays)
+    return out
+
+
+def test_load_validates_the_file_against_its_shape(tmp_path, local_map):
+    X, Y, Z, K = local_map.shape
+    bits = np.packbits(local_map.reachable.ravel())
+    cases = {
+        "reachable_bits: expected": dict(reachable_bits=bits[:-1]),  # truncated: would load zero-padded
+        "solved_bits: expected": dict(solved_bits=np.zeros(0, np.uint8)),
+        "shape: expected 4 integers >= 1": dict(shape=np.array([X, Y, Z, 0])),  # K = 0
+        "shape: expected 4 integers": dict(shape=np.array([X, Y, Z])),
+        "rotations": dict(rotations=np.zeros((K + 1, 3, 3))),
+        "cannot be read .*KeyError": dict(origin=None),  # an entry missing
+    }
+    for message, change in cases.items():
+        path = _tampered(tmp_path, local_map, **change)
+        with pytest.raises(InvalidArgumentError, match=f"tampered.npz: .*{message}"):
+            ReachabilityMap.load(path)
+    (tmp_path / "junk.npz").write_bytes(b"PK\x03\x04 not really a zip")
+    with pytest.raises(InvalidArgumentError, match="junk.npz: expected a directik-reachability-map file, got one that"):
+        ReachabilityMap.load(tmp_path / "junk.npz")
+    # negative control: the untampered archive, rewritten the same way, loads
+    back = ReachabilityMap.load(_tampered(tmp_path, local_map))
+    np.testing.assert_array_equal(back.reachable, local_map.reachable)
 
 
 def test_plot_writes_a_png_slice(tmp_path, local_map):

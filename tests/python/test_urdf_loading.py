@@ -2,6 +2,7 @@
 with messages a user can act on, warnings for what loads but is suspicious, and the inertia rule
 (round-off is zero, a genuinely negative tensor blocks dynamics only)."""
 
+import pickle
 import time
 import warnings
 
@@ -81,6 +82,22 @@ def test_mimic_joints_are_refused_naming_the_joint():
         directik.Robot.from_urdf(one_joint(extra='<mimic joint="j0" multiplier="-1"/>'), "a", "b")
 
 
+def test_names_that_are_not_utf8_are_refused_at_load(tmp_path):
+    text = one_joint().replace('name="j1"', 'name="caf\u00e9"')
+    bad = tmp_path / "latin1.urdf"
+    bad.write_bytes(text.encode("latin-1"))  # e-acute as the single byte E9: not UTF-8
+    with pytest.raises(directik.InvalidArgumentError,
+                       match=r"latin1.urdf'?: expected UTF-8 names, got a <joint> named 'caf\?' whose name is not "
+                             r"valid UTF-8"):
+        directik.Robot.from_urdf(bad, "a", "b")
+    # negative control: the same file saved as UTF-8 loads, and its names survive a pickle
+    good = tmp_path / "utf8.urdf"
+    good.write_bytes(text.encode("utf-8"))
+    robot = directik.Robot.from_urdf(good, "a", "b")
+    assert robot.joint_names == ["caf\u00e9"]
+    assert pickle.loads(pickle.dumps(robot)).joint_names == ["caf\u00e9"]
+
+
 def test_lower_equal_upper_warns_and_keeps_the_joint():
     with pytest.warns(directik.ModelWarning, match="joint 'j1': lower == upper == 0.25"):
         robot = directik.Robot.from_urdf(one_joint(limit='<limit lower="0.25" upper="0.25"/>'), "a", "b")
@@ -125,6 +142,52 @@ def test_negative_inertia_blocks_dynamics_only():
                  lambda: directik.rates.min_kinetic_energy(robot, np.zeros(1), np.ones(6))):
         with pytest.raises(directik.MissingDataError, match=r"no usable link inertias.*link 1 \(joint 'j1'\)"):
             call()
+
+
+def point_mass(mass, z=0.0):
+    return (f'<inertial><origin xyz="0.1 0 {z}"/><mass value="{mass}"/>'
+            '<inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial>')
+
+
+def fixed_pair(mass_b, mass_c):
+    """j1 moves link b, and link c hangs off b by a fixed joint: both merge into one body."""
+    return f"""<robot name="t"><link name="a"/><link name="b">{point_mass(mass_b)}</link>
+      <link name="c">{point_mass(mass_c, 0.2)}</link>
+      <joint name="j1" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>{LIMIT}</joint>
+      <joint name="f" type="fixed"><parent link="b"/><child link="c"/></joint></robot>"""
+
+
+def test_negative_urdf_mass_is_refused_as_the_dh_path_refuses_it():
+    match = r"joint 'j1' moves \(URDF links 'b'\) is unusable for dynamics: expected mass >= 0, got -1 kg"
+    with pytest.warns(directik.ModelWarning, match=match):
+        robot = directik.Robot.from_urdf(one_joint(link=point_mass(-1.0)), "a", "b")
+    assert not robot.has_inertias
+    assert "inertia of link 1 (joint 'j1'): expected mass >= 0, got -1 kg" in robot.inertia_problem
+    # the DH path says the same about the same inertia
+    I = directik.Inertia(-1.0, [0.1, 0, 0], np.eye(3) * 0.01)
+    with pytest.warns(directik.ModelWarning, match="expected mass >= 0, got -1 kg"):
+        dh = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], inertias=[I])
+    assert not dh.has_inertias
+    # negative control: the same link with +1 kg loads silently, with the inertia as given
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ok = directik.Robot.from_urdf(one_joint(link=point_mass(1.0)), "a", "b")
+    assert ok.has_inertias and ok.inertias[0].mass == 1.0
+
+
+def test_positive_and_negative_masses_merged_across_a_fixed_joint_do_not_cancel():
+    match = r"joint 'j1' moves \(URDF links 'b', 'c'\) is unusable for dynamics: expected mass >= 0, got -1 kg"
+    with pytest.warns(directik.ModelWarning, match=match):
+        robot = directik.Robot.from_urdf(fixed_pair(1.0, -1.0), "a", "c")
+    assert not robot.has_inertias and "expected mass >= 0" in robot.inertia_problem
+    with pytest.warns(directik.ModelWarning, match="expected mass >= 0, got -1 kg"):
+        directik.Robot.from_urdf(fixed_pair(-1.0, 1.0), "a", "c")  # either order
+    # negative control: +1 and +2 kg merge into one 3 kg body, COM at the mass-weighted mean
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        ok = directik.Robot.from_urdf(fixed_pair(1.0, 2.0), "a", "c")
+    assert ok.has_inertias and ok.inertias[0].mass == 3.0
+    np.testing.assert_allclose(ok.inertias[0].com, [0.1, 0.0, 2.0 * 0.2 / 3.0], atol=1e-15)
 
 
 def test_model_file_inertias_follow_the_same_rule(tmp_path):

@@ -39,7 +39,7 @@ namespace detail {
 inline constexpr double kInertiaTolerance = 1e-9;
 
 /// Why a rigid-body inertia cannot be used for dynamics, or "" when it can. The rule: mass and
-/// every entry finite, mass >= 0, and the inertia about the COM symmetric and positive
+/// every entry finite, mass >= 0, a finite scale s (below), and the inertia about the COM symmetric and positive
 /// semi-definite to within kInertiaTolerance * s, where s is the body's inertia scale
 /// s = max(largest |principal moment|, m |com|^2, m (1 mm)^2) - the size of the inertia the
 /// joint feels about the link frame origin (parallel-axis term included), with the mass spread
