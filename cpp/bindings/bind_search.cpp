@@ -39,7 +39,7 @@ Task to_task(const py::handle& target) {
     throw py::type_error("target: expected a (4, 4) array of real numbers or a directik.Task, got " +
                          std::string(py::str(py::type::of(target).attr("__name__"))));
   }
-  return Task::pose(to_transform(target.cast<DoubleArray>(), "target"));
+  return Task::pose(to_transform(numbers, "target"));
 }
 
 bool to_tasks(const py::handle& targets, std::vector<Task>& tasks) {

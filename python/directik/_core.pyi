@@ -190,7 +190,7 @@ class Robot:
         Raises
         ------
         InvalidArgumentError
-            Wrong shape or non-finite values.
+            Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
         """
@@ -229,7 +229,7 @@ class Robot:
         Raises
         ------
         InvalidArgumentError
-            Wrong shape or non-finite values.
+            Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
             Also raised (InvalidArgumentError) when M(q) is not positive definite.
@@ -249,7 +249,7 @@ class Robot:
         Raises
         ------
         InvalidArgumentError
-            Wrong shape or non-finite values.
+            Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
         """
@@ -270,7 +270,7 @@ class Robot:
         Raises
         ------
         InvalidArgumentError
-            Wrong shape or non-finite values.
+            Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
         """
@@ -317,7 +317,7 @@ class Robot:
         Raises
         ------
         InvalidArgumentError
-            Wrong shape or non-finite values.
+            Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
         """
@@ -340,7 +340,7 @@ class Robot:
         Raises
         ------
         InvalidArgumentError
-            Wrong shape or non-finite values.
+            Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
         """
