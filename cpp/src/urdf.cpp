@@ -162,13 +162,16 @@ struct Source {
   bool from_file = false;
 };
 
-// Refuses an element whose name is not valid UTF-8: the robot, joint and link names reach Python
-// as str (name, joint_names, repr, pickle), which could not decode it.
-void check_utf8_name(const Source& src, const XMLElement* e) {
-  const char* name = e->Attribute("name");
-  if (name && !detail::is_valid_utf8(name)) {
-    throw InvalidArgument(src.where + ": expected UTF-8 names, got a <" + e->Name() + "> named " + quoted(name) +
-                          " whose name is not valid UTF-8 (each invalid byte shown as '?'); re-save the file as UTF-8");
+// Refuses a <robot>, <link> or <joint> whose name is not valid UTF-8, on the chain or not: the
+// names reach Python as str (name, joint_names, repr, pickle), which could not decode them.
+void check_utf8_names(const Source& src, const XMLElement* root) {
+  for (const XMLElement* e = root; e; e = e == root ? root->FirstChildElement() : e->NextSiblingElement()) {
+    if (e != root && std::strcmp(e->Name(), "link") != 0 && std::strcmp(e->Name(), "joint") != 0) continue;
+    const char* name = e->Attribute("name");
+    if (name && !detail::is_valid_utf8(name)) {
+      throw InvalidArgument(src.where + ": expected UTF-8 names, got a <" + e->Name() + "> named " + quoted(name) +
+                            " whose name is not valid UTF-8 (each invalid byte shown as '?'); re-save the file as UTF-8");
+    }
   }
 }
 
@@ -253,10 +256,7 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
     throw InvalidArgument(src.where + ": expected root element <robot>, got <" + root->Name() + ">");
   }
 
-  check_utf8_name(src, root);
-  for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {
-    if (std::strcmp(e->Name(), "link") == 0 || std::strcmp(e->Name(), "joint") == 0) check_utf8_name(src, e);
-  }
+  check_utf8_names(src, root);
   std::map<std::string, const XMLElement*> links;
   for (const XMLElement* e = root->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     const char* name = e->Attribute("name");

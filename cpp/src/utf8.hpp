@@ -6,32 +6,33 @@
 
 namespace directik::detail {
 
-// Length of the valid UTF-8 sequence starting at s[i], or 0 when the bytes there are not one
-// (RFC 3629: no overlong forms, no surrogates, nothing above U+10FFFF), as Python's decoder rules.
+// The well-formed UTF-8 byte sequences (Unicode Table 3-7): per range of lead bytes, the
+// sequence length and the range of the second byte (further bytes are 80..BF). This excludes
+// overlong forms, surrogates and code points above U+10FFFF, as Python's decoder does.
+struct Utf8Lead {
+  unsigned char first_lo, first_hi;
+  std::size_t length;
+  unsigned char second_lo, second_hi;
+};
+inline constexpr Utf8Lead kUtf8Leads[] = {
+    {0xC2, 0xDF, 2, 0x80, 0xBF}, {0xE0, 0xE0, 3, 0xA0, 0xBF}, {0xE1, 0xEC, 3, 0x80, 0xBF},
+    {0xED, 0xED, 3, 0x80, 0x9F}, {0xEE, 0xEF, 3, 0x80, 0xBF}, {0xF0, 0xF0, 4, 0x90, 0xBF},
+    {0xF1, 0xF3, 4, 0x80, 0xBF}, {0xF4, 0xF4, 4, 0x80, 0x8F},
+};
+
+// Length of the well-formed UTF-8 sequence starting at s[i], or 0 when the bytes there are not one.
 inline std::size_t utf8_sequence_length(const std::string& s, std::size_t i) {
-  const unsigned char c = static_cast<unsigned char>(s[i]);
-  if (c < 0x80) return 1;
-  std::size_t len = 0;
-  unsigned char lo = 0x80, hi = 0xBF;  // allowed range of the second byte
-  if (c >= 0xC2 && c <= 0xDF) {
-    len = 2;
-  } else if (c >= 0xE0 && c <= 0xEF) {
-    len = 3;
-    if (c == 0xE0) lo = 0xA0;  // overlong
-    if (c == 0xED) hi = 0x9F;  // surrogates
-  } else if (c >= 0xF0 && c <= 0xF4) {
-    len = 4;
-    if (c == 0xF0) lo = 0x90;  // overlong
-    if (c == 0xF4) hi = 0x8F;  // above U+10FFFF
-  } else {
-    return 0;
+  const auto byte = [&](std::size_t k) { return static_cast<unsigned char>(s[i + k]); };
+  if (byte(0) < 0x80) return 1;
+  for (const Utf8Lead& lead : kUtf8Leads) {
+    if (byte(0) < lead.first_lo || byte(0) > lead.first_hi) continue;
+    if (i + lead.length > s.size() || byte(1) < lead.second_lo || byte(1) > lead.second_hi) return 0;
+    for (std::size_t k = 2; k < lead.length; ++k) {
+      if ((byte(k) & 0xC0) != 0x80) return 0;
+    }
+    return lead.length;
   }
-  if (i + len > s.size()) return 0;
-  for (std::size_t k = 1; k < len; ++k) {
-    const unsigned char b = static_cast<unsigned char>(s[i + k]);
-    if (b < (k == 1 ? lo : 0x80) || b > (k == 1 ? hi : 0xBF)) return 0;
-  }
-  return len;
+  return 0;
 }
 
 // True when every byte of s belongs to a valid UTF-8 sequence.

@@ -205,6 +205,12 @@ TEST_CASE("URDF: names that are not UTF-8 are refused at load, naming the elemen
   CHECK(contains(msg, "URDF text: expected UTF-8 names, got a <joint> named 'caf?' whose name is not valid UTF-8"));
   msg = message_of([] { load_urdf("<robot name=\"r\xED\xA0\x80\"><link name=\"a\"/></robot>", "a", "a"); });
   CHECK(contains(msg, "got a <robot> named 'r\?\?\?'"));
+  // What Python's decoder refuses: overlong forms, a code point above U+10FFFF, a cut sequence, a stray
+  // continuation byte.
+  for (const std::string bad : {"\xC0\xAF", "\xE0\x80\xAF", "\xF4\x90\x80\x80", "\xE2\x82", "\x80"}) {
+    msg = message_of([&] { load_urdf("<robot name=\"" + bad + "\"><link name=\"a\"/></robot>", "a", "a"); });
+    CHECK(contains(msg, "expected UTF-8 names, got a <robot> named"));
+  }
   // A link off the chain is refused too: the file is not UTF-8, whichever chain is asked for.
   msg = message_of([] {
     load_urdf("<robot name=\"t\"><link name=\"a\"/><link name=\"\xFF\"/><link name=\"b\"/><joint name=\"j1\" "

@@ -18,12 +18,15 @@
 /// `xacro robot.urdf.xacro > robot.urdf`); a missing link (the message lists the links); two
 /// parents for one link or a cycle; no serial chain from base_link down to tip_link; floating or
 /// planar joints; <mimic> joints in the chain (coupled joints are not part of the model: one
-/// independent coordinate per joint); malformed numbers or a zero axis.
+/// independent coordinate per joint); malformed numbers or a zero axis; a <robot>, <link> or
+/// <joint> whose name is not valid UTF-8 (anywhere in the file, on the chain or not).
 ///
 /// Warnings (appended to *warnings when given, never thrown): a moving joint with lower == upper
 /// (kept as a joint that its limits hold still, so q keeps one entry per URDF joint), and link
 /// inertias unusable for dynamics (see detail::inertia_problem: the model still loads for
-/// kinematics and IK; its dynamics throw MissingData naming the link).
+/// kinematics and IK; its dynamics throw MissingData naming the link). A URDF link with a
+/// negative mass makes the body it merges into unusable (its Inertia keeps that mass), whatever
+/// positive masses it is merged with.
 ///
 /// The parser is TinyXML-2 (no DTD processing at all; the loader refuses DTD declarations
 /// before parsing, so neither entity expansion nor external entities can happen). urdfdom (the
