@@ -264,7 +264,7 @@ def run_cpp_file(path: pathlib.Path, prefix: pathlib.Path, build: pathlib.Path, 
 SELF_TEST_BLOCKS = [
     ("ok", "{fence}cpp\n#include <directik/model_file.hpp>\n\n"
            "// a fragment: becomes main's body; runs from the repository root\n"
-           "const auto robot = directik::load_model_file(\"python/directik/robots/planar3r.json\");\n"
+           "const auto robot = directik::Robot::from_file(\"python/directik/robots/planar3r.json\");\n"
            "if (robot.dof() != 3) return 1;\n{fence}\n"),
     ("ok", "{fence}cpp\n#include <directik/transform.hpp>\n\n"
            "int main() { return directik::Transform::identity().p.norm() == 0.0 ? 0 : 1; }\n{fence}\n"),
@@ -272,7 +272,7 @@ SELF_TEST_BLOCKS = [
               "directik::NoSuchType broken;\n{fence}\n"),
     ("run", "{fence}cpp\nint main() { return 3; }\n{fence}\n"),
     ("run", "{fence}cpp\n#include <directik/model_file.hpp>\n\n"
-            "directik::load_model_file(\"no/such/model.json\");  // throws: uncaught\n{fence}\n"),
+            "directik::Robot::from_file(\"no/such/model.json\");  // throws: uncaught\n{fence}\n"),
     ("skip", "<!-- readme-blocks: skip (not C++ at all) -->\n{fence}cpp\nthis is not C++\n{fence}\n"),
 ]
 

@@ -6,7 +6,7 @@
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "directik/model_file.hpp"
-#include "directik/urdf.hpp"
+#include "directik/robot.hpp"
 
 namespace directik::bindings {
 
@@ -36,19 +36,32 @@ void bind_loaders(py::module_& m) {
   if (!model_warning) throw py::error_already_set();
   m.add_object("ModelWarning", py::handle(model_warning));
 
-  m.def(
-      "load_urdf",
+  // The loaders are static methods of _core.Robot, as in C++ (Robot::from_urdf, Robot::from_file);
+  // Python's Robot.from_urdf / Robot.from_file wrap what they return.
+  auto robot_class = py::reinterpret_borrow<py::class_<Robot, std::shared_ptr<Robot>>>(m.attr("Robot"));
+  robot_class.def_static(
+      "from_urdf",
       [](const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link) {
         std::vector<std::string> warnings;
-        auto model = std::make_shared<Robot>(load_urdf(path_or_xml, base_link, tip_link, &warnings));
+        auto robot = std::make_shared<Robot>(Robot::from_urdf(path_or_xml, base_link, tip_link, &warnings));
         for (const std::string& w : warnings) warn_model(w);
-        return model;
+        return robot;
       },
       py::arg("path_or_xml"), py::arg("base_link"), py::arg("tip_link"),
       "The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself).\n\n"
       "Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.\n\n"
       "Raises\n------\nInvalidArgumentError\n    Malformed or unsafe XML (entity declarations, external DTD), "
       "xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.");
+  robot_class.def_static(
+      "from_file",
+      [](const std::string& path) {
+        auto robot = std::make_shared<Robot>(Robot::from_file(path));
+        warn_if_unusable_inertias(*robot);
+        return robot;
+      },
+      py::arg("path"),
+      "The Robot a model file describes.\n\nRaises\n------\nInvalidArgumentError\n"
+      "    Unreadable file, malformed JSON, a schema violation or an invalid robot.");
 
   py::class_<ModelFile>(m, "ModelFile", "A validated directik model file (JSON), before it becomes a Robot.")
       .def_readonly("convention", &ModelFile::convention, "DH convention of the rows.")
@@ -67,32 +80,11 @@ void bind_loaders(py::module_& m) {
             warn_if_unusable_inertias(*robot);
             return robot;
           },
-          "The Robot the file describes (a bare directik._core.Robot; Robot.from_file wraps it).")
-      .def(
-          "model",
-          [](const py::object& self) {
-            if (PyErr_WarnEx(PyExc_DeprecationWarning,
-                             "ModelFile.model() is now ModelFile.robot(); the old name will be removed in the next release",
-                             1) != 0) {
-              throw py::error_already_set();
-            }
-            return self.attr("robot")();
-          },
-          "Deprecated: use robot().");
+          "The Robot the file describes (a bare directik._core.Robot; Robot.from_file wraps it).");
 
   m.def("read_model_file", &read_model_file, py::arg("path"),
         "Read and validate a model file (JSON).\n\nRaises\n------\nInvalidArgumentError\n"
         "    Unreadable file, malformed JSON or a schema violation (the message names the key).");
-  m.def(
-      "load_model_file",
-      [](const std::string& path) {
-        auto model = std::make_shared<Robot>(load_model_file(path));
-        warn_if_unusable_inertias(*model);
-        return model;
-      },
-      py::arg("path"),
-      "The Robot a model file describes.\n\nRaises\n------\nInvalidArgumentError\n"
-      "    Unreadable file, malformed JSON, a schema violation or an invalid model.");
 }
 
 }  // namespace directik::bindings

@@ -19,24 +19,15 @@ namespace directik::bindings {
 
 namespace py = pybind11;
 
-/// {old name: new name} of the deprecated property aliases a class declares in its
-/// `__deprecated_aliases__` dict (see bind_search.cpp); empty when it has none.
-inline py::dict deprecated_aliases(py::handle type) {
-  if (!py::hasattr(type, "__deprecated_aliases__")) return py::dict();
-  return py::reinterpret_borrow<py::dict>(type.attr("__deprecated_aliases__"));
-}
-
 /// Names of the instance properties (def_readwrite, def_readonly, def_property...) that the
 /// Python class `type` defines itself, in the class dictionary's order; writable_only keeps
-/// those with a setter. Deprecated aliases are left out (their new names carry the value).
+/// those with a setter.
 inline std::vector<std::string> bound_properties(py::handle type, bool writable_only) {
   std::vector<std::string> names;
-  const py::dict aliases = deprecated_aliases(type);
   for (auto item : py::reinterpret_borrow<py::dict>(type.attr("__dict__").attr("copy")())) {
     py::handle value = item.second;
     if (!PyObject_TypeCheck(value.ptr(), &PyProperty_Type)) continue;
     if (writable_only && value.attr("fset").is_none()) continue;
-    if (aliases.contains(item.first)) continue;
     names.push_back(py::str(item.first));
   }
   return names;
@@ -72,11 +63,9 @@ auto readwrite_pickle(const char* what) {
         py::dict state = state_dict(state_obj, what);
         py::object type = py::type::of<T>();
         const std::vector<std::string> known = bound_properties(type, true);
-        const py::dict aliases = deprecated_aliases(type);
         py::object out = type();
         for (auto item : state) {
-          // A state written before a rename carries the old name: it loads under the new one.
-          const std::string name = py::str(aliases.contains(item.first) ? aliases[item.first] : item.first);
+          const std::string name = py::str(item.first);
           if (std::find(known.begin(), known.end(), name) == known.end()) {
             std::string list;
             for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;

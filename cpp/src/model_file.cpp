@@ -243,8 +243,6 @@ Robot ModelFile::robot() const {
                        rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name);
 }
 
-Robot load_model_file(const std::string& path) { return read_model_file(path).robot(); }
-
-Robot Robot::from_file(const std::string& path) { return load_model_file(path); }
+Robot Robot::from_file(const std::string& path) { return read_model_file(path).robot(); }
 
 }  // namespace directik

@@ -71,22 +71,10 @@ const Robot& checked_model(const std::shared_ptr<const Robot>& model) {
   if (!model) throw InvalidArgument("Solver: expected a model, got null");
   return *model;
 }
-// The options with the deprecated spellings (SolverOptions::error, ::restarts) moved to their
-// new fields.
-SolverOptions current_names(SolverOptions o) {
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-  if (o.error) o.error_function = *o.error;
-  if (o.restarts) o.max_restarts = *o.restarts;
-  o.error.reset();
-  o.restarts.reset();
-#pragma GCC diagnostic pop
-  return o;
-}
 }  // namespace
 
 Solver::Solver(std::shared_ptr<const Robot> model, const SolverOptions& options)
-    : model_(std::move(model)), options_(current_names(options)), ws_(checked_model(model_)) {
+    : model_(std::move(model)), options_(options), ws_(checked_model(model_)) {
   const int n = model_->dof();
   const SolverOptions& o = options_;
   require(std::isfinite(o.tolerance) && o.tolerance > 0, "tolerance: expected a finite value > 0, got " + number(o.tolerance));

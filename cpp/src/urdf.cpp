@@ -1,4 +1,14 @@
-#include "directik/urdf.hpp"
+// The URDF loader, Robot::from_urdf (its rules are documented at the declaration in robot.hpp).
+//
+// The parser is TinyXML-2 (no DTD processing at all; the loader refuses DTD declarations
+// before parsing, so neither entity expansion nor external entities can happen). urdfdom (the
+// ROS parser) was not used: its parseURDF returns null and reports why only through
+// console_bridge's log, so no message could name the joint or list the links; it requires
+// <limit> on revolute joints and a single-rooted tree of the whole file (visuals, materials
+// included), which refuses chains of files whose other parts it dislikes; Debian's 3.0 builds on
+// the unmaintained TinyXML 1 (in its public header) and exports absolute library paths rather
+// than targets. What the loader needs (joints, origins, axes, limits, mimic, inertials) is a
+// small part of the format.
 
 #include <tinyxml2.h>
 
@@ -15,6 +25,7 @@
 #include <sstream>
 
 #include "directik/error.hpp"
+#include "directik/robot.hpp"
 #include "utf8.hpp"
 
 namespace directik {
@@ -388,8 +399,8 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
 
 }  // namespace
 
-Robot load_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                std::vector<std::string>* warnings) {
+Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+                       std::vector<std::string>* warnings) {
   std::vector<std::string> found;
   try {
     Robot model = load_chain(path_or_xml, base_link, tip_link, &found);
@@ -400,11 +411,6 @@ Robot load_urdf(const std::string& path_or_xml, const std::string& base_link, co
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(detail::valid_utf8(e.what()));
   }
-}
-
-Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                       std::vector<std::string>* warnings) {
-  return load_urdf(path_or_xml, base_link, tip_link, warnings);
 }
 
 }  // namespace directik

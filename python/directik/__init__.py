@@ -33,17 +33,6 @@ from .solver import (Decision, ErrorFunction, JointScaling, Objective, Pattern, 
 from .solve_all import solve_all
 
 
-def __getattr__(name: str):
-    # Names kept for one release after a rename (the old spelling warns, then works).
-    if name == "Model":
-        import warnings
-
-        warnings.warn("directik.Model is now directik.Robot (the C++ directik::Robot); "
-                      "the old name will be removed in the next release", DeprecationWarning, stacklevel=2)
-        return Robot
-    raise AttributeError(f"module 'directik' has no attribute {name!r}")
-
-
 try:
     __version__ = _version("directik")
 except PackageNotFoundError:  # running from a source tree

@@ -236,8 +236,6 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--rng-seed", type=int, default=0,
                    help="seed of the random targets and of the solver's restarts (default 0; the start "
                         "configuration is the mid-point of the limits)")
-    s.add_argument("--seed", type=int, default=None, dest="deprecated_seed",
-                   help="deprecated spelling of --rng-seed (removed in the next release)")
     g = s.add_mutually_exclusive_group()
     g.add_argument("--target", nargs=7, type=float, metavar=("X", "Y", "Z", "QX", "QY", "QZ", "QW"),
                    help="one target: position (m) and quaternion in xyzw order")
@@ -272,11 +270,6 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     args = _parser().parse_args(argv)
-    if getattr(args, "deprecated_seed", None) is not None:
-        # The old spelling: "seed" elsewhere in directik is a start configuration.
-        print("directik: warning: --seed is deprecated and will be removed in the next release; "
-              "use --rng-seed (it seeds the random targets and the restarts)", file=sys.stderr)
-        args.rng_seed = args.deprecated_seed
     try:
         return args.func(args)
     except (InvalidArgumentError, ValueError) as exc:

@@ -39,7 +39,7 @@ import numpy as np
 from . import _core
 from ._core import InvalidArgumentError, JointType
 from .batch import progress_bar
-from .solver import current_option_names, make_options, require_robot
+from .solver import make_options, require_robot
 
 __all__ = ["ReachabilityMap", "approach_directions", "orientation_frames", "reach_sphere", "reachability_map",
            "sampled_reachability_map"]
@@ -346,7 +346,7 @@ def reachability_map(
         raise InvalidArgumentError(f"threads: expected an integer >= 1 or None, got {threads!r}")
     rotations = orientation_frames(orientations)
     K = len(rotations)
-    options_used = dict(MAP_SOLVE_OPTIONS, **current_option_names(solve_options))
+    options_used = dict(MAP_SOLVE_OPTIONS, **solve_options)
     opts = make_options(**options_used)
     _core.Solver(robot, opts)  # invalid option values fail here, before any work is sent out
     origin, shape, centre, radius = _grid(robot, res, extent)

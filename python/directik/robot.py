@@ -1,4 +1,4 @@
-"""`Robot`: the model class users hold, with its loaders.
+"""`Robot`: the class users hold, with its loaders.
 
 All loaders produce the one representation of `directik._core.Robot` (a chain of links,
 each a fixed transform followed by a joint motion about/along local z); nothing
@@ -160,7 +160,7 @@ class Robot(_CoreRobot):
     @classmethod
     def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: str, tip_link: str) -> "Robot":
         """Robot from the serial chain of a URDF between two links (the C++ loader
-        `directik::Robot::from_urdf`, i.e. `directik::load_urdf` of <directik/urdf.hpp>).
+        `directik::Robot::from_urdf`, shared by C++ and Python).
 
         Fixed joints are folded into the neighbouring transforms (and their links'
         inertials merged into the moving body); revolute, continuous and prismatic joints
@@ -188,20 +188,23 @@ class Robot(_CoreRobot):
             inertias unusable for dynamics (the robot serves kinematics and IK; its dynamics
             raise MissingDataError naming the link).
         """
-        from .urdf import load_urdf
-
-        return cls(load_urdf(path_or_xml, base_link, tip_link))
+        if isinstance(path_or_xml, os.PathLike):
+            path_or_xml = os.fspath(path_or_xml)
+        if not isinstance(path_or_xml, str):
+            raise TypeError(f"URDF: expected a path or XML text (str or os.PathLike), got {type(path_or_xml).__name__}")
+        for role, name in (("base_link", base_link), ("tip_link", tip_link)):
+            if not isinstance(name, str):
+                raise TypeError(f"URDF {role}: expected a link name (str), got {type(name).__name__}")
+        return cls(_CoreRobot.from_urdf(path_or_xml, base_link, tip_link))
 
     @classmethod
     def from_file(cls, path: PathOrStr) -> "Robot":
         """Robot from a directik model file (JSON; schema in README "Model-file format"; the
-        C++ loader `directik::Robot::from_file`, i.e. `directik::load_model_file` of <directik/model_file.hpp>).
+        C++ loader `directik::Robot::from_file`).
 
         Raises
         ------
         InvalidArgumentError
             Unreadable file, malformed JSON or a schema violation (the message names the key).
         """
-        from ._core import load_model_file
-
-        return cls(load_model_file(os.fspath(path)))
+        return cls(_CoreRobot.from_file(os.fspath(path)))

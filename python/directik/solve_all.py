@@ -47,7 +47,7 @@ import numpy as np
 from . import _core
 from ._core import InvalidArgumentError, JointType
 from .protocol import pose_error
-from .solver import Solver, current_option_names, make_options, require_robot
+from .solver import Solver, make_options, require_robot
 
 __all__ = ["solve_all"]
 
@@ -249,7 +249,7 @@ def solve_all(
     n = robot.dof
     max_starts = 64 * n if max_starts is None else _positive("max_starts", max_starts, integer=True)
     patience = 16 * n if patience is None else _positive("patience", patience, integer=True)
-    options = current_option_names(options)
+    options = dict(options)
     options.setdefault("max_restarts", 0)
     options.setdefault("max_iterations", 500)
     # No time budget per start: the deadline is checked between starts (module docstring).

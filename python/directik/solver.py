@@ -10,7 +10,6 @@ Thread safety: a Robot may be shared; each thread needs its own `Solver`.
 
 from __future__ import annotations
 
-import warnings
 from typing import Any, Optional
 
 import numpy as np
@@ -25,11 +24,8 @@ _ENUMS = {"pattern": Pattern, "decision": Decision, "error_function": ErrorFunct
           "search_step": SearchStep, "objective": Objective, "strategy": Strategy}
 #: Accepted spellings besides the members' names.
 _ALIASES = {("objective", "none"): "first"}
-#: Old option names kept for one release: {old: new}. They warn and set the new field.
-DEPRECATED_OPTIONS = dict(SolverOptions.__deprecated_aliases__)
 OPTION_NAMES = tuple(
-    name for name in dir(SolverOptions)
-    if not name.startswith("_") and not callable(getattr(SolverOptions, name)) and name not in DEPRECATED_OPTIONS
+    name for name in dir(SolverOptions) if not name.startswith("_") and not callable(getattr(SolverOptions, name))
 )
 
 
@@ -55,27 +51,11 @@ def require_robot(robot: Any, where: str) -> _core.Robot:
     raise TypeError(f"{where}: expected a directik.Robot, got {type(robot).__name__} ({robot!r:.60}){hint}")
 
 
-def current_option_names(options: dict, stacklevel: int = 3) -> dict:
-    """`options` with each deprecated name (`DEPRECATED_OPTIONS`) replaced by its new one, with a
-    DeprecationWarning; InvalidArgumentError when both spellings of one option are given."""
-    out = {}
-    for name, value in options.items():
-        if name in DEPRECATED_OPTIONS:
-            new = DEPRECATED_OPTIONS[name]
-            warnings.warn(f"option {name!r} is now {new!r}; the old name will be removed in the next release",
-                          DeprecationWarning, stacklevel=stacklevel)
-            if new in options:
-                raise InvalidArgumentError(f"options {name!r} and {new!r} are the same option; give only {new!r}")
-            name = new
-        out[name] = value
-    return out
-
-
 def make_options(**options: Any) -> SolverOptions:
     """`SolverOptions` from keyword arguments; raises InvalidArgumentError on an unknown name or
     a value of the wrong kind. Value ranges are checked by the Solver constructor."""
     out = SolverOptions()
-    for name, value in current_option_names(options, stacklevel=4).items():
+    for name, value in options.items():
         if name not in OPTION_NAMES:
             raise InvalidArgumentError(f"unknown option {name!r}; expected one of: {', '.join(sorted(OPTION_NAMES))}")
         if name in _ENUMS:
@@ -98,8 +78,7 @@ class Solver(_core.Solver):
         Any `SolverOptions` field: pattern, decision, error_function, orientation_scale (c, m/rad; <= 0 =
         automatic), tolerance (m and rad), initial_step, contraction, expansion, scaling,
         max_scale_adaptations, resolution, stall_iterations, stall_factor, max_evaluations,
-        max_iterations, max_time (s), max_restarts, rng_seed. The old names ``error`` and
-        ``restarts`` still work for one release, with a DeprecationWarning.
+        max_iterations, max_time (s), max_restarts, rng_seed.
 
     Raises
     ------

@@ -16,7 +16,7 @@
 #include "directik/error.hpp"
 #include "directik/kinematics.hpp"
 #include "directik/model_file.hpp"
-#include "directik/urdf.hpp"
+#include "directik/robot.hpp"
 
 using namespace directik;
 
@@ -63,8 +63,8 @@ TEST_CASE("URDF chains match the verified DH tables (UR5, Panda)") {
   rotz_pi.R = Vector3(-1, -1, 1).asDiagonal();
   for (const Case& c : {Case{"ur5_robot.urdf", "ur5.json", "base_link", "tool0", rotz_pi},
                         Case{"panda.urdf", "panda.json", "panda_link0", "panda_link8", Transform::identity()}}) {
-    const Robot urdf = load_urdf(kData + "/urdf/" + c.urdf, c.base, c.tip);
-    const Robot dh = load_model_file(kData + "/robots/" + c.table);
+    const Robot urdf = Robot::from_urdf(kData + "/urdf/" + c.urdf, c.base, c.tip);
+    const Robot dh = Robot::from_file(kData + "/robots/" + c.table);
     REQUIRE(urdf.dof() == dh.dof());
     std::mt19937 rng(3);
     for (int k = 0; k < 100; ++k) {
@@ -81,8 +81,8 @@ TEST_CASE("URDF: the same text loads from a file path and from XML") {
   std::ifstream in(kData + "/urdf/panda.urdf");
   std::ostringstream text;
   text << in.rdbuf();
-  const Robot a = load_urdf(kData + "/urdf/panda.urdf", "panda_link0", "panda_link8");
-  const Robot b = load_urdf(text.str(), "panda_link0", "panda_link8");
+  const Robot a = Robot::from_urdf(kData + "/urdf/panda.urdf", "panda_link0", "panda_link8");
+  const Robot b = Robot::from_urdf(text.str(), "panda_link0", "panda_link8");
   const Eigen::VectorXd q = a.mid_configuration();
   CHECK((a.fk(q).matrix() - b.fk(q).matrix()).cwiseAbs().maxCoeff() == 0.0);
   CHECK(a.has_inertias());
@@ -91,29 +91,29 @@ TEST_CASE("URDF: the same text loads from a file path and from XML") {
 
 TEST_CASE("URDF: refusals name the file, the joint and what was expected") {
   const std::string path = kData + "/urdf/ur5_robot.urdf";
-  std::string msg = message_of([&] { load_urdf(path, "base_link", "no_such_link"); });
+  std::string msg = message_of([&] { Robot::from_urdf(path, "base_link", "no_such_link"); });
   CHECK(contains(msg, "URDF '" + path + "'"));
   CHECK(contains(msg, "expected a link named 'no_such_link', got links ["));
   CHECK(contains(msg, "'wrist_3_link'"));
 
-  msg = message_of([] { load_urdf("/nonexistent/robot.urdf", "a", "b"); });
+  msg = message_of([] { Robot::from_urdf("/nonexistent/robot.urdf", "a", "b"); });
   CHECK(contains(msg, "expected a readable file or XML text, got '/nonexistent/robot.urdf'"));
 
-  msg = message_of([] { load_urdf(one_joint("<mimic joint=\"j0\" multiplier=\"2\" offset=\"0.1\"/>"), "a", "b"); });
+  msg = message_of([] { Robot::from_urdf(one_joint("<mimic joint=\"j0\" multiplier=\"2\" offset=\"0.1\"/>"), "a", "b"); });
   CHECK(contains(msg, "joint 'j1'"));
   CHECK(contains(msg, "<mimic> joint"));
   CHECK(contains(msg, "'j0' with multiplier 2, offset 0.1"));
 
   msg = message_of([] {
-    load_urdf("<robot name=\"x\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:include filename=\"arm.xacro\"/>"
+    Robot::from_urdf("<robot name=\"x\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:include filename=\"arm.xacro\"/>"
               "<link name=\"a\"/></robot>",
               "a", "a");
   });
   CHECK(contains(msg, "got xacro input (<xacro:include>); expand it first: xacro"));
-  msg = message_of([] { load_urdf(one_joint("", "", "<limit lower=\"${-pi}\" upper=\"1\"/>"), "a", "b"); });
+  msg = message_of([] { Robot::from_urdf(one_joint("", "", "<limit lower=\"${-pi}\" upper=\"1\"/>"), "a", "b"); });
   CHECK(contains(msg, "xacro input"));
 
-  msg = message_of([] { load_urdf("<robot><link name='a'></robot>", "a", "b"); });
+  msg = message_of([] { Robot::from_urdf("<robot><link name='a'></robot>", "a", "b"); });
   CHECK(contains(msg, "URDF text: expected well-formed XML, got a parse error"));
 }
 
@@ -126,26 +126,26 @@ TEST_CASE("URDF: entity declarations and external DTDs are refused before parsin
   }
   laughs += "]>\n<robot name=\"&lol9;\"><link name=\"a\"/></robot>";
   const auto start = std::chrono::steady_clock::now();
-  std::string msg = message_of([&] { load_urdf(laughs, "a", "a"); });
+  std::string msg = message_of([&] { Robot::from_urdf(laughs, "a", "a"); });
   CHECK(std::chrono::steady_clock::now() - start < std::chrono::seconds(1));  // no expansion happened
   CHECK(contains(msg, "expected a URDF without entity declarations"));
 
   msg = message_of([] {
-    load_urdf("<!DOCTYPE robot [<!ENTITY x SYSTEM \"file:///etc/passwd\">]><robot name=\"&x;\"><link name=\"a\"/></robot>",
+    Robot::from_urdf("<!DOCTYPE robot [<!ENTITY x SYSTEM \"file:///etc/passwd\">]><robot name=\"&x;\"><link name=\"a\"/></robot>",
               "a", "a");
   });
   CHECK(contains(msg, "entity declarations"));
   msg = message_of([] {
-    load_urdf("<!DOCTYPE robot SYSTEM \"http://example.com/robot.dtd\"><robot><link name=\"a\"/></robot>", "a", "a");
+    Robot::from_urdf("<!DOCTYPE robot SYSTEM \"http://example.com/robot.dtd\"><robot><link name=\"a\"/></robot>", "a", "a");
   });
   CHECK(contains(msg, "expected a URDF without an external DTD"));
   // Negative control: a document without DTD declarations but the same structure loads.
-  CHECK_NOTHROW(load_urdf(one_joint(""), "a", "b"));
+  CHECK_NOTHROW(Robot::from_urdf(one_joint(""), "a", "b"));
 }
 
 TEST_CASE("URDF: a joint with lower == upper stays a joint, with a warning") {
   std::vector<std::string> warnings;
-  const Robot m = load_urdf(one_joint("", "", "<limit lower=\"0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>"), "a",
+  const Robot m = Robot::from_urdf(one_joint("", "", "<limit lower=\"0.5\" upper=\"0.5\" effort=\"1\" velocity=\"1\"/>"), "a",
                             "b", &warnings);
   CHECK(m.dof() == 1);
   CHECK(m.lower()[0] == 0.5);
@@ -154,12 +154,12 @@ TEST_CASE("URDF: a joint with lower == upper stays a joint, with a warning") {
   CHECK(contains(warnings[0], "joint 'j1': lower == upper == 0.5"));
   warnings.clear();
   // <limit> without lower/upper: both default to 0; the warning says so and names the fix.
-  load_urdf(one_joint("", "", "<limit effort=\"1\" velocity=\"1\"/>"), "a", "b", &warnings);
+  Robot::from_urdf(one_joint("", "", "<limit effort=\"1\" velocity=\"1\"/>"), "a", "b", &warnings);
   REQUIRE(warnings.size() == 1);
   CHECK(contains(warnings[0], "<limit> gives neither lower nor upper"));
   CHECK(contains(warnings[0], "type=\"continuous\""));
   warnings.clear();
-  load_urdf(one_joint(""), "a", "b", &warnings);
+  Robot::from_urdf(one_joint(""), "a", "b", &warnings);
   CHECK(warnings.empty());  // negative control
 }
 
@@ -169,7 +169,7 @@ TEST_CASE("inertia rule: round-off relative to the body's scale is zero; a negat
                            "<inertia ixx=\"-5.42101e-20\" ixy=\"0\" ixz=\"0\" iyy=\"-5.42101e-20\" iyz=\"0\" izz=\"0\"/>"
                            "</inertial>";
   std::vector<std::string> warnings;
-  const Robot ok = load_urdf(one_joint("", icub), "a", "b", &warnings);
+  const Robot ok = Robot::from_urdf(one_joint("", icub), "a", "b", &warnings);
   CHECK(warnings.empty());
   CHECK(ok.has_inertias());
   CHECK(ok.inertia_problem().empty());
@@ -182,7 +182,7 @@ TEST_CASE("inertia rule: round-off relative to the body's scale is zero; a negat
   const std::string tiago = "<inertial><mass value=\"0.000001\"/><inertia ixx=\"0.00000002371\" "
                             "ixy=\"0.00000006119\" ixz=\"0.00000001179\" iyy=\"0.00000002833\" "
                             "iyz=\"0.00000000774\" izz=\"0.00000003849\"/></inertial>";
-  const Robot bad = load_urdf(one_joint("", tiago), "a", "b", &warnings);
+  const Robot bad = Robot::from_urdf(one_joint("", tiago), "a", "b", &warnings);
   REQUIRE(warnings.size() == 1);
   CHECK(contains(warnings[0], "joint 'j1' moves (URDF links 'b') is unusable for dynamics"));
   CHECK_FALSE(bad.has_inertias());
@@ -216,7 +216,7 @@ TEST_CASE("inertia rule boundary: tolerance 1e-9 of the scale") {
 }
 
 TEST_CASE("model files: the C++ reader validates the schema, naming key and values") {
-  const Robot puma = load_model_file(kData + "/robots/puma560.json");
+  const Robot puma = Robot::from_file(kData + "/robots/puma560.json");
   CHECK(puma.dof() == 6);
   CHECK(puma.has_inertias());
   std::string msg = message_of([] { parse_model_file("{ not json", "m.json"); });

@@ -2,7 +2,7 @@
 // its forward kinematics against Craig's closed form at two configurations.
 //
 //   consumer URDF BASE TIP [MODEL.json]
-// loads the URDF chain BASE -> TIP with the installed package (<directik/urdf.hpp>), checks its
+// loads the URDF chain BASE -> TIP with the installed package (Robot::from_urdf), checks its
 // FK against the DH model file when one is given (same robot, to 1e-9), and prints one line per
 // configuration q_k (q_k[i] = sin(k + i), clamped to the limits): the n joint values and the 16
 // entries of T_base_flange(q_k), row-major, at full precision. tests/packaging/compare_fk.py
@@ -10,7 +10,7 @@
 #include <directik/dh.hpp>
 #include <directik/kinematics.hpp>
 #include <directik/model_file.hpp>
-#include <directik/urdf.hpp>
+#include <directik/robot.hpp>
 
 #include <algorithm>
 #include <cmath>

@@ -18,11 +18,9 @@ OPTS = dict(max_time=2.0, rng_seed=3)
 
 
 def _properties(cls, writable_only=False):
-    # Deprecated aliases (their docstring says so) read and write another field: not state.
     return sorted(
         name for name, v in vars(cls).items()
         if isinstance(v, property) and (not writable_only or v.fset is not None)
-        and not (v.__doc__ or "").startswith("Deprecated")
     )
 
 
@@ -189,19 +187,6 @@ def test_solver_options_round_trip_check_can_fail():
     partial = directik.SolverOptions.__new__(directik.SolverOptions)
     partial.__setstate__(state)
     assert not _same_options(opts, partial)
-
-
-def test_solver_options_state_of_the_previous_release_loads_under_the_new_names():
-    # A state pickled before SolverOptions.error / .restarts were renamed carries the old keys.
-    old = directik.SolverOptions().__getstate__()
-    old["error"] = old.pop("error_function")
-    old["error"] = directik.ErrorFunction.SumXYZAngles
-    old["restarts"] = old.pop("max_restarts")
-    old["restarts"] = 7
-    back = directik.SolverOptions.__new__(directik.SolverOptions)
-    back.__setstate__(old)
-    assert back.error_function == directik.ErrorFunction.SumXYZAngles and back.max_restarts == 7
-    assert "error" not in back.__getstate__() and "restarts" not in back.__getstate__()
 
 
 def test_solver_options_state_guards():

@@ -66,10 +66,10 @@ def test_cpp_blocks_and_their_lines():
 
 
 def test_cpp_fragment_becomes_main_after_its_leading_includes():
-    code = "#include <directik/urdf.hpp>\n// a comment\n\nint n = 2;\n#ifdef X\nn = 3;\n#endif"
+    code = "#include <directik/robot.hpp>\n// a comment\n\nint n = 2;\n#ifdef X\nn = 3;\n#endif"
     program = script_module().cpp_program(code, 10, "README.md")
     assert program.split("\n") == [
-        '#line 10 "README.md"', "#include <directik/urdf.hpp>", "// a comment", "",
+        '#line 10 "README.md"', "#include <directik/robot.hpp>", "// a comment", "",
         "int main() {",
         '#line 13 "README.md"', "int n = 2;", "#ifdef X", "n = 3;", "#endif",
         '#line 17 "README.md"', "return 0; }", ""]

@@ -45,14 +45,4 @@ Robot robot_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Eig
                     std::optional<std::vector<Inertia>> inertias, std::string name);
 }  // namespace detail
 
-/// Deprecated: use Robot::from_modified_dh or Robot::from_standard_dh (kept for one release).
-[[deprecated("use Robot::from_modified_dh or Robot::from_standard_dh")]] inline Robot model_from_dh(
-    const std::vector<DHRow>& rows, DHConvention convention, Eigen::VectorXd lower, Eigen::VectorXd upper,
-    Transform base = Transform::identity(), Transform tool = Transform::identity(),
-    Vector3 gravity = Vector3(0.0, 0.0, -9.81), std::optional<std::vector<Inertia>> inertias = std::nullopt,
-    std::string name = "robot") {
-  return detail::robot_from_dh(rows, convention, std::move(lower), std::move(upper), base, tool, gravity,
-                               std::move(inertias), std::move(name));
-}
-
 }  // namespace directik

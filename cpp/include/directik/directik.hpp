@@ -17,4 +17,3 @@
 #include "directik/search.hpp"
 #include "directik/task.hpp"
 #include "directik/transform.hpp"
-#include "directik/urdf.hpp"

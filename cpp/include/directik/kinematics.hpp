@@ -10,31 +10,6 @@
 
 namespace directik {
 
-// Free-function spellings of the Robot methods, kept for one release.
-
-/// Deprecated: use robot.fk(q).
-[[deprecated("use robot.fk(q)")]] inline Transform forward_kinematics(const Robot& robot,
-                                                                      const Eigen::Ref<const Eigen::VectorXd>& q) {
-  return robot.fk(q);
-}
-/// Deprecated: use robot.link_frames(q, frames).
-[[deprecated("use robot.link_frames(q, frames)")]] inline void link_frames(
-    const Robot& robot, const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) {
-  robot.link_frames(q, frames);
-}
-/// Deprecated: use robot.jacobian(q, J).
-[[deprecated("use robot.jacobian(q, J)")]] inline void jacobian(const Robot& robot,
-                                                               const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                               Eigen::Ref<Matrix6Xd> J) {
-  robot.jacobian(q, J);
-}
-/// Deprecated: use robot.jdot_qd(q, qd).
-[[deprecated("use robot.jdot_qd(q, qd)")]] inline Vector6 jdot_qd(const Robot& robot,
-                                                                 const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                                 const Eigen::Ref<const Eigen::VectorXd>& qd) {
-  return robot.jdot_qd(q, qd);
-}
-
 namespace detail {
 /// Calls of Robot::jacobian() and Robot::jdot_qd() so far in this process, all threads (relaxed
 /// atomic): the tests read it around a solve to prove that the search computes no Jacobian.

@@ -40,8 +40,6 @@ struct ModelFile {
   /// The robot this file describes (Robot::from_modified_dh / from_standard_dh with the file's values).
   /// @throws InvalidArgument as those
   Robot robot() const;
-  /// Deprecated: use robot() (kept for one release).
-  [[deprecated("use ModelFile::robot()")]] Robot model() const { return robot(); }
 };
 
 /// Parses and validates model-file JSON text. `source` names it in messages ("model file 'x.json'").
@@ -52,9 +50,5 @@ ModelFile parse_model_file(const std::string& json_text, const std::string& sour
 /// Reads and validates a model file.
 /// @throws InvalidArgument on an unreadable file, malformed JSON or a schema violation
 ModelFile read_model_file(const std::string& path);
-
-/// Loads a model file into a Robot: read_model_file(path).robot() (also Robot::from_file).
-/// @throws InvalidArgument as read_model_file and ModelFile::robot
-Robot load_model_file(const std::string& path);
 
 }  // namespace directik

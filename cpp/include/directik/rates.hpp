@@ -57,8 +57,6 @@ enum class RateStatus {
   Ok,                ///< full-rank task (or damped): outputs are the solution
   SingularJacobian,  ///< undamped and rank-deficient task Jacobian: outputs are NaN (Python raises
                      ///< SingularJacobianError)
-  /// Deprecated: use SingularJacobian (kept for one release).
-  Singular [[deprecated("use RateStatus::SingularJacobian")]] = SingularJacobian
 };
 
 /// Status plus the decomposition facts of the (weighted) task Jacobian A.

@@ -95,10 +95,39 @@ class Robot {
                                 Transform base = Transform::identity(), Transform tool = Transform::identity(),
                                 Vector3 gravity = Vector3(0.0, 0.0, -9.81),
                                 std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
-  /// Robot from the chain base_link -> tip_link of a URDF (path or XML text): load_urdf in urdf.hpp.
+  /// Robot from the serial chain base_link -> tip_link of a URDF (urdf.cpp).
+  /// @param path_or_xml  a file path, or the URDF XML text itself (a string whose first non-blank
+  ///                     character is '<')
+  /// @param base_link    the chain's first link: its frame is the robot's base (world) frame
+  /// @param tip_link     the chain's last link: its frame is the flange
+  /// @param warnings     when not null, receives one message per warning (see below)
+  ///
+  /// Each moving joint (revolute, continuous, prismatic) becomes one Link whose fixed transform is
+  /// (everything since the previous moving joint) · origin · R_axis, where R_axis turns local z
+  /// onto the joint axis (any non-zero axis, normalised), so the joint moves about/along z as a
+  /// Link requires. Fixed joints fold into the neighbouring transforms, and the inertials of the
+  /// links they attach merge (parallel-axis theorem) into the moving body they ride on; what
+  /// follows the last moving joint becomes the tool transform. Limits: continuous joints, and
+  /// revolute/prismatic joints without <limit>, are unlimited; a missing lower/upper attribute is
+  /// 0 (the URDF default).
+  ///
+  /// Refused with InvalidArgument, the message naming the file (or "URDF text"), the joint and the
+  /// expected and actual value: malformed XML; a document that declares entities (<!ENTITY>: no
+  /// entity expansion, no external entities) or an external DTD; xacro input (<xacro:...> elements or
+  /// ${...} / $(...) substitutions; expand it first:
+  /// `xacro robot.urdf.xacro > robot.urdf`); a missing link (the message lists the links); two
+  /// parents for one link or a cycle; no serial chain from base_link down to tip_link; floating or
+  /// planar joints; <mimic> joints in the chain (coupled joints are not part of a Robot: one
+  /// independent coordinate per joint); malformed numbers or a zero axis.
+  ///
+  /// Warnings (appended to *warnings when given, never thrown): a moving joint with lower == upper
+  /// (kept as a joint that its limits hold still, so q keeps one entry per URDF joint), and link
+  /// inertias unusable for dynamics (see detail::inertia_problem: the robot still loads for
+  /// kinematics and IK; its dynamics throw MissingData naming the link).
   static Robot from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
                          std::vector<std::string>* warnings = nullptr);
-  /// Robot from a directik model file (JSON): load_model_file in model_file.hpp.
+  /// Robot from a directik model file (JSON): read_model_file(path).robot() (model_file.hpp).
+  /// @throws InvalidArgument as read_model_file and ModelFile::robot
   static Robot from_file(const std::string& path);
 
   /// Number of joints n.

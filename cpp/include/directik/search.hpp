@@ -8,7 +8,6 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <optional>
 #include <random>
 
 #include "directik/detail/search_workspace.hpp"
@@ -75,15 +74,6 @@ enum class Status {
   Interrupted,    ///< stopped through the stop flag (set_stop_flag), e.g. on Ctrl-C
 };
 
-// The deprecated members below warn where user code names them, not where the struct's implicit
-// copy and move are generated.
-#if defined(__GNUC__)
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-declarations"
-#elif defined(_MSC_VER)
-#pragma warning(push)
-#pragma warning(disable : 4996)
-#endif
 /// Solver options. Defaults were chosen on the peer protocol (see README / benchmarks).
 struct SolverOptions {
   Pattern pattern = Pattern::ExactCoordinate;   ///< exploration pattern
@@ -124,18 +114,7 @@ struct SolverOptions {
   Objective objective = Objective::First;  ///< what the remaining freedom is used for
   Eigen::VectorXd objective_weights;       ///< Distance: per-joint weights w_i >= 0 (empty: all 1)
   std::uint64_t rng_seed = 0;      ///< seed of the restart generator (same seed -> same result)
-
-  // Old names, kept for one release: when set, the Solver takes them over (and clears them).
-  /// Deprecated: use error_function (SolveResult::error is the error value, a number).
-  [[deprecated("use SolverOptions::error_function")]] std::optional<ErrorFunction> error;
-  /// Deprecated: use max_restarts (SolveResult::restarts is the count used).
-  [[deprecated("use SolverOptions::max_restarts")]] std::optional<int> restarts;
 };
-#if defined(__GNUC__)
-#pragma GCC diagnostic pop
-#elif defined(_MSC_VER)
-#pragma warning(pop)
-#endif
 
 /// Outcome of one solve.
 struct SolveResult {
@@ -194,8 +173,6 @@ class Solver {
 
   const SolverOptions& options() const { return options_; }
   const Robot& robot() const { return *model_; }
-  /// Deprecated: use robot() (kept for one release).
-  [[deprecated("use Solver::robot()")]] const Robot& model() const { return robot(); }
   /// The orientation scale c in use (m per rad), the automatic one resolved.
   double orientation_scale() const { return c_; }
   /// Value of the error function at q for target (the quantity the search minimises).
