@@ -16,4 +16,4 @@ rows = [(0, 0, 0.67183, 0, "R"), (0, h, 0, 0, "R"), (0.4318, 0, 0.15005, 0, "R")
         (0.0203, -h, 0.4318, 0, "R"), (0, h, 0, 0, "R"), (0, -h, 0, 0, "R")]
 table = directik.Robot.from_modified_dh(rows, robot.lower, robot.upper, name="puma_from_table")
 assert np.allclose(table.fk(q), robot.fk(q), atol=1e-12)
-print("modified-DH table reproduces the bundled model")
+print("modified-DH table reproduces the bundled robot")

@@ -222,9 +222,9 @@ def report(results: list[FileResult], elapsed_s: float, version: str) -> str:
                      f"{(f'{r.worst:.1e}' if r.compared else '–')} |")
     lines += [
         "",
-        "Notes: a chain with a `<mimic>` joint is refused (directik's model has one independent",
-        "coordinate per joint; coupling would need a model change) with a message naming the joint,",
-        "so a user can choose a chain without it. A joint with lower == upper stays a joint of the model",
+        "Notes: a chain with a `<mimic>` joint is refused (a directik Robot has one independent",
+        "coordinate per joint; coupling would need a change of the Robot) with a message naming the joint,",
+        "so a user can choose a chain without it. A joint with lower == upper stays a joint of the robot",
         "(one q entry per URDF joint, as ROS joint states have it), held still by its limits. Link",
         "inertias that are unusable for dynamics (negative on the scale of the body, not round-off:",
         "see `detail::inertia_problem` in `cpp/include/directik/robot.hpp`) do not block loading;",

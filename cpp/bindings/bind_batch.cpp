@@ -24,9 +24,9 @@ std::vector<Transform> to_targets(const DoubleArray& a) {
   return out;
 }
 
-// The model is dereferenced here (its dof sizes the seed checks) before the core's own check runs.
-void require_model(const Robot* model, const char* where) {
-  if (!model) throw InvalidArgument(std::string(where) + ": expected a model, got None");
+// The robot is dereferenced here (its dof sizes the seed checks) before the core's own check runs.
+void require_robot(const Robot* robot, const char* where) {
+  if (!robot) throw InvalidArgument(std::string(where) + ": expected a robot, got None");
 }
 
 template <typename T>
@@ -96,23 +96,23 @@ class PythonWatch {
 void bind_batch(py::module_& m) {
   m.def(
       "solve_batch",
-      [](std::shared_ptr<Robot> model, const SolverOptions& options, const py::object& targets,
+      [](std::shared_ptr<Robot> robot, const SolverOptions& options, const py::object& targets,
          const py::object& seeds, int threads, py::object progress) {
-        require_model(model.get(), "solve_batch");
+        require_robot(robot.get(), "solve_batch");
         std::vector<Task> T;
         if (!to_tasks(targets, T)) T = pose_tasks(to_targets(targets.cast<DoubleArray>()));
         RowMatrixXd S;
         if (!seeds.is_none()) {
           DoubleArray s = DoubleArray::ensure(seeds);
           if (!s) throw InvalidArgument("seeds: expected a float array of shape (N, n)");
-          check_shape("seeds", s, {static_cast<py::ssize_t>(T.size()), model->dof()});
+          check_shape("seeds", s, {static_cast<py::ssize_t>(T.size()), robot->dof()});
           S = Eigen::Map<const RowMatrixXd>(s.data(), s.shape(0), s.shape(1));
         }
         BatchResult r;
         PythonWatch watch(std::move(progress));
         try {
           py::gil_scoped_release release;
-          r = solve_batch(model, options, T, S, threads, watch.control());
+          r = solve_batch(robot, options, T, S, threads, watch.control());
         } catch (const Interrupted&) {
           watch.rethrow_or_report();
           throw;
@@ -122,24 +122,24 @@ void bind_batch(py::module_& m) {
         d["threads"] = batch_thread_count(threads, static_cast<long>(T.size()));
         return d;
       },
-      py::arg("model"), py::arg("options"), py::arg("targets"), py::arg("seeds") = py::none(),
+      py::arg("robot"), py::arg("options"), py::arg("targets"), py::arg("seeds") = py::none(),
       py::arg("threads") = 0, py::arg("progress") = py::none(),
       "Core of directik.solve_batch: solves (N, 4, 4) targets (or a list of Tasks) on a thread pool; returns a dict of arrays.\n"
       "Ctrl-C raises KeyboardInterrupt (threads joined first); progress(k), if given, is called with the\n"
       "number of targets finished since its last call.");
   m.def(
       "solve_path",
-      [](std::shared_ptr<Robot> model, const SolverOptions& options, const py::object& targets,
+      [](std::shared_ptr<Robot> robot, const SolverOptions& options, const py::object& targets,
          const DoubleArray& seed, double max_joint_step, py::object progress) {
-        require_model(model.get(), "solve_path");
+        require_robot(robot.get(), "solve_path");
         std::vector<Task> T;
         if (!to_tasks(targets, T)) T = pose_tasks(to_targets(targets.cast<DoubleArray>()));
-        Eigen::VectorXd q0 = to_vector(seed, model->dof(), "seed");
+        Eigen::VectorXd q0 = to_vector(seed, robot->dof(), "seed");
         PathResult r;
         PythonWatch watch(std::move(progress));
         try {
           py::gil_scoped_release release;
-          r = solve_path(model, options, T, q0, max_joint_step, watch.control());
+          r = solve_path(robot, options, T, q0, max_joint_step, watch.control());
         } catch (const Interrupted&) {
           watch.rethrow_or_report();
           throw;
@@ -151,7 +151,7 @@ void bind_batch(py::module_& m) {
         d["total_time"] = r.total_time;
         return d;
       },
-      py::arg("model"), py::arg("options"), py::arg("targets"), py::arg("seed"), py::arg("max_joint_step"),
+      py::arg("robot"), py::arg("options"), py::arg("targets"), py::arg("seed"), py::arg("max_joint_step"),
       py::arg("progress") = py::none(),
       "Core of directik.solve_path: warm-started solves along (N, 4, 4) targets (or a list of Tasks); returns a dict of arrays.\n"
       "Ctrl-C raises KeyboardInterrupt; progress(k) as for solve_batch.");

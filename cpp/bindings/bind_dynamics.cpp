@@ -11,9 +11,9 @@ namespace directik::bindings {
 
 namespace {
 
-DynamicsWorkspace& workspace(const Robot& model) {
+DynamicsWorkspace& workspace(const Robot& robot) {
   thread_local DynamicsWorkspace ws;
-  ws.resize(model.dof());
+  ws.resize(robot.dof());
   return ws;
 }
 
@@ -24,61 +24,61 @@ struct OutVector {
   Eigen::Map<Eigen::VectorXd> view;
 };
 
-Shaped<shape::Joints> inverse_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
+Shaped<shape::Joints> inverse_dynamics_py(const Robot& robot, const DoubleArg& q, const DoubleArg& qd,
                                         const DoubleArg& qdd) {
-  const long n = model.dof();
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto qddv = to_vector(qdd, n, "qdd");
   OutVector out(n);
-  model.inverse_dynamics(workspace(model), qv, qdv, qddv, out.view);
+  robot.inverse_dynamics(workspace(robot), qv, qdv, qddv, out.view);
   return out.array;
 }
 
-Shaped<shape::JointMatrix> mass_matrix_py(const Robot& model, const DoubleArg& q) {
-  const long n = model.dof();
+Shaped<shape::JointMatrix> mass_matrix_py(const Robot& robot, const DoubleArg& q) {
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   py::array_t<double> out = new_array({n, n});
   // M is symmetric, so its column-major image is also the row-major (C-order) array.
   Eigen::Map<Eigen::MatrixXd> M(out.mutable_data(), n, n);
-  model.mass_matrix(workspace(model), qv, M);
+  robot.mass_matrix(workspace(robot), qv, M);
   return out;
 }
 
-Shaped<shape::Joints> bias_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
-  const long n = model.dof();
+Shaped<shape::Joints> bias_py(const Robot& robot, const DoubleArg& q, const DoubleArg& qd) {
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   OutVector out(n);
-  model.bias(workspace(model), qv, qdv, out.view);
+  robot.bias(workspace(robot), qv, qdv, out.view);
   return out.array;
 }
 
-Shaped<shape::Joints> gravity_torque_py(const Robot& model, const DoubleArg& q) {
-  const long n = model.dof();
+Shaped<shape::Joints> gravity_torque_py(const Robot& robot, const DoubleArg& q) {
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   OutVector out(n);
-  model.gravity_torque(workspace(model), qv, out.view);
+  robot.gravity_torque(workspace(robot), qv, out.view);
   return out.array;
 }
 
-Shaped<shape::Joints> nonlinear_effects_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
-  const long n = model.dof();
+Shaped<shape::Joints> nonlinear_effects_py(const Robot& robot, const DoubleArg& q, const DoubleArg& qd) {
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   OutVector out(n);
-  model.nonlinear_effects(workspace(model), qv, qdv, out.view);
+  robot.nonlinear_effects(workspace(robot), qv, qdv, out.view);
   return out.array;
 }
 
-Shaped<shape::Joints> forward_dynamics_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
+Shaped<shape::Joints> forward_dynamics_py(const Robot& robot, const DoubleArg& q, const DoubleArg& qd,
                                         const DoubleArg& tau) {
-  const long n = model.dof();
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto tauv = to_vector(tau, n, "tau");
   OutVector out(n);
-  if (!model.forward_dynamics(workspace(model), qv, qdv, tauv, out.view)) {
+  if (!robot.forward_dynamics(workspace(robot), qv, qdv, tauv, out.view)) {
     throw InvalidArgument("forward_dynamics: expected a positive definite mass matrix M(q), got a non-positive "
                           "Cholesky pivot (a joint moves no inertia)");
   }

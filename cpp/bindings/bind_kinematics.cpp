@@ -26,12 +26,12 @@ void check_result(const char* what, const double* data, long count, const double
   }
 }
 
-Shaped<shape::PoseOrPoses> fk(const Robot& model, const DoubleArg& q) {
-  const long n = model.dof();
+Shaped<shape::PoseOrPoses> fk(const Robot& robot, const DoubleArg& q) {
+  const long n = robot.dof();
   if (q.ndim() == 1) {
     Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, n, "q");
     py::array_t<double> out = new_array({4, 4});
-    write_matrix(model.fk(qv), out.mutable_data());
+    write_matrix(robot.fk(qv), out.mutable_data());
     check_result("fk", out.data(), 16, q.data(), n);
     return out;
   }
@@ -45,7 +45,7 @@ Shaped<shape::PoseOrPoses> fk(const Robot& model, const DoubleArg& q) {
     py::gil_scoped_release release;
     for (py::ssize_t k = 0; k < N; ++k) {
       Eigen::Map<const Eigen::VectorXd> qk(src + k * n, n);
-      write_matrix(model.fk(qk), dst + 16 * k);
+      write_matrix(robot.fk(qk), dst + 16 * k);
     }
   }
   check_result("fk", dst, static_cast<long>(16 * N), q.data(), static_cast<long>(N * n));
@@ -62,15 +62,15 @@ void bind_kinematics(py::module_& m) {
           "Raises\n------\nInvalidArgumentError\n    Wrong shape or non-finite values.");
   cls.def(
       "link_frames",
-      [](const Robot& model, const DoubleArg& q) -> Shaped<shape::Frames> {
-        Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
-        const std::size_t count = static_cast<std::size_t>(model.dof()) + 2;
+      [](const Robot& robot, const DoubleArg& q) -> Shaped<shape::Frames> {
+        Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, robot.dof(), "q");
+        const std::size_t count = static_cast<std::size_t>(robot.dof()) + 2;
         // Frames on the stack for common chain lengths; longer chains take the heap.
         std::array<Transform, 34> local;
         std::vector<Transform> heap(count > local.size() ? count : 0);
         Transform* frames = count > local.size() ? heap.data() : local.data();
-        model.link_frames(qv, frames);
-        check_result("link_frames", frames[count - 1].p.data(), 3, qv.data(), model.dof());
+        robot.link_frames(qv, frames);
+        check_result("link_frames", frames[count - 1].p.data(), 3, qv.data(), robot.dof());
         py::array_t<double> out = new_array({static_cast<py::ssize_t>(count), 4, 4});
         double* dst = out.mutable_data();
         for (std::size_t k = 0; k < count; ++k) write_matrix(frames[k], dst + 16 * k);
@@ -82,13 +82,13 @@ void bind_kinematics(py::module_& m) {
       "    this is Craig's frame i), [n + 1] the flange.");
   cls.def(
       "jacobian",
-      [](const Robot& model, const DoubleArg& q) {
-        Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
+      [](const Robot& robot, const DoubleArg& q) {
+        Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, robot.dof(), "q");
         // Fortran order, as the Eigen caster returned the column-major 6 x n matrix before.
-        py::array_t<double> out = new_array({6, model.dof()}, true);
-        Eigen::Map<Matrix6Xd> J(out.mutable_data(), 6, model.dof());
-        model.jacobian(qv, J);
-        check_result("jacobian", J.data(), J.size(), qv.data(), model.dof());
+        py::array_t<double> out = new_array({6, robot.dof()}, true);
+        Eigen::Map<Matrix6Xd> J(out.mutable_data(), 6, robot.dof());
+        robot.jacobian(qv, J);
+        check_result("jacobian", J.data(), J.size(), qv.data(), robot.dof());
         return ArrayAs<Matrix6Xd>{std::move(out)};
       },
       py::arg("q"),
@@ -96,11 +96,11 @@ void bind_kinematics(py::module_& m) {
       "Returns\n-------\n(6, n) array");
   cls.def(
       "jdot_qd",
-      [](const Robot& model, const DoubleArg& q, const DoubleArg& qd) {
-        Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, model.dof(), "q");
-        Eigen::Map<const Eigen::VectorXd> qdv = to_vector(qd, model.dof(), "qd");
-        const Vector6 a = model.jdot_qd(qv, qdv);
-        check_result("jdot_qd", a.data(), 6, qdv.data(), model.dof());
+      [](const Robot& robot, const DoubleArg& q, const DoubleArg& qd) {
+        Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, robot.dof(), "q");
+        Eigen::Map<const Eigen::VectorXd> qdv = to_vector(qd, robot.dof(), "qd");
+        const Vector6 a = robot.jdot_qd(qv, qdv);
+        check_result("jdot_qd", a.data(), 6, qdv.data(), robot.dof());
         py::array_t<double> out = new_array({6});
         Eigen::Map<Vector6>(out.mutable_data()) = a;
         return ArrayAs<Vector6>{std::move(out)};

@@ -19,17 +19,17 @@ void warn_model(const std::string& message) {
   if (PyErr_WarnEx(category, message.c_str(), 2) != 0) throw py::error_already_set();  // warnings as errors
 }
 
-void warn_if_unusable_inertias(const Robot& model) {
-  if (!model.inertia_problem().empty()) {
-    warn_model("model '" + model.name() + "': " + model.inertia_problem() +
-               "; the model loads for kinematics and IK, and its dynamics raise MissingDataError");
+void warn_if_unusable_inertias(const Robot& robot) {
+  if (!robot.inertia_problem().empty()) {
+    warn_model("robot '" + robot.name() + "': " + robot.inertia_problem() +
+               "; the robot loads for kinematics and IK, and its dynamics raise MissingDataError");
   }
 }
 
 void bind_loaders(py::module_& m) {
   model_warning = PyErr_NewExceptionWithDoc(
       "directik._core.ModelWarning",
-      "A model loaded, but part of its data is unusable or suspicious: link inertias unusable for dynamics "
+      "A robot loaded, but part of its data is unusable or suspicious: link inertias unusable for dynamics "
       "(kinematics and IK are unaffected; dynamics raise MissingDataError naming the link) or a joint whose "
       "lower and upper limits are equal.",
       PyExc_UserWarning, nullptr);

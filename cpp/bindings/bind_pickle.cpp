@@ -1,4 +1,4 @@
-// Pickling (and copy/deepcopy) of the model and solver types, added to the classes the other
+// Pickling (and copy/deepcopy) of the robot and solver types, added to the classes the other
 // binding files declared: Link, Inertia, DHRow, Robot (so every Robot, whatever loader made
 // it), SolverOptions and SolveResult. Round trips are exact: every double travels as itself,
 // and a restored Robot rebuilds its cached link forms from the same links, so FK agrees to
@@ -115,13 +115,13 @@ void bind_pickle(py::module_& m) {
             inertias->push_back(inertia_from_state(py::reinterpret_borrow<py::object>(I)));
           }
         }
-        auto model = std::make_shared<Robot>(std::move(links), c[1].cast<Eigen::VectorXd>(),
+        auto robot = std::make_shared<Robot>(std::move(links), c[1].cast<Eigen::VectorXd>(),
                                              c[2].cast<Eigen::VectorXd>(),
                                              to_transform(c[3].cast<DoubleArray>(), "Robot.base"),
                                              to_transform(c[4].cast<DoubleArray>(), "Robot.tool"),
                                              c[5].cast<Eigen::Vector3d>(), std::move(inertias),
                                              c[7].cast<std::string>());
-        return std::make_pair(std::move(model), t[2].cast<py::dict>());
+        return std::make_pair(std::move(robot), t[2].cast<py::dict>());
       }));
 
   // Every def_readwrite field, whatever bind_search.cpp binds now or later.

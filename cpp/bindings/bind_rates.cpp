@@ -14,9 +14,9 @@ namespace directik::bindings {
 
 namespace {
 
-RateWorkspace& workspace(const Robot& model) {
+RateWorkspace& workspace(const Robot& robot) {
   thread_local RateWorkspace ws;
-  ws.resize(model.dof());
+  ws.resize(robot.dof());
   return ws;
 }
 
@@ -42,48 +42,48 @@ using VelocityRate = RateInfo (*)(const Robot&, RateWorkspace&, const Eigen::Ref
 
 /// The velocity-level solutions (eqs. 3.18, 3.27) share one signature: q, xd -> qd.
 template <VelocityRate solution>
-py::array_t<double> velocity_rate_py(const char* name, const Robot& model, const DoubleArg& q, const DoubleArg& xd,
+py::array_t<double> velocity_rate_py(const char* name, const Robot& robot, const DoubleArg& q, const DoubleArg& xd,
                                      double damping) {
-  const long n = model.dof();
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto xv = task_vector(xd, "xd");
   py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qd(out.mutable_data(), n);
-  raise_if_singular(solution(model, workspace(model), qv, xv, damping, qd), name);
+  raise_if_singular(solution(robot, workspace(robot), qv, xv, damping, qd), name);
   return out;
 }
 
-Shaped<shape::Joints> min_joint_speed_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd, double damping) {
-  return velocity_rate_py<&min_joint_speed>("min_joint_speed", model, q, xd, damping);
+Shaped<shape::Joints> min_joint_speed_py(const Robot& robot, const DoubleArg& q, const DoubleArg& xd, double damping) {
+  return velocity_rate_py<&min_joint_speed>("min_joint_speed", robot, q, xd, damping);
 }
 
-Shaped<shape::Joints> min_kinetic_energy_py(const Robot& model, const DoubleArg& q, const DoubleArg& xd,
+Shaped<shape::Joints> min_kinetic_energy_py(const Robot& robot, const DoubleArg& q, const DoubleArg& xd,
                                           double damping) {
-  return velocity_rate_py<&min_kinetic_energy>("min_kinetic_energy", model, q, xd, damping);
+  return velocity_rate_py<&min_kinetic_energy>("min_kinetic_energy", robot, q, xd, damping);
 }
 
-Shaped<shape::Joints> min_joint_acceleration_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd,
+Shaped<shape::Joints> min_joint_acceleration_py(const Robot& robot, const DoubleArg& q, const DoubleArg& qd,
                                               const DoubleArg& xdd, double damping) {
-  const long n = model.dof();
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto xv = task_vector(xdd, "xdd");
   py::array_t<double> out = new_array({n});
   Eigen::Map<Eigen::VectorXd> qdd(out.mutable_data(), n);
-  raise_if_singular(min_joint_acceleration(model, workspace(model), qv, qdv, xv, damping, qdd),
+  raise_if_singular(min_joint_acceleration(robot, workspace(robot), qv, qdv, xv, damping, qdd),
                     "min_joint_acceleration");
   return out;
 }
 
-py::tuple min_joint_torque_py(const Robot& model, const DoubleArg& q, const DoubleArg& qd, const DoubleArg& xdd,
+py::tuple min_joint_torque_py(const Robot& robot, const DoubleArg& q, const DoubleArg& qd, const DoubleArg& xdd,
                               double damping) {
-  const long n = model.dof();
+  const long n = robot.dof();
   auto qv = to_vector(q, n, "q");
   auto qdv = to_vector(qd, n, "qd");
   auto xv = task_vector(xdd, "xdd");
   py::array_t<double> tau_out = new_array({n}), qdd_out = new_array({n});
   Eigen::Map<Eigen::VectorXd> tau(tau_out.mutable_data(), n), qdd(qdd_out.mutable_data(), n);
-  raise_if_singular(min_joint_torque(model, workspace(model), qv, qdv, xv, damping, tau, qdd), "min_joint_torque");
+  raise_if_singular(min_joint_torque(robot, workspace(robot), qv, qdv, xv, damping, tau, qdd), "min_joint_torque");
   return py::make_tuple(tau_out, qdd_out);
 }
 
@@ -99,13 +99,13 @@ std::string see(const char* name) {
 
 void bind_rates(py::module_& m) {
   m.attr("RATE_RANK_TOLERANCE") = kRankTolerance;
-  m.def("min_joint_speed", &min_joint_speed_py, py::arg("model"), py::arg("q"), py::arg("xd"), py::kw_only(),
+  m.def("min_joint_speed", &min_joint_speed_py, py::arg("robot"), py::arg("q"), py::arg("xd"), py::kw_only(),
         py::arg("damping") = 0.0, see("min_joint_speed").c_str());
-  m.def("min_kinetic_energy", &min_kinetic_energy_py, py::arg("model"), py::arg("q"), py::arg("xd"), py::kw_only(),
+  m.def("min_kinetic_energy", &min_kinetic_energy_py, py::arg("robot"), py::arg("q"), py::arg("xd"), py::kw_only(),
         py::arg("damping") = 0.0, see("min_kinetic_energy").c_str());
-  m.def("min_joint_acceleration", &min_joint_acceleration_py, py::arg("model"), py::arg("q"), py::arg("qd"),
+  m.def("min_joint_acceleration", &min_joint_acceleration_py, py::arg("robot"), py::arg("q"), py::arg("qd"),
         py::arg("xdd"), py::kw_only(), py::arg("damping") = 0.0, see("min_joint_acceleration").c_str());
-  m.def("min_joint_torque", &min_joint_torque_py, py::arg("model"), py::arg("q"), py::arg("qd"), py::arg("xdd"),
+  m.def("min_joint_torque", &min_joint_torque_py, py::arg("robot"), py::arg("q"), py::arg("qd"), py::arg("xdd"),
         py::kw_only(), py::arg("damping") = 0.0, see("min_joint_torque").c_str());
 }
 

@@ -88,7 +88,7 @@ void bind_robot(py::module_& m) {
         return py::make_tuple(links, to_array(tail));
       },
       py::arg("rows"), py::arg("convention"),
-      "Convert DH rows to model links.\n\nReturns\n-------\n(links, tail) : (list[Link], (4, 4) array)\n"
+      "Convert DH rows to robot links.\n\nReturns\n-------\n(links, tail) : (list[Link], (4, 4) array)\n"
       "    tail is the transform that must precede the tool (identity for modified DH).");
 
   m.def(
@@ -98,11 +98,11 @@ void bind_robot(py::module_& m) {
         return inertias;
       },
       py::arg("rows"), py::arg("convention"), py::arg("inertias"),
-      "Link inertias given in the convention's DH frames, re-expressed in the model's link frames.");
+      "Link inertias given in the convention's DH frames, re-expressed in the robot's link frames.");
 
   py::class_<Robot, std::shared_ptr<Robot>>(
       m, "Robot",
-      "Immutable serial-chain robot model (shareable across threads).\n\n"
+      "Immutable serial-chain robot (shareable across threads).\n\n"
       "Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.")
       .def(py::init([](std::vector<Link> links, const py::object& lower, const py::object& upper,
                        const py::object& base, const py::object& tool, const py::object& gravity,
@@ -113,13 +113,13 @@ void bind_robot(py::module_& m) {
                DoubleArray ga = DoubleArray::ensure(gravity);
                g = to_vector(ga, 3, "gravity");
              }
-             auto model = std::make_shared<Robot>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
+             auto robot = std::make_shared<Robot>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
                                                   limits_or(upper, n, INFINITY, "upper limits"),
                                                   transform_or_identity(base, "base transform"),
                                                   transform_or_identity(tool, "tool transform"), g,
                                                   std::move(inertias), std::move(name));
-             warn_if_unusable_inertias(*model);
-             return model;
+             warn_if_unusable_inertias(*robot);
+             return robot;
            }),
            py::arg("links"), py::arg("lower") = py::none(), py::arg("upper") = py::none(),
            py::arg("base") = py::none(), py::arg("tool") = py::none(), py::arg("gravity") = py::none(),
@@ -130,9 +130,9 @@ void bind_robot(py::module_& m) {
            "gravity : (3,) array or None\n    m/s^2 in the world frame, default (0, 0, -9.81).\n"
            "inertias : list[Inertia] or None\n    One per link, in the link frames.\nname : str\n\n"
            "Raises\n------\nInvalidArgumentError\n    Empty chain, size mismatch, NaN, lower > upper, non-rigid transform.\n\n"
-           "Warns\n-----\nModelWarning\n    Link inertias unusable for dynamics (the model still serves kinematics and IK).")
-      .def(py::init([](const Robot& model) { return std::make_shared<Robot>(model); }), py::arg("model"),
-           "A copy of a model (Robot(model) wraps what the loaders return).")
+           "Warns\n-----\nModelWarning\n    Link inertias unusable for dynamics (the robot still serves kinematics and IK).")
+      .def(py::init([](const Robot& robot) { return std::make_shared<Robot>(robot); }), py::arg("robot"),
+           "A copy of a robot (Robot(robot) wraps what the loaders return).")
       .def_property_readonly("dof", &Robot::dof, "Number of joints n.")
       .def_property_readonly("name", &Robot::name, "Display name.")
       .def_property_readonly("lower", [](const Robot& mo) { return Eigen::VectorXd(mo.lower()); },

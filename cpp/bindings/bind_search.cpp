@@ -265,7 +265,7 @@ void bind_search(py::module_& m) {
       .def_readonly("evaluations", &SolveResult::evaluations)
       .def_readonly("link_products", &SolveResult::link_products)
       .def_readonly("restarts", &SolveResult::restarts)
-      .def_readonly("model_steps", &SolveResult::model_steps, "accepted SEARCH (model) steps")
+      .def_readonly("model_steps", &SolveResult::model_steps, "accepted SEARCH steps (of the quadratic model)")
       .def_readonly("objective_value", &SolveResult::objective_value,
                     "the objective at q (distance, manipulability or centering measure); NaN for objective='none'")
       .def_readonly("elapsed", &SolveResult::elapsed, "s")
@@ -281,13 +281,13 @@ void bind_search(py::module_& m) {
       });
 
   py::class_<Solver>(m, "Solver",
-                     "Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:\n"
-                     "one Solver per thread (the model may be shared); an overlapping second solve raises.")
-      .def(py::init([](std::shared_ptr<Robot> model, const SolverOptions& options) {
-             return std::make_unique<Solver>(std::shared_ptr<const Robot>(std::move(model)), options);
+                     "Direct-search IK solver bound to one robot; reuse it for many solves. Not thread-safe:\n"
+                     "one Solver per thread (the robot may be shared); an overlapping second solve raises.")
+      .def(py::init([](std::shared_ptr<Robot> robot, const SolverOptions& options) {
+             return std::make_unique<Solver>(std::shared_ptr<const Robot>(std::move(robot)), options);
            }),
-           py::arg("model"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
-           "Parameters\n----------\nmodel : Robot\noptions : SolverOptions\n\n"
+           py::arg("robot"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
+           "Parameters\n----------\nrobot : Robot\noptions : SolverOptions\n\n"
            "Raises\n------\nInvalidArgumentError\n    Invalid options.")
       .def("solve", &solve_py, py::arg("target"), py::arg("seed") = py::none(),
            "Solve for a flange pose.\n\nParameters\n----------\ntarget : (4, 4) array\n    Rigid transform "

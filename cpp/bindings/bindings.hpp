@@ -24,7 +24,7 @@ void bind_search(pybind11::module_& m);
 void bind_dynamics(pybind11::module_& m);
 void bind_rates(pybind11::module_& m);
 void bind_batch(pybind11::module_& m);
-/// Pickling of the model and solver types; runs after the files that declare them.
+/// Pickling of the robot and solver types; runs after the files that declare them.
 void bind_pickle(pybind11::module_& m);
 
 /// Thrown by the rate bindings when an undamped solve meets a rank-deficient task Jacobian

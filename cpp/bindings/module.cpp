@@ -26,7 +26,7 @@ void list_members_in_doc(const py::handle& enum_class) {
 }  // namespace
 
 PYBIND11_MODULE(_core, m) {
-  m.doc() = "directik compiled core: model, kinematics, direct-search IK, dynamics and rate-level solutions.";
+  m.doc() = "directik compiled core: robot, kinematics, direct-search IK, dynamics and rate-level solutions.";
   py::register_exception<directik::InvalidArgument>(m, "InvalidArgumentError", PyExc_ValueError);
   py::register_exception<directik::MissingData>(m, "MissingDataError", PyExc_RuntimeError);
   py::register_exception<directik::bindings::SingularJacobianError>(m, "SingularJacobianError", PyExc_ArithmeticError);

@@ -76,18 +76,18 @@ void BatchPoller::finish(const char* what, long total) const {
 
 }  // namespace detail
 
-BatchResult solve_batch(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
+BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                         const std::vector<Transform>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads, BatchControl* control) {
-  return solve_batch(model, options, pose_tasks(targets), seeds, threads, control);
+  return solve_batch(robot, options, pose_tasks(targets), seeds, threads, control);
 }
 
-BatchResult solve_batch(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
+BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                         const std::vector<Task>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads, BatchControl* control) {
-  if (!model) throw InvalidArgument("solve_batch: expected a model, got null");
+  if (!robot) throw InvalidArgument("solve_batch: expected a robot, got null");
   const long N = static_cast<long>(targets.size());
-  const int n = model->dof();
+  const int n = robot->dof();
   const bool have_seeds = seeds.size() > 0;
   if (have_seeds) {
     detail::check_size("seeds rows", N, seeds.rows());
@@ -95,12 +95,12 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& model, const SolverO
     Eigen::VectorXd row(n);
     for (long k = 0; k < N; ++k) {
       row = seeds.row(k).transpose();
-      detail::check_seed(*model, row, "seeds[" + std::to_string(k) + "]");
+      detail::check_seed(*robot, row, "seeds[" + std::to_string(k) + "]");
     }
   }
-  Solver probe(model, options);  // validates the options once, before any thread starts
+  Solver probe(robot, options);  // validates the options once, before any thread starts
   if (control != nullptr) probe.set_stop_flag(&control->stop);  // solves in flight stop too
-  const Eigen::VectorXd mid = model->mid_configuration();
+  const Eigen::VectorXd mid = robot->mid_configuration();
 
   BatchResult out;
   out.resize(N, n);
@@ -155,7 +155,7 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& model, const SolverO
         try {
           pool.emplace_back([&] {
             try {
-              Solver solver(model, options);
+              Solver solver(robot, options);
               if (control != nullptr) solver.set_stop_flag(&control->stop);
               work(solver, false);
             } catch (...) {

@@ -35,8 +35,8 @@ std::vector<Link> links_from_dh(const std::vector<DHRow>& rows, DHConvention con
 void inertias_to_link_frames(const std::vector<DHRow>& rows, DHConvention convention,
                              std::vector<Inertia>& inertias) {
   detail::check_size("inertias", static_cast<long>(rows.size()), static_cast<long>(inertias.size()));
-  if (convention == DHConvention::Modified) return;  // Craig's frame i is the model's link frame i
-  // Standard-DH frame i = model frame i * TransX(a_i) RotX(alpha_i): move each inertia over.
+  if (convention == DHConvention::Modified) return;  // Craig's frame i is the robot's link frame i
+  // Standard-DH frame i = link frame i * TransX(a_i) RotX(alpha_i): move each inertia over.
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Transform X = Transform::translation(rows[i].a, 0, 0) * Transform::rot_x(rows[i].alpha);
     Inertia& I = inertias[i];

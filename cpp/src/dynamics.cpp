@@ -31,10 +31,10 @@ void DynamicsWorkspace::resize(int dof) {
 
 namespace detail {
 
-void check_dynamics(const Robot& model, const DynamicsWorkspace& ws) {
-  if (!model.has_inertias()) throw_missing_inertias(model);
-  if (ws.n != model.dof() || static_cast<int>(ws.X.size()) != model.dof()) {
-    throw InvalidArgument("dynamics workspace: expected " + std::to_string(model.dof()) + " joints, got " +
+void check_dynamics(const Robot& robot, const DynamicsWorkspace& ws) {
+  if (!robot.has_inertias()) throw_missing_inertias(robot);
+  if (ws.n != robot.dof() || static_cast<int>(ws.X.size()) != robot.dof()) {
+    throw InvalidArgument("dynamics workspace: expected " + std::to_string(robot.dof()) + " joints, got " +
                           std::to_string(ws.n));
   }
 }
@@ -42,9 +42,9 @@ void check_dynamics(const Robot& model, const DynamicsWorkspace& ws) {
 namespace {
 
 // X[i] = fixed_i · Motion(q_i): frame i expressed in frame i−1.
-void joint_transforms(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  const auto& links = model.links();
-  const auto& forms = detail::link_forms(model);
+void joint_transforms(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  const auto& links = robot.links();
+  const auto& forms = detail::link_forms(robot);
   for (int i = 0; i < ws.n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     link_transform(ws.X[k], links[k], forms[k], q[i]);
@@ -53,18 +53,18 @@ void joint_transforms(const Robot& model, DynamicsWorkspace& ws, const Eigen::Re
 
 }  // namespace
 
-void rnea(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
+void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
           const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau) {
-  const auto& links = model.links();
-  const auto& inertias = model.inertias();
+  const auto& links = robot.links();
+  const auto& inertias = robot.inertias();
   const int n = ws.n;
-  joint_transforms(model, ws, q);
+  joint_transforms(robot, ws, q);
 
   // Forward pass (Craig, Introduction to Robotics, eqs. 6.45–6.53, with a general fixed
   // transform per link). Gravity is a fictitious upward acceleration of the base.
   Vector3 w = Vector3::Zero(), wd = Vector3::Zero();
   Vector3 a = Vector3::Zero();
-  if (with_gravity) a.noalias() = -(model.base().R.transpose() * model.gravity());
+  if (with_gravity) a.noalias() = -(robot.base().R.transpose() * robot.gravity());
   for (int i = 0; i < n; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     const Transform& X = ws.X[k];
@@ -110,12 +110,12 @@ void rnea(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
   }
 }
 
-void crba(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+void crba(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
           Eigen::Ref<Eigen::MatrixXd> M) {
-  const auto& links = model.links();
-  const auto& inertias = model.inertias();
+  const auto& links = robot.links();
+  const auto& inertias = robot.inertias();
   const int n = ws.n;
-  joint_transforms(model, ws, q);
+  joint_transforms(robot, ws, q);
 
   // Composite bodies, from the tip: mass m, first moment h = m·c and rotational inertia I_o
   // about the frame origin, all in frame i. Moving a body by (R, p) into the parent frame:
@@ -188,59 +188,59 @@ void crba(const Robot& model, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
 void Robot::inverse_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
                       Eigen::Ref<Eigen::VectorXd> tau) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  model.check_configuration(qd, "qd");
-  model.check_configuration(qdd, "qdd");
-  detail::check_size("tau", model.dof(), static_cast<long>(tau.size()));
-  detail::rnea(model, ws, q, qd.data(), qdd.data(), true, tau);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  robot.check_configuration(qd, "qd");
+  robot.check_configuration(qdd, "qdd");
+  detail::check_size("tau", robot.dof(), static_cast<long>(tau.size()));
+  detail::rnea(robot, ws, q, qd.data(), qdd.data(), true, tau);
 }
 
 void Robot::bias(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
           const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> c) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  model.check_configuration(qd, "qd");
-  detail::check_size("bias", model.dof(), static_cast<long>(c.size()));
-  detail::rnea(model, ws, q, qd.data(), nullptr, false, c);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  robot.check_configuration(qd, "qd");
+  detail::check_size("bias", robot.dof(), static_cast<long>(c.size()));
+  detail::rnea(robot, ws, q, qd.data(), nullptr, false, c);
 }
 
 void Robot::gravity_torque(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                     Eigen::Ref<Eigen::VectorXd> g) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  detail::check_size("gravity torque", model.dof(), static_cast<long>(g.size()));
-  detail::rnea(model, ws, q, nullptr, nullptr, true, g);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  detail::check_size("gravity torque", robot.dof(), static_cast<long>(g.size()));
+  detail::rnea(robot, ws, q, nullptr, nullptr, true, g);
 }
 
 void Robot::nonlinear_effects(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                        const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  model.check_configuration(qd, "qd");
-  detail::check_size("nonlinear effects", model.dof(), static_cast<long>(h.size()));
-  detail::rnea(model, ws, q, qd.data(), nullptr, true, h);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  robot.check_configuration(qd, "qd");
+  detail::check_size("nonlinear effects", robot.dof(), static_cast<long>(h.size()));
+  detail::rnea(robot, ws, q, qd.data(), nullptr, true, h);
 }
 
 void Robot::mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                  Eigen::Ref<Eigen::MatrixXd> M) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  detail::check_size("M rows", model.dof(), static_cast<long>(M.rows()));
-  detail::check_size("M cols", model.dof(), static_cast<long>(M.cols()));
-  detail::crba(model, ws, q, M);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  detail::check_size("M rows", robot.dof(), static_cast<long>(M.rows()));
+  detail::check_size("M cols", robot.dof(), static_cast<long>(M.cols()));
+  detail::crba(robot, ws, q, M);
 }
 
 bool Robot::factorize_mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  detail::crba(model, ws, q, ws.M);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  detail::crba(robot, ws, q, ws.M);
   ws.llt.compute(ws.M);
   return ws.llt.info() == Eigen::Success;
 }
@@ -248,19 +248,19 @@ bool Robot::factorize_mass_matrix(DynamicsWorkspace& ws, const Eigen::Ref<const 
 bool Robot::forward_dynamics(DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
                       Eigen::Ref<Eigen::VectorXd> qdd) const {
-  const Robot& model = *this;
-  detail::check_dynamics(model, ws);
-  model.check_configuration(q, "q");
-  model.check_configuration(qd, "qd");
-  model.check_configuration(tau, "tau");
-  detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
-  detail::crba(model, ws, q, ws.M);
+  const Robot& robot = *this;
+  detail::check_dynamics(robot, ws);
+  robot.check_configuration(q, "q");
+  robot.check_configuration(qd, "qd");
+  robot.check_configuration(tau, "tau");
+  detail::check_size("qdd", robot.dof(), static_cast<long>(qdd.size()));
+  detail::crba(robot, ws, q, ws.M);
   ws.llt.compute(ws.M);
   if (ws.llt.info() != Eigen::Success) {
     qdd.setConstant(std::numeric_limits<double>::quiet_NaN());
     return false;
   }
-  detail::rnea(model, ws, q, qd.data(), nullptr, true, ws.tau);
+  detail::rnea(robot, ws, q, qd.data(), nullptr, true, ws.tau);
   qdd = tau - ws.tau;
   ws.llt.solveInPlace(qdd);
   return true;

@@ -85,10 +85,10 @@ double error_value(ErrorFunction f, double c, const Transform& T, const Transfor
 }
 
 void detail::JointErrorTerms::compute(const Transform& A, JointType joint_type, const Transform& S,
-                              const detail::ErrorTarget& objective) {
-  const Transform& target = objective.target;
+                              const detail::ErrorTarget& error_target) {
+  const Transform& target = error_target.target;
   type = joint_type;
-  goal = objective.goal;
+  goal = error_target.goal;
   const Vector3& u = S.p;
   const Vector3 c0 = A.R.col(0), c1 = A.R.col(1), a2 = A.R.col(2);
   if (type == JointType::Revolute) {
@@ -115,17 +115,17 @@ void detail::JointErrorTerms::compute(const Transform& A, JointType joint_type, 
   }
   if (goal == detail::Goal::Pointing) {
     // x(theta) = A.R Rz(theta) v with v = S.R a: residual d0 + cos a0 + sin a1.
-    const Vector3 v = S.R * objective.axis;
+    const Vector3 v = S.R * error_target.axis;
     if (type == JointType::Revolute) {
       a0 = c0 * v.x() + c1 * v.y();
       a1 = c1 * v.x() - c0 * v.y();
-      d0 = a2 * v.z() - objective.direction;
+      d0 = a2 * v.z() - error_target.direction;
       rc = 4.0 * d0.dot(a0);
       rs = 4.0 * d0.dot(a1);
     } else {
       a0.setZero();
       a1.setZero();
-      d0 = A.R * v - objective.direction;
+      d0 = A.R * v - error_target.direction;
       rot_rest = 2.0 * d0.squaredNorm();
     }
     d1.setZero();

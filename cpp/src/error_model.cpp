@@ -20,9 +20,9 @@ constexpr double prismatic_shift = 0.1;  // m
 /// one-joint closed form (JointErrorTerms) without its other coefficients. Position:
 /// 2 r . dr with r = A.p + A.R Rz(q) u - p_D; rotation: 2 weight (D_1 . x0 - D_0 . x1) with
 /// x0, x1 the rotated first two columns of A.R and D = R_D S.R^T.
-inline double joint_slope(const Transform& A, JointType type, const Transform& S, const ErrorTarget& objective, double q,
+inline double joint_slope(const Transform& A, JointType type, const Transform& S, const ErrorTarget& error_target, double q,
                           double c, double s, double weight) {
-  const Transform& target = objective.target;
+  const Transform& target = error_target.target;
   const Vector3& u = S.p;
   if (type == JointType::Prismatic) {
     const Vector3 r = A.p + A.R * u + q * A.R.col(2) - target.p;
@@ -32,14 +32,14 @@ inline double joint_slope(const Transform& A, JointType type, const Transform& S
   const Vector3 r = A.p + x0 * u.x() + x1 * u.y() + A.R.col(2) * u.z() - target.p;
   const Vector3 dr = x1 * u.x() - x0 * u.y();
   double slope = 2.0 * r.dot(dr);
-  if (objective.goal == Goal::Pose) {
+  if (error_target.goal == Goal::Pose) {
     Vector3 D0, D1;
     D0.noalias() = target.R * S.R.row(0).transpose();
     D1.noalias() = target.R * S.R.row(1).transpose();
     slope += 2.0 * weight * (D1.dot(x0) - D0.dot(x1));
-  } else if (objective.goal == Goal::Pointing) {
-    const Vector3 v = S.R * objective.axis;  // 2 |x - d|^2 with x = A.R Rz(q) v
-    const Vector3 x = x0 * v.x() + x1 * v.y() + A.R.col(2) * v.z() - objective.direction;
+  } else if (error_target.goal == Goal::Pointing) {
+    const Vector3 v = S.R * error_target.axis;  // 2 |x - d|^2 with x = A.R Rz(q) v
+    const Vector3 x = x0 * v.x() + x1 * v.y() + A.R.col(2) * v.z() - error_target.direction;
     const Vector3 dx = x1 * v.x() - x0 * v.y();
     slope += 4.0 * weight * x.dot(dx);
   }
@@ -49,11 +49,11 @@ inline double joint_slope(const Transform& A, JointType type, const Transform& S
 /// Slopes g_i (i > j) at q with q_j replaced by theta_j, reusing the pass at q: the poses before
 /// joints 0..j and after joints i > j do not depend on q_j. (The slopes g_i, i < j, would give
 /// the same mixed curvatures H_ij = H_ji a second time.)
-void shifted_slopes(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, int j, double theta_j,
+void shifted_slopes(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, int j, double theta_j,
                     SearchWorkspace& ws, Eigen::VectorXd& g) {
-  const auto& links = model.links();
+  const auto& links = robot.links();
   const int n = ws.n;
-  const double weight = objective.weight();
+  const double weight = error_target.weight();
   const auto uj = static_cast<std::size_t>(j);
   const double cj = std::cos(theta_j), sj = std::sin(theta_j);
   const Eigen::VectorXd& cq = ws.cos_q;
@@ -64,7 +64,7 @@ void shifted_slopes(const Robot& model, const ErrorTarget& objective, const Eige
     for (int i = j + 1; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       A = A * links[ui].fixed;
-      g[i] = joint_slope(A, links[ui].type, ws.after[ui], objective, q[i], cq[i], sq[i], weight);
+      g[i] = joint_slope(A, links[ui].type, ws.after[ui], error_target, q[i], cq[i], sq[i], weight);
       apply_joint_motion_cs(A, links[ui].type, q[i], cq[i], sq[i]);
     }
     ws.link_products += 2L * (n - 1 - j);
@@ -74,16 +74,16 @@ void shifted_slopes(const Robot& model, const ErrorTarget& objective, const Eige
 
 }  // namespace
 
-double error_slopes(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+double error_slopes(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Eigen::VectorXd& g, Eigen::VectorXd& diag) {
-  const auto& links = model.links();
-  const double weight = objective.weight();
-  prefix_pass(model, q, ws);
-  suffix_pass(model, q, ws);
+  const auto& links = robot.links();
+  const double weight = error_target.weight();
+  prefix_pass(robot, q, ws);
+  suffix_pass(robot, q, ws);
   for (int i = 0; i < ws.n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     JointErrorTerms& t = ws.terms[ui];
-    t.compute(ws.before[ui], links[ui].type, ws.after[ui], objective);
+    t.compute(ws.before[ui], links[ui].type, ws.after[ui], error_target);
     t.slope_curvature(q[i], weight, g[i], diag[i]);
   }
   ws.link_products += ws.n;
@@ -92,19 +92,19 @@ double error_slopes(const Robot& model, const ErrorTarget& objective, const Eige
   return last.position_sq(q[ws.n - 1]) + weight * last.rotation_sq(q[ws.n - 1]);
 }
 
-double error_hessian(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                      Eigen::VectorXd& g, Eigen::MatrixXd& H) {
   const int n = ws.n;
-  const double value = error_slopes(model, objective, q, ws, g, ws.model_diag);
+  const double value = error_slopes(robot, error_target, q, ws, g, ws.model_diag);
   for (int i = 0; i < n; ++i) {
     ws.cos_q[i] = std::cos(q[i]);
     ws.sin_q[i] = std::sin(q[i]);
   }
   for (int j = 0; j < n; ++j) {
-    const bool revolute = model.links()[static_cast<std::size_t>(j)].type == JointType::Revolute;
+    const bool revolute = robot.links()[static_cast<std::size_t>(j)].type == JointType::Revolute;
     const double h = revolute ? revolute_shift : prismatic_shift;
-    shifted_slopes(model, objective, q, j, q[j] + h, ws, ws.slopes_plus);
-    shifted_slopes(model, objective, q, j, q[j] - h, ws, ws.slopes_minus);
+    shifted_slopes(robot, error_target, q, j, q[j] + h, ws, ws.slopes_plus);
+    shifted_slopes(robot, error_target, q, j, q[j] - h, ws, ws.slopes_minus);
     const double divisor = revolute ? 2.0 * std::sin(h) : 2.0 * h;
     H(j, j) = ws.model_diag[j];
     for (int i = j + 1; i < n; ++i) {

@@ -13,52 +13,52 @@ std::atomic<long> jacobian_count{0};
 
 long detail::jacobian_evaluations() { return jacobian_count.load(std::memory_order_relaxed); }
 
-// Every chain walk goes through detail::apply_link, which uses the model's cached DH form of
+// Every chain walk goes through detail::apply_link, which uses the robot's cached DH form of
 // each fixed transform (detail::link_forms) where there is one.
 
 Transform Robot::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
-  const Robot& model = *this;
-  const auto& links = model.links();
-  const auto& forms = detail::link_forms(model);
+  const Robot& robot = *this;
+  const auto& links = robot.links();
+  const auto& forms = detail::link_forms(robot);
   Transform T;
   std::size_t i = 0;
-  if (detail::RobotAccess::base_is_identity(model)) {
+  if (detail::RobotAccess::base_is_identity(robot)) {
     detail::link_transform(T, links[0], forms[0], q[0]);
     i = 1;
   } else {
-    T = model.base();
+    T = robot.base();
   }
   for (; i < links.size(); ++i) detail::apply_link(T, links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
-  if (detail::RobotAccess::tool_is_identity(model)) return T;
-  return T * model.tool();
+  if (detail::RobotAccess::tool_is_identity(robot)) return T;
+  return T * robot.tool();
 }
 
 void Robot::link_frames(const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) const {
-  const Robot& model = *this;
-  const auto& links = model.links();
-  const auto& forms = detail::link_forms(model);
-  frames[0] = model.base();
+  const Robot& robot = *this;
+  const auto& links = robot.links();
+  const auto& forms = detail::link_forms(robot);
+  frames[0] = robot.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
     frames[i + 1] = frames[i];
     detail::apply_link(frames[i + 1], links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
   }
-  frames[links.size() + 1] = frames[links.size()] * model.tool();
+  frames[links.size() + 1] = frames[links.size()] * robot.tool();
 }
 
 void Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const {
-  const Robot& model = *this;
+  const Robot& robot = *this;
   jacobian_count.fetch_add(1, std::memory_order_relaxed);
-  const auto& links = model.links();
+  const auto& links = robot.links();
   // First pass stores joint origins in the top rows and axes in the bottom rows; once the
   // flange origin is known the top rows become z x (p_e - p_i). No scratch storage needed.
-  const auto& forms = detail::link_forms(model);
-  Transform T = model.base();
+  const auto& forms = detail::link_forms(robot);
+  Transform T = robot.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
     detail::apply_link(T, links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
     J.block<3, 1>(0, static_cast<Eigen::Index>(i)) = T.p;
     J.block<3, 1>(3, static_cast<Eigen::Index>(i)) = T.R.col(2);
   }
-  const Vector3 p_e = T.R * model.tool().p + T.p;
+  const Vector3 p_e = T.R * robot.tool().p + T.p;
   for (std::size_t i = 0; i < links.size(); ++i) {
     const auto c = static_cast<Eigen::Index>(i);
     const Vector3 z = J.block<3, 1>(3, c);
@@ -74,13 +74,13 @@ void Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matr
 
 Vector6 Robot::jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& qd) const {
-  const Robot& model = *this;
+  const Robot& robot = *this;
   jacobian_count.fetch_add(1, std::memory_order_relaxed);
   // Velocity/acceleration recursion along the chain at qdd = 0: omega, alpha are the
   // angular velocity/acceleration of the current body, v, a the classical linear velocity
   // and acceleration of the current frame origin, all in the world frame.
-  const auto& links = model.links();
-  Transform T = model.base();
+  const auto& links = robot.links();
+  Transform T = robot.base();
   Vector3 omega = Vector3::Zero(), alpha = Vector3::Zero(), v = Vector3::Zero(), a = Vector3::Zero();
   auto move_origin = [&](const Vector3& r) {
     const Vector3 wr = omega.cross(r);
@@ -103,7 +103,7 @@ Vector6 Robot::jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q,
       v += z * qdi;
     }
   }
-  move_origin(T.R * model.tool().p);
+  move_origin(T.R * robot.tool().p);
   Vector6 out;
   out << a, alpha;
   return out;

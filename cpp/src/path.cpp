@@ -12,32 +12,32 @@ namespace directik {
 
 namespace {
 
-double joint_distance(const Robot& model, int i, double a, double b) {
+double joint_distance(const Robot& robot, int i, double a, double b) {
   double d = a - b;
-  if (model.is_continuous(i)) d = std::remainder(d, 2.0 * M_PI);
+  if (robot.is_continuous(i)) d = std::remainder(d, 2.0 * M_PI);
   return std::abs(d);
 }
 
 }  // namespace
 
-PathResult solve_path(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
+PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                       const std::vector<Transform>& targets, const Eigen::Ref<const Eigen::VectorXd>& seed,
                       double max_joint_step, BatchControl* control) {
-  return solve_path(model, options, pose_tasks(targets), seed, max_joint_step, control);
+  return solve_path(robot, options, pose_tasks(targets), seed, max_joint_step, control);
 }
 
-PathResult solve_path(const std::shared_ptr<const Robot>& model, const SolverOptions& options,
+PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                       const std::vector<Task>& targets, const Eigen::Ref<const Eigen::VectorXd>& seed,
                       double max_joint_step, BatchControl* control) {
-  if (!model) throw InvalidArgument("solve_path: expected a model, got null");
+  if (!robot) throw InvalidArgument("solve_path: expected a robot, got null");
   const auto t0 = std::chrono::steady_clock::now();
   const long N = static_cast<long>(targets.size());
-  const int n = model->dof();
+  const int n = robot->dof();
   if (!(max_joint_step > 0.0) || !std::isfinite(max_joint_step)) {
     throw InvalidArgument("max_joint_step: expected a finite value > 0, got " + detail::format_number(max_joint_step));
   }
-  detail::check_seed(*model, seed, "seed");
-  Solver solver(model, options);
+  detail::check_seed(*robot, seed, "seed");
+  Solver solver(robot, options);
   if (control != nullptr) solver.set_stop_flag(&control->stop);
 
   PathResult out;
@@ -64,7 +64,7 @@ PathResult solve_path(const std::shared_ptr<const Robot>& model, const SolverOpt
       continue;
     }
     double step = 0.0;
-    for (int j = 0; j < n; ++j) step = std::max(step, joint_distance(*model, j, r.q[j], base[j]));
+    for (int j = 0; j < n; ++j) step = std::max(step, joint_distance(*robot, j, r.q[j], base[j]));
     out.joint_step[k] = step;
     out.jump[i] = step > max_joint_step ? 1 : 0;
     base = r.q;

@@ -31,26 +31,26 @@ namespace {
 
 /// Error of the pose A * Motion(theta) * S, with the closed-form terms of that joint when the
 /// error allows (squared parts), else by composing the pose (XYZ angles).
-inline PointError joint_trial(const ErrorTarget& objective, const JointErrorTerms& terms, const Transform& A,
+inline PointError joint_trial(const ErrorTarget& error_target, const JointErrorTerms& terms, const Transform& A,
                               JointType type, const Transform& S, double theta, SearchWorkspace& ws) {
   PointError e;
   ++ws.evaluations;
-  if (objective.function == ErrorFunction::SumXYZAngles) {
+  if (error_target.function == ErrorFunction::SumXYZAngles) {
     Transform T = A;
     detail::apply_joint_motion(T, type, theta);
     T = T * S;
     ++ws.link_products;
-    return point_error(objective, T);
+    return point_error(error_target, T);
   }
   e.position_sq = terms.position_sq(theta);
   e.rotation_sq = terms.rotation_sq(theta);
-  e.error = error_value(objective.function, objective.c, e.position_sq, e.rotation_sq);
+  e.error = error_value(error_target.function, error_target.c, e.position_sq, e.rotation_sq);
   return e;
 }
 
 struct TreeSearch {
-  const Robot& model;
-  const ErrorTarget& objective;
+  const Robot& robot;
+  const ErrorTarget& error_target;
   const Eigen::VectorXd& base;
   const Eigen::VectorXd& step;
   Eigen::VectorXd& out;
@@ -67,22 +67,22 @@ struct TreeSearch {
 
   // Returns true to stop the whole exploration (opportunistic success).
   bool descend(int i, int moved) {
-    const auto& links = model.links();
+    const auto& links = robot.links();
     const int n = ws.n;
     const auto ui = static_cast<std::size_t>(i);
     if (i == n - 1) {
       JointErrorTerms& terms = ws.terms[ui];
       const Transform& A = ws.stack[ui];
-      const bool closed_form = objective.function != ErrorFunction::SumXYZAngles;
+      const bool closed_form = error_target.function != ErrorFunction::SumXYZAngles;
       if (closed_form) {
-        terms.compute(A, links[ui].type, model.tool(), objective);
+        terms.compute(A, links[ui].type, robot.tool(), error_target);
         ++ws.link_products;
       }
       for (int k = 0; k < choices(); ++k) {
         const int o = offset(k);
         if (o == 0 && moved == 0) continue;  // the base point itself
-        const double theta = o == 0 ? base[i] : trial_coordinate(model, ws, i, base[i] + o * step[i]);
-        const PointError e = joint_trial(objective, terms, A, links[ui].type, model.tool(), theta, ws);
+        const double theta = o == 0 ? base[i] : trial_coordinate(robot, ws, i, base[i] + o * step[i]);
+        const PointError e = joint_trial(error_target, terms, A, links[ui].type, robot.tool(), theta, ws);
         ++trials;
         if (e.error < best.error) {
           best = e;
@@ -96,7 +96,7 @@ struct TreeSearch {
     }
     for (int k = 0; k < choices(); ++k) {
       const int o = offset(k);
-      const double theta = o == 0 ? base[i] : trial_coordinate(model, ws, i, base[i] + o * step[i]);
+      const double theta = o == 0 ? base[i] : trial_coordinate(robot, ws, i, base[i] + o * step[i]);
       ws.trial[i] = theta;
       Transform T = ws.stack[ui];
       detail::apply_joint_motion(T, links[ui].type, theta);
@@ -110,32 +110,32 @@ struct TreeSearch {
 
 }  // namespace
 
-PointError point_error(const ErrorTarget& objective, const Transform& T) {
+PointError point_error(const ErrorTarget& error_target, const Transform& T) {
   PointError e;
-  e.position_sq = (T.p - objective.target.p).squaredNorm();
-  switch (objective.goal) {
-    case Goal::Pose: e.rotation_sq = (T.R - objective.target.R).squaredNorm(); break;
+  e.position_sq = (T.p - error_target.target.p).squaredNorm();
+  switch (error_target.goal) {
+    case Goal::Pose: e.rotation_sq = (T.R - error_target.target.R).squaredNorm(); break;
     case Goal::Position: e.rotation_sq = 0.0; break;
-    case Goal::Pointing: e.rotation_sq = 2.0 * (T.R * objective.axis - objective.direction).squaredNorm(); break;
+    case Goal::Pointing: e.rotation_sq = 2.0 * (T.R * error_target.axis - error_target.direction).squaredNorm(); break;
   }
   const double xyz =
-      objective.function == ErrorFunction::SumXYZAngles ? xyz_orientation_error(T.R, objective.target.R) : 0.0;
-  e.error = error_value(objective.function, objective.c, e.position_sq, e.rotation_sq, xyz);
+      error_target.function == ErrorFunction::SumXYZAngles ? xyz_orientation_error(T.R, error_target.target.R) : 0.0;
+  e.error = error_value(error_target.function, error_target.c, e.position_sq, e.rotation_sq, xyz);
   return e;
 }
 
-PointError evaluate(const Robot& model, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+PointError evaluate(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Transform* pose) {
-  const Transform T = model.fk(q);
+  const Transform T = robot.fk(q);
   ws.link_products += ws.n + 2;
   ++ws.evaluations;
   if (pose) *pose = T;
-  return point_error(objective, T);
+  return point_error(error_target, T);
 }
 
-void suffix_pass(const Robot& model, const Eigen::VectorXd& q, SearchWorkspace& ws) {
-  const auto& links = model.links();
-  Transform S = model.tool();
+void suffix_pass(const Robot& robot, const Eigen::VectorXd& q, SearchWorkspace& ws) {
+  const auto& links = robot.links();
+  Transform S = robot.tool();
   for (int i = ws.n - 1; i >= 0; --i) {
     const auto ui = static_cast<std::size_t>(i);
     ws.after[ui] = S;
@@ -146,9 +146,9 @@ void suffix_pass(const Robot& model, const Eigen::VectorXd& q, SearchWorkspace& 
   }
 }
 
-void prefix_pass(const Robot& model, const Eigen::VectorXd& q, SearchWorkspace& ws) {
-  const auto& links = model.links();
-  Transform A = model.base();
+void prefix_pass(const Robot& robot, const Eigen::VectorXd& q, SearchWorkspace& ws) {
+  const auto& links = robot.links();
+  Transform A = robot.base();
   for (int i = 0; i < ws.n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     A = A * links[ui].fixed;
@@ -158,10 +158,10 @@ void prefix_pass(const Robot& model, const Eigen::VectorXd& q, SearchWorkspace& 
   }
 }
 
-Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& model, const ErrorTarget& objective,
+Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& robot, const ErrorTarget& error_target,
                     const Eigen::VectorXd& base, const PointError& base_error, const Eigen::VectorXd& step,
                     Eigen::VectorXd& out, SearchWorkspace& ws) {
-  const auto& links = model.links();
+  const auto& links = robot.links();
   const int n = ws.n;
   Exploration result;
   result.best = base_error;
@@ -169,20 +169,20 @@ Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& model, c
   if (pattern == Pattern::Simple) {
     if (mode == ExplorationMode::Sequential) {
       // Hooke-Jeeves: each joint tried from the point improved by the joints before it.
-      suffix_pass(model, base, ws);
-      Transform A = model.base();
+      suffix_pass(robot, base, ws);
+      Transform A = robot.base();
       for (int i = 0; i < n; ++i) {
         const auto ui = static_cast<std::size_t>(i);
         A = A * links[ui].fixed;
         ++ws.link_products;
         JointErrorTerms& terms = ws.terms[ui];
-        if (objective.function != ErrorFunction::SumXYZAngles) {
-          terms.compute(A, links[ui].type, ws.after[ui], objective);
+        if (error_target.function != ErrorFunction::SumXYZAngles) {
+          terms.compute(A, links[ui].type, ws.after[ui], error_target);
           ++ws.link_products;
         }
         for (int o = 1; o >= -1; o -= 2) {
-          const double theta = trial_coordinate(model, ws, i, base[i] + o * step[i]);
-          const PointError e = joint_trial(objective, terms, A, links[ui].type, ws.after[ui], theta, ws);
+          const double theta = trial_coordinate(robot, ws, i, base[i] + o * step[i]);
+          const PointError e = joint_trial(error_target, terms, A, links[ui].type, ws.after[ui], theta, ws);
           ++result.trials;
           if (e.error < result.best.error) {
             result.best = e;
@@ -195,18 +195,18 @@ Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& model, c
       }
       return result;
     }
-    prefix_pass(model, base, ws);
-    suffix_pass(model, base, ws);
+    prefix_pass(robot, base, ws);
+    suffix_pass(robot, base, ws);
     for (int i = 0; i < n; ++i) {
       const auto ui = static_cast<std::size_t>(i);
       JointErrorTerms& terms = ws.terms[ui];
-      if (objective.function != ErrorFunction::SumXYZAngles) {
-        terms.compute(ws.before[ui], links[ui].type, ws.after[ui], objective);
+      if (error_target.function != ErrorFunction::SumXYZAngles) {
+        terms.compute(ws.before[ui], links[ui].type, ws.after[ui], error_target);
         ++ws.link_products;
       }
       for (int o = 1; o >= -1; o -= 2) {
-        const double theta = trial_coordinate(model, ws, i, base[i] + o * step[i]);
-        const PointError e = joint_trial(objective, terms, ws.before[ui], links[ui].type, ws.after[ui], theta, ws);
+        const double theta = trial_coordinate(robot, ws, i, base[i] + o * step[i]);
+        const PointError e = joint_trial(error_target, terms, ws.before[ui], links[ui].type, ws.after[ui], theta, ws);
         ++result.trials;
         if (e.error < result.best.error) {
           result.best = e;
@@ -222,9 +222,9 @@ Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& model, c
   // Factorial / exhaustive: a depth-first walk of the trial tree; the pose before joint i is
   // shared by every trial below that node, so a trial costs about one link product or less.
   ws.trial = base;
-  ws.stack[0] = model.base() * links[0].fixed;
+  ws.stack[0] = robot.base() * links[0].fixed;
   ++ws.link_products;
-  TreeSearch tree{model, objective, base, step, out, ws, pattern == Pattern::Exhaustive,
+  TreeSearch tree{robot, error_target, base, step, out, ws, pattern == Pattern::Exhaustive,
                   mode == ExplorationMode::FirstImprovement, base_error};
   tree.descend(0, 0);
   result.improved = tree.improved;
@@ -233,41 +233,41 @@ Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& model, c
   return result;
 }
 
-PointError sweep_forward(const Robot& model, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws) {
-  const auto& links = model.links();
-  const double weight = objective.weight();
-  Transform A = model.base();
+PointError sweep_forward(const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q, SearchWorkspace& ws) {
+  const auto& links = robot.links();
+  const double weight = error_target.weight();
+  Transform A = robot.base();
   for (int i = 0; i < ws.n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     A = A * links[ui].fixed;
     ws.before[ui] = A;
     JointErrorTerms& terms = ws.terms[ui];
-    terms.compute(A, links[ui].type, ws.after[ui], objective);
+    terms.compute(A, links[ui].type, ws.after[ui], error_target);
     ws.link_products += 2;
     ++ws.evaluations;
-    q[i] = terms.best_value(weight, q[i], model.lower()[i], model.upper()[i], ws.continuous[ui] != 0);
+    q[i] = terms.best_value(weight, q[i], robot.lower()[i], robot.upper()[i], ws.continuous[ui] != 0);
     detail::apply_joint_motion(A, links[ui].type, q[i]);
   }
   const JointErrorTerms& last = ws.terms[static_cast<std::size_t>(ws.n - 1)];
   PointError e;
   e.position_sq = last.position_sq(q[ws.n - 1]);
   e.rotation_sq = last.rotation_sq(q[ws.n - 1]);
-  e.error = error_value(objective.function, objective.c, e.position_sq, e.rotation_sq);
+  e.error = error_value(error_target.function, error_target.c, e.position_sq, e.rotation_sq);
   return e;
 }
 
-PointError sweep_backward(const Robot& model, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws) {
-  const auto& links = model.links();
-  const double weight = objective.weight();
-  Transform S = model.tool();
+PointError sweep_backward(const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q, SearchWorkspace& ws) {
+  const auto& links = robot.links();
+  const double weight = error_target.weight();
+  Transform S = robot.tool();
   for (int i = ws.n - 1; i >= 0; --i) {
     const auto ui = static_cast<std::size_t>(i);
     ws.after[ui] = S;
     JointErrorTerms& terms = ws.terms[ui];
-    terms.compute(ws.before[ui], links[ui].type, S, objective);
+    terms.compute(ws.before[ui], links[ui].type, S, error_target);
     ++ws.link_products;
     ++ws.evaluations;
-    q[i] = terms.best_value(weight, q[i], model.lower()[i], model.upper()[i], ws.continuous[ui] != 0);
+    q[i] = terms.best_value(weight, q[i], robot.lower()[i], robot.upper()[i], ws.continuous[ui] != 0);
     if (i > 0) {
       premultiply_joint_motion(links[ui].type, q[i], S);
       premultiply(links[ui].fixed, S);
@@ -278,16 +278,16 @@ PointError sweep_backward(const Robot& model, const ErrorTarget& objective, Eige
   PointError e;
   e.position_sq = first.position_sq(q[0]);
   e.rotation_sq = first.rotation_sq(q[0]);
-  e.error = error_value(objective.function, objective.c, e.position_sq, e.rotation_sq);
+  e.error = error_value(error_target.function, error_target.c, e.position_sq, e.rotation_sq);
   return e;
 }
 
-Exploration exact_best_joint(const Robot& model, const ErrorTarget& objective, Eigen::VectorXd& q,
+Exploration exact_best_joint(const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q,
                              const PointError& base_error, SearchWorkspace& ws) {
-  const auto& links = model.links();
-  const double weight = objective.weight();
-  prefix_pass(model, q, ws);
-  suffix_pass(model, q, ws);
+  const auto& links = robot.links();
+  const double weight = error_target.weight();
+  prefix_pass(robot, q, ws);
+  suffix_pass(robot, q, ws);
   Exploration result;
   result.best = base_error;
   int best_joint = -1;
@@ -295,13 +295,13 @@ Exploration exact_best_joint(const Robot& model, const ErrorTarget& objective, E
   for (int i = 0; i < ws.n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     JointErrorTerms& terms = ws.terms[ui];
-    terms.compute(ws.before[ui], links[ui].type, ws.after[ui], objective);
+    terms.compute(ws.before[ui], links[ui].type, ws.after[ui], error_target);
     ++ws.link_products;
-    const double v = terms.best_value(weight, q[i], model.lower()[i], model.upper()[i], ws.continuous[ui] != 0);
+    const double v = terms.best_value(weight, q[i], robot.lower()[i], robot.upper()[i], ws.continuous[ui] != 0);
     PointError e;
     e.position_sq = terms.position_sq(v);
     e.rotation_sq = terms.rotation_sq(v);
-    e.error = error_value(objective.function, objective.c, e.position_sq, e.rotation_sq);
+    e.error = error_value(error_target.function, error_target.c, e.position_sq, e.rotation_sq);
     ++ws.evaluations;
     ++result.trials;
     if (e.error < result.best.error) {

@@ -33,9 +33,9 @@ void RateWorkspace::resize(int n) {
 
 namespace {
 
-void check_workspace(const Robot& model, const RateWorkspace& ws) {
-  if (ws.dyn.n != model.dof() || ws.J.cols() != model.dof()) {
-    throw InvalidArgument("rate workspace: expected " + std::to_string(model.dof()) + " joints, got " +
+void check_workspace(const Robot& robot, const RateWorkspace& ws) {
+  if (ws.dyn.n != robot.dof() || ws.J.cols() != robot.dof()) {
+    throw InvalidArgument("rate workspace: expected " + std::to_string(robot.dof()) + " joints, got " +
                           std::to_string(ws.dyn.n));
   }
 }
@@ -135,8 +135,8 @@ RateInfo solve_task(RateWorkspace::Task& t, double damping, Eigen::Ref<Eigen::Ve
 void fill_nan(Eigen::Ref<Eigen::VectorXd> v) { v.setConstant(std::numeric_limits<double>::quiet_NaN()); }
 
 // Factorises M(q) into ws.dyn.llt; throws when M is not positive definite.
-void factorize_or_throw(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  detail::crba(model, ws.dyn, q, ws.dyn.M);
+void factorize_or_throw(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
+  detail::crba(robot, ws.dyn, q, ws.dyn.M);
   ws.dyn.llt.compute(ws.dyn.M);
   if (ws.dyn.llt.info() != Eigen::Success) {
     throw InvalidArgument("mass matrix: expected positive definite M(q), got a non-positive pivot (a joint moves no inertia)");
@@ -145,31 +145,31 @@ void factorize_or_throw(const Robot& model, RateWorkspace& ws, const Eigen::Ref<
 
 }  // namespace
 
-RateInfo min_joint_speed(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_speed(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                          const Eigen::Ref<const Eigen::VectorXd>& xd, double damping, Eigen::Ref<Eigen::VectorXd> qd) {
-  check_workspace(model, ws);
-  model.check_configuration(q, "q");
+  check_workspace(robot, ws);
+  robot.check_configuration(q, "q");
   const int m = check_task(xd, "xd");
   check_damping(damping);
-  detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
-  model.jacobian(q, ws.J);
+  detail::check_size("qd", robot.dof(), static_cast<long>(qd.size()));
+  robot.jacobian(q, ws.J);
   RateWorkspace::Task& t = task_for(ws, m);
   t.A = ws.J.topRows(m);
   t.b = xd;
   return solve_task(t, damping, qd);
 }
 
-RateInfo min_kinetic_energy(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_kinetic_energy(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& xd, double damping,
                             Eigen::Ref<Eigen::VectorXd> qd) {
-  check_workspace(model, ws);
-  detail::check_dynamics(model, ws.dyn);
-  model.check_configuration(q, "q");
+  check_workspace(robot, ws);
+  detail::check_dynamics(robot, ws.dyn);
+  robot.check_configuration(q, "q");
   const int m = check_task(xd, "xd");
   check_damping(damping);
-  detail::check_size("qd", model.dof(), static_cast<long>(qd.size()));
-  model.jacobian(q, ws.J);
-  factorize_or_throw(model, ws, q);
+  detail::check_size("qd", robot.dof(), static_cast<long>(qd.size()));
+  robot.jacobian(q, ws.J);
+  factorize_or_throw(robot, ws, q);
   // With M = LLᵀ and y = Lᵀq̇ the criterion is yᵀy and the constraint (J L⁻ᵀ) y = ẋ.
   RateWorkspace::Task& t = task_for(ws, m);
   t.At = ws.J.topRows(m).transpose();
@@ -186,39 +186,39 @@ RateInfo min_kinetic_energy(const Robot& model, RateWorkspace& ws, const Eigen::
   return info;
 }
 
-RateInfo min_joint_acceleration(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_acceleration(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                                 const Eigen::Ref<const Eigen::VectorXd>& qd,
                                 const Eigen::Ref<const Eigen::VectorXd>& xdd, double damping,
                                 Eigen::Ref<Eigen::VectorXd> qdd) {
-  check_workspace(model, ws);
-  model.check_configuration(q, "q");
-  model.check_configuration(qd, "qd");
+  check_workspace(robot, ws);
+  robot.check_configuration(q, "q");
+  robot.check_configuration(qd, "qd");
   const int m = check_task(xdd, "xdd");
   check_damping(damping);
-  detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
-  model.jacobian(q, ws.J);
-  const Vector6 jdqd = model.jdot_qd(q, qd);
+  detail::check_size("qdd", robot.dof(), static_cast<long>(qdd.size()));
+  robot.jacobian(q, ws.J);
+  const Vector6 jdqd = robot.jdot_qd(q, qd);
   RateWorkspace::Task& t = task_for(ws, m);
   t.A = ws.J.topRows(m);
   t.b = xdd - jdqd.head(m);
   return solve_task(t, damping, qdd);
 }
 
-RateInfo min_joint_torque(const Robot& model, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+RateInfo min_joint_torque(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                           const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& xdd,
                           double damping, Eigen::Ref<Eigen::VectorXd> tau, Eigen::Ref<Eigen::VectorXd> qdd) {
-  check_workspace(model, ws);
-  detail::check_dynamics(model, ws.dyn);
-  model.check_configuration(q, "q");
-  model.check_configuration(qd, "qd");
+  check_workspace(robot, ws);
+  detail::check_dynamics(robot, ws.dyn);
+  robot.check_configuration(q, "q");
+  robot.check_configuration(qd, "qd");
   const int m = check_task(xdd, "xdd");
   check_damping(damping);
-  detail::check_size("tau", model.dof(), static_cast<long>(tau.size()));
-  detail::check_size("qdd", model.dof(), static_cast<long>(qdd.size()));
-  model.jacobian(q, ws.J);
-  const Vector6 jdqd = model.jdot_qd(q, qd);
-  factorize_or_throw(model, ws, q);
-  detail::rnea(model, ws.dyn, q, qd.data(), nullptr, true, ws.h);  // h = c + g
+  detail::check_size("tau", robot.dof(), static_cast<long>(tau.size()));
+  detail::check_size("qdd", robot.dof(), static_cast<long>(qdd.size()));
+  robot.jacobian(q, ws.J);
+  const Vector6 jdqd = robot.jdot_qd(q, qd);
+  factorize_or_throw(robot, ws, q);
+  detail::rnea(robot, ws.dyn, q, qd.data(), nullptr, true, ws.h);  // h = c + g
   // A = J M⁻¹ (M symmetric, so Aᵀ = M⁻¹Jᵀ); b = ẍ − J̇q̇ + A (c + g): the corrected eq. 3.46.
   RateWorkspace::Task& t = task_for(ws, m);
   t.At = ws.J.topRows(m).transpose();

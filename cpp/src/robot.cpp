@@ -87,12 +87,12 @@ std::string inertia_problem(const Inertia& I) {
   return {};
 }
 
-void throw_missing_inertias(const Robot& model) {
-  if (!model.inertia_problem().empty()) {
-    throw MissingData("model '" + model.name() + "' has no usable link inertias (dynamics needs them; kinematics and IK "
-                      "do not): " + model.inertia_problem());
+void throw_missing_inertias(const Robot& robot) {
+  if (!robot.inertia_problem().empty()) {
+    throw MissingData("robot '" + robot.name() + "' has no usable link inertias (dynamics needs them; kinematics and IK "
+                      "do not): " + robot.inertia_problem());
   }
-  throw MissingData("model '" + model.name() + "' has no link inertias; dynamics needs mass, com and inertia per link");
+  throw MissingData("robot '" + robot.name() + "' has no link inertias; dynamics needs mass, com and inertia per link");
 }
 
 }  // namespace detail

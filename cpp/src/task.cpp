@@ -98,7 +98,7 @@ Task Task::pointing(const Vector3& p, const Vector3& direction, const Vector3& a
   return t;
 }
 
-detail::ErrorTarget Task::objective(ErrorFunction function, double c) const {
+detail::ErrorTarget Task::error_target(ErrorFunction function, double c) const {
   detail::ErrorTarget o{target_, function, c};
   if (kind_ == Kind::Position || orientation_free_) {
     o.goal = detail::Goal::Position;

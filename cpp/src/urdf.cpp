@@ -344,11 +344,11 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
           std::ostringstream msg;
           if (!limit->Attribute("lower") && !limit->Attribute("upper")) {
             msg << where << ": <limit> gives neither lower nor upper, so both are 0 (the URDF default): lower == upper "
-                << "== 0 and the joint cannot move; it stays a joint of the model, held at 0 by its limits (a joint "
+                << "== 0 and the joint cannot move; it stays a joint of the robot, held at 0 by its limits (a joint "
                    "meant to turn freely is type=\"continuous\")";
           } else {
             msg << where << ": lower == upper == " << lower.back()
-                << ", so the joint cannot move; it stays a joint of the model, held at that value by its limits";
+                << ", so the joint cannot move; it stays a joint of the robot, held at that value by its limits";
           }
           warnings->push_back(msg.str());
         }
@@ -386,7 +386,7 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
       if (!problem.empty() && warnings) {
         warnings->push_back(src.where + ": the inertia of the body that joint " + quoted(out_links[i].joint_name) +
                             " moves (URDF links " + body_links[i] + ") is unusable for dynamics: " + problem +
-                            "; the model loads for kinematics and IK, and its dynamics raise MissingData");
+                            "; the robot loads for kinematics and IK, and its dynamics raise MissingData");
       }
       inertias->push_back(I);
     }
@@ -403,11 +403,11 @@ Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_l
                        std::vector<std::string>* warnings) {
   std::vector<std::string> found;
   try {
-    Robot model = load_chain(path_or_xml, base_link, tip_link, &found);
+    Robot robot = load_chain(path_or_xml, base_link, tip_link, &found);
     if (warnings) {
       for (const std::string& w : found) warnings->push_back(detail::valid_utf8(w));
     }
-    return model;
+    return robot;
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(detail::valid_utf8(e.what()));
   }

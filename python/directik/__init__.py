@@ -1,7 +1,7 @@
 """directik: inverse kinematics for any serial robot by direct search, with the classical
 analytic rate-level solutions beside it.
 
-A `Robot` (one model representation, loaded from modified/standard DH, a URDF chain or
+A `Robot` (one representation, loaded from modified/standard DH, a URDF chain or
 a model file) gives forward kinematics, the geometric Jacobian and J̇·q̇. See README.md
 for the conventions (metres, radians, Craig's modified DH, poses as 4x4 arrays).
 

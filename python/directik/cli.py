@@ -1,7 +1,7 @@
 """The `directik` command-line tool.
 
     directik --version
-    directik robots                 list the bundled robot models
+    directik robots                 list the bundled robots
     directik fk ROBOT q1 ... qn     print the flange pose for a joint vector as x y z qx qy qz qw
                                     (the format of solve --target; --matrix: the 4x4 matrix)
     directik solve ROBOT [--count N] [--rng-seed S] [--target x y z qx qy qz qw | --q q1 ... qn |
@@ -14,7 +14,7 @@
                      [--z Z] [--threads T] [--scheduler ADDRESS] [--progress]
                                     reachability map (locally, or on a Dask cluster's workers)
 
-ROBOT is a bundled model's name (`directik robots`), a URDF file (with --base LINK --tip LINK:
+ROBOT is a bundled robot's name (`directik robots`), a URDF file (with --base LINK --tip LINK:
 the chain between them) or a directik model file (.json). So that
 `directik solve ROBOT --target $(directik fk ROBOT q1 ... qn)` round-trips, fk prints the
 numbers alone, at full precision.
@@ -54,7 +54,7 @@ URDF_SUFFIXES = (".urdf", ".xml")
 
 def load_robot(spec: str, base: Optional[str] = None, tip: Optional[str] = None):
     """The robot a command names: a URDF file (chain base -> tip), a model file (.json), or a
-    bundled model's name. Raises InvalidArgumentError saying which of the three was expected."""
+    bundled robot's name. Raises InvalidArgumentError saying which of the three was expected."""
     from .robot import Robot
 
     is_urdf = spec.lower().endswith(URDF_SUFFIXES)
@@ -223,7 +223,7 @@ def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="directik", description="Direct-search inverse kinematics for serial robots.")
     p.add_argument("--version", action="version", version=_version())
     sub = p.add_subparsers(dest="command", required=True)
-    s = sub.add_parser("robots", help="list bundled robot models")
+    s = sub.add_parser("robots", help="list bundled robots")
     s.set_defaults(func=_cmd_robots)
     s = sub.add_parser("fk", help="forward kinematics: print the flange pose as x y z qx qy qz qw")
     _add_robot_argument(s)

@@ -2,7 +2,7 @@
 `orthonormalize` (the nearest rigid transform to a drifted matrix).
 
 Every function that takes a pose (`solve`, `Solver.solve`, `solve_batch`, `solve_path`, a
-model's base and tool, link transforms) applies one rule, in the compiled core: a (4, 4)
+robot's base and tool, link transforms) applies one rule, in the compiled core: a (4, 4)
 array of real numbers (float32 included) whose last row is [0 0 0 1] and whose rotation block
 R has an orthonormality defect max|RᵀR − I| of at most `ROTATION_TOLERANCE` (1e-6, above
 float32 round-off, a few 1e-7) is accepted, R replaced by the nearest rotation (polar

@@ -55,7 +55,7 @@ class Robot(_CoreRobot):
     optional link inertias. Immutable; share it freely between threads.
 
     Construct it with a loader: `from_modified_dh`, `from_standard_dh`, `from_urdf`,
-    `from_file`, or `directik.robots.load(name)` for a bundled model.
+    `from_file`, or `directik.robots.load(name)` for a bundled robot.
     """
 
     def __repr__(self) -> str:
@@ -148,7 +148,7 @@ class Robot(_CoreRobot):
             As in `from_modified_dh`; tool is relative to the distal frame n.
         inertias : list[Inertia], optional
             Link inertias in the distal frames i (as robotics-toolbox's DHRobot gives them);
-            stored in the model's link frames.
+            stored in the robot's link frames.
 
         Raises
         ------

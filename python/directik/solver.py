@@ -47,7 +47,7 @@ def require_robot(robot: Any, where: str) -> _core.Robot:
     the actual type otherwise (None included: the compiled core must never see it)."""
     if isinstance(robot, _core.Robot):
         return robot
-    hint = f"; load a bundled model with directik.robots.load({robot!r})" if isinstance(robot, str) else ""
+    hint = f"; load a bundled robot with directik.robots.load({robot!r})" if isinstance(robot, str) else ""
     raise TypeError(f"{where}: expected a directik.Robot, got {type(robot).__name__} ({robot!r:.60}){hint}")
 
 
@@ -73,7 +73,7 @@ class Solver(_core.Solver):
     Parameters
     ----------
     robot : Robot
-        The model (shared, not copied).
+        Shared, not copied.
     **options
         Any `SolverOptions` field: pattern, decision, error_function, orientation_scale (c, m/rad; <= 0 =
         automatic), tolerance (m and rad), initial_step, contraction, expansion, scaling,

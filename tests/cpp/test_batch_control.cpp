@@ -38,14 +38,14 @@ SolverOptions slow_options() {
 }  // namespace
 
 TEST_CASE("a poll returning false stops solve_batch on 1 and 3 threads with Interrupted") {
-  const auto model = puma();
+  const auto robot = puma();
   const long N = 400;  // 4 s of solving on one thread if nothing stopped it
   for (int threads : {1, 3}) {
     BatchControl control;
     int polls = 0;
     control.poll_interval = 0.0;
     control.poll = [&] { return ++polls < 3; };
-    CHECK_THROWS_AS(solve_batch(model, slow_options(), unreachable(N), RowMatrixXd(), threads, &control), Interrupted);
+    CHECK_THROWS_AS(solve_batch(robot, slow_options(), unreachable(N), RowMatrixXd(), threads, &control), Interrupted);
     CHECK(control.stop.load());
     CHECK(polls == 3);
     CHECK(control.done.load() >= 3);
@@ -54,7 +54,7 @@ TEST_CASE("a poll returning false stops solve_batch on 1 and 3 threads with Inte
 }
 
 TEST_CASE("the stop flag set from another thread stops solve_batch and solve_path") {
-  const auto model = puma();
+  const auto robot = puma();
   const long N = 400;
   {
     BatchControl control;
@@ -62,7 +62,7 @@ TEST_CASE("the stop flag set from another thread stops solve_batch and solve_pat
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       control.stop.store(true);
     });
-    CHECK_THROWS_WITH_AS(solve_batch(model, slow_options(), unreachable(N), RowMatrixXd(), 2, &control),
+    CHECK_THROWS_WITH_AS(solve_batch(robot, slow_options(), unreachable(N), RowMatrixXd(), 2, &control),
                          doctest::Contains("solve_batch: stopped after"), Interrupted);
     stopper.join();
     CHECK(control.done.load() < N);
@@ -73,7 +73,7 @@ TEST_CASE("the stop flag set from another thread stops solve_batch and solve_pat
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
       control.stop.store(true);
     });
-    CHECK_THROWS_WITH_AS(solve_path(model, slow_options(), unreachable(N), model->mid_configuration(), 0.5, &control),
+    CHECK_THROWS_WITH_AS(solve_path(robot, slow_options(), unreachable(N), robot->mid_configuration(), 0.5, &control),
                          doctest::Contains("solve_path: stopped after"), Interrupted);
     stopper.join();
     CHECK(control.done.load() < N);
@@ -81,20 +81,20 @@ TEST_CASE("the stop flag set from another thread stops solve_batch and solve_pat
 }
 
 TEST_CASE("a control that never stops changes no result and counts every target") {
-  const auto model = puma();
+  const auto robot = puma();
   std::vector<Transform> targets;
   for (int k = 0; k < 24; ++k) {
     Eigen::VectorXd q = Eigen::VectorXd::Constant(6, 0.1 * k - 1.0);
-    targets.push_back(model->fk(q));
+    targets.push_back(robot->fk(q));
   }
   SolverOptions o;
   o.max_time = 2.0;  // no solve ends on the clock: deterministic
-  const BatchResult plain = solve_batch(model, o, targets, RowMatrixXd(), 2);
+  const BatchResult plain = solve_batch(robot, o, targets, RowMatrixXd(), 2);
   BatchControl control;
   int polls = 0;
   control.poll_interval = 0.0;
   control.poll = [&] { return ++polls > 0; };
-  const BatchResult watched = solve_batch(model, o, targets, RowMatrixXd(), 2, &control);
+  const BatchResult watched = solve_batch(robot, o, targets, RowMatrixXd(), 2, &control);
   CHECK(control.done.load() == 24);
   CHECK(watched.q == plain.q);
   CHECK(watched.evaluations == plain.evaluations);
@@ -103,7 +103,7 @@ TEST_CASE("a control that never stops changes no result and counts every target"
   single.poll_interval = 0.0;
   single.poll = [&] { return ++polls > 0; };
   polls = 0;
-  CHECK(solve_batch(model, o, targets, RowMatrixXd(), 1, &single).q == plain.q);
+  CHECK(solve_batch(robot, o, targets, RowMatrixXd(), 1, &single).q == plain.q);
   CHECK(polls == 24);
 
   // Negative control of the Interrupted rule: a stop that comes only after the last target was
@@ -113,7 +113,7 @@ TEST_CASE("a control that never stops changes no result and counts every target"
   late.poll = [] { return false; };
   const std::vector<Transform> one(targets.begin(), targets.begin() + 1);
   BatchResult r;
-  CHECK_NOTHROW(r = solve_batch(model, o, one, RowMatrixXd(), 1, &late));
+  CHECK_NOTHROW(r = solve_batch(robot, o, one, RowMatrixXd(), 1, &late));
   CHECK(late.stop.load());
   CHECK(r.q.row(0) == plain.q.row(0));
 }

@@ -83,7 +83,7 @@ TEST_CASE("Jacobian and Jdot*qd match central differences") {
   }
 }
 
-TEST_CASE("bad model input throws InvalidArgument") {
+TEST_CASE("bad robot input throws InvalidArgument") {
   std::vector<Link> none;
   CHECK_THROWS_AS(Robot(none, Eigen::VectorXd(0), Eigen::VectorXd(0)), InvalidArgument);
   std::vector<Link> one(1);

@@ -35,14 +35,14 @@ std::shared_ptr<const Robot> with_prismatic() {
 }  // namespace
 
 TEST_CASE("one-joint closed form matches full forward kinematics, for every goal") {
-  for (const auto& model : {puma(), with_prismatic()}) {
+  for (const auto& robot : {puma(), with_prismatic()}) {
     Eigen::VectorXd q(6), q_target(6);
     q << 0.3, -0.2, 0.5, 0.1, 0.7, -0.4;
     q_target << -0.2, 0.4, 0.3, -0.5, 0.2, 0.9;
-    const Transform target = model->fk(q_target);
-    detail::SearchWorkspace ws(*model);
-    detail::prefix_pass(*model, q, ws);
-    detail::suffix_pass(*model, q, ws);
+    const Transform target = robot->fk(q_target);
+    detail::SearchWorkspace ws(*robot);
+    detail::prefix_pass(*robot, q, ws);
+    detail::suffix_pass(*robot, q, ws);
     for (const detail::Goal goal : {detail::Goal::Pose, detail::Goal::Position, detail::Goal::Pointing}) {
       detail::ErrorTarget o{target, ErrorFunction::Squared, 0.3};
       o.goal = goal;
@@ -50,12 +50,12 @@ TEST_CASE("one-joint closed form matches full forward kinematics, for every goal
       o.direction = target.R * o.axis;
       for (int i = 0; i < 6; ++i) {
         detail::JointErrorTerms terms;
-        terms.compute(ws.before[static_cast<std::size_t>(i)], model->links()[static_cast<std::size_t>(i)].type,
+        terms.compute(ws.before[static_cast<std::size_t>(i)], robot->links()[static_cast<std::size_t>(i)].type,
                       ws.after[static_cast<std::size_t>(i)], o);
         for (double v : {-1.0, 0.2, 1.3}) {
           Eigen::VectorXd qi = q;
           qi[i] = v;
-          const Transform T = model->fk(qi);
+          const Transform T = robot->fk(qi);
           const double rot = goal == detail::Goal::Pose       ? (T.R - target.R).squaredNorm()
                              : goal == detail::Goal::Position ? 0.0
                                                               : 2.0 * (T.R * o.axis - o.direction).squaredNorm();
@@ -73,56 +73,56 @@ TEST_CASE("one-joint closed form matches full forward kinematics, for every goal
 }
 
 TEST_CASE("trials per exploration: 2n, 2^n, 3^n - 1, and shared-prefix cost") {
-  auto model = puma();
+  auto robot = puma();
   const int n = 6;
   Eigen::VectorXd q = Eigen::VectorXd::Constant(n, 0.1), out(n), step = Eigen::VectorXd::Constant(n, 0.05);
-  detail::SearchWorkspace ws(*model);
+  detail::SearchWorkspace ws(*robot);
   Eigen::VectorXd qt(n);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  detail::ErrorTarget objective{model->fk(qt), ErrorFunction::Squared, 0.3};
-  const detail::PointError base = detail::evaluate(*model, objective, q, ws);
+  detail::ErrorTarget error_target{robot->fk(qt), ErrorFunction::Squared, 0.3};
+  const detail::PointError base = detail::evaluate(*robot, error_target, q, ws);
   const std::pair<Pattern, long> cases[] = {{Pattern::Simple, 2 * n}, {Pattern::Factorial, 64}, {Pattern::Exhaustive, 728}};
   for (const auto& [pattern, expected] : cases) {
     CHECK(trials_per_exploration(pattern, n) == expected);
     ws.reset_counters();
     const detail::Exploration r =
-        detail::explore(pattern, detail::ExplorationMode::Best, *model, objective, q, base, step, out, ws);
+        detail::explore(pattern, detail::ExplorationMode::Best, *robot, error_target, q, base, step, out, ws);
     CHECK(r.trials == expected);
     CHECK(ws.evaluations == expected);
     CHECK(static_cast<double>(ws.link_products) / static_cast<double>(expected) <= 2.0);
     // The chosen point's error is what full FK says.
     REQUIRE(r.improved);  // from q = 0.1 toward qt every pattern finds a better trial
-    CHECK(r.best.error == doctest::Approx(detail::evaluate(*model, objective, out, ws).error).epsilon(1e-10));
+    CHECK(r.best.error == doctest::Approx(detail::evaluate(*robot, error_target, out, ws).error).epsilon(1e-10));
   }
 }
 
 TEST_CASE("default solver: round trip, limits and determinism") {
-  auto model = puma();
-  Solver solver(model);
-  Solver again(model);
+  auto robot = puma();
+  Solver solver(robot);
+  Solver again(robot);
   Eigen::VectorXd qt(6);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = model->fk(qt);
+  const Transform target = robot->fk(qt);
   const SolveResult r = solver.solve(target);
   CHECK(r.success);
   CHECK(r.status == Status::Converged);
   CHECK(r.position_error <= 1e-6);
   CHECK(r.orientation_error <= 1e-6);
-  CHECK(model->within_limits(r.q));
+  CHECK(robot->within_limits(r.q));
   const SolveResult r2 = again.solve(target);
   CHECK(r.q == r2.q);
   CHECK(r.evaluations == r2.evaluations);
 }
 
 TEST_CASE("invalid options and seeds throw InvalidArgument") {
-  auto model = puma();
+  auto robot = puma();
   SolverOptions o;
   o.tolerance = -1;
-  CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);
   o = SolverOptions();
   o.error_function = ErrorFunction::SumXYZAngles;
-  CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
-  Solver solver(model);
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);
+  Solver solver(robot);
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Constant(6, 5.0)), InvalidArgument);
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Zero(5)), InvalidArgument);
 }
@@ -142,17 +142,17 @@ TEST_CASE("Solvers live in a std::vector, one per thread, and moved ones still s
 }
 
 TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot_qd() stays put") {
-  auto model = puma();
+  auto robot = puma();
   Eigen::VectorXd qt(6);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = model->fk(qt);
+  const Transform target = robot->fk(qt);
   for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant, SearchStep::Off}) {
     for (const Pattern pattern : {Pattern::ExactCoordinate, Pattern::Simple}) {
       SolverOptions o;
       o.search_step = step;
       o.pattern = pattern;
       o.tolerance = 1e-9;
-      Solver solver(model, o);
+      Solver solver(robot, o);
       const long before = detail::jacobian_evaluations();
       const SolveResult r = solver.solve(target);
       CHECK(detail::jacobian_evaluations() == before);
@@ -163,15 +163,15 @@ TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot
   // Negative control: the counter does count, direct calls and calls made inside the library.
   const long before = detail::jacobian_evaluations();
   Matrix6Xd J(6, 6);
-  model->jacobian(qt, J);
+  robot->jacobian(qt, J);
   CHECK(detail::jacobian_evaluations() == before + 1);
-  model->jdot_qd(qt, Eigen::VectorXd::Ones(6));
+  robot->jdot_qd(qt, Eigen::VectorXd::Ones(6));
   CHECK(detail::jacobian_evaluations() == before + 2);
-  RateWorkspace ws(*model);
+  RateWorkspace ws(*robot);
   Eigen::VectorXd qd(6);
   Vector6 xd;
   xd << 0.1, 0, 0, 0, 0, 0;
-  min_joint_speed(*model, ws, qt, xd, 0.0, qd);
+  min_joint_speed(*robot, ws, qt, xd, 0.0, qd);
   CHECK(detail::jacobian_evaluations() > before + 2);
   // ... and inside a solve: the manipulability objective scores candidates with the Jacobian
   // (after the search has met the task), so the counter sees it through Solver too.
@@ -180,35 +180,35 @@ TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot
   scored.max_time = std::numeric_limits<double>::infinity();
   scored.max_evaluations = 20000;
   const long before_solve = detail::jacobian_evaluations();
-  Solver(model, scored).solve(model->fk(qt));
+  Solver(robot, scored).solve(robot->fk(qt));
   CHECK(detail::jacobian_evaluations() > before_solve);
 }
 
 TEST_CASE("success means every pose-error component below the tolerance") {
-  auto model = puma();
+  auto robot = puma();
   Eigen::VectorXd qt(6);
   qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = model->fk(qt);
+  const Transform target = robot->fk(qt);
   for (long iterations = 1; iterations <= 12; ++iterations) {
     SolverOptions o;
     o.tolerance = 1e-7;
     o.max_iterations = iterations;
-    Solver solver(model, o);
+    Solver solver(robot, o);
     const SolveResult r = solver.solve(target);
-    const Transform T = model->fk(r.q);
+    const Transform T = robot->fk(r.q);
     CHECK(r.success == within_tolerance(T, target, 1e-7));
     CHECK(r.success == (pose_error_components(T, target).cwiseAbs().maxCoeff() < 1e-7));
   }
 }
 
 TEST_CASE("a set stop flag ends a solve with Interrupted; a clear one changes nothing") {
-  auto model = puma();
+  auto robot = puma();
   Transform far = Transform::identity();
   far.p = Vector3(10, 0, 0);  // unreachable: without the flag the solve runs to its budget
   SolverOptions o;
   o.max_iterations = 200;
   o.max_time = std::numeric_limits<double>::infinity();  // counts, not the clock (sanitised builds are slow)
-  Solver solver(model, o);
+  Solver solver(robot, o);
   std::atomic<bool> stop{false};
   solver.set_stop_flag(&stop);
   const SolveResult kept = solver.solve(far);
@@ -223,13 +223,13 @@ TEST_CASE("a set stop flag ends a solve with Interrupted; a clear one changes no
 }
 
 TEST_CASE("the poll hook runs on the solving thread during a solve and may stop it") {
-  auto model = puma();
+  auto robot = puma();
   Transform far = Transform::identity();
   far.p = Vector3(10, 0, 0);
   SolverOptions o;
   o.max_iterations = 200;
   o.max_time = std::numeric_limits<double>::infinity();
-  Solver solver(model, o);
+  Solver solver(robot, o);
   struct Hook {
     std::atomic<bool> stop{false};
     int calls = 0;

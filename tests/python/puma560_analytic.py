@@ -2,7 +2,7 @@
 directik.solve_all (tests/python/test_solve_all.py, benchmarks/solve_all_completeness.py).
 
 Written from the bundled model file's modified-DH table (Craig's convention, read from the
-JSON, not from the compiled model): wrist centre -> shoulder (q1, two branches), elbow (q3,
+JSON, not from the compiled robot): wrist centre -> shoulder (q1, two branches), elbow (q3,
 two), q2, then the spherical wrist as a ZYZ Euler triple (two) -- Craig's "Introduction to
 Robotics" PUMA 560 solution (§4.7) re-derived for this table's twist signs (alpha1 = +90 deg,
 rtb's zero pose) and parameters (a2 = 0.4318, a3 = 0.0203, d3 = 0.15005, d4 = 0.4318, the

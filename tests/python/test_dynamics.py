@@ -158,7 +158,7 @@ def test_shared_robot_across_threads():
     errors = []
 
     def work():
-        other = directik.robots.load("puma560")  # a second model size in the same thread
+        other = directik.robots.load("puma560")  # a second robot size in the same thread
         for _ in range(20):
             for k in range(len(q)):
                 other.mass_matrix(np.zeros(6))
@@ -176,7 +176,7 @@ def test_shared_robot_across_threads():
 
 
 def test_standard_dh_inertias_give_the_same_dynamics_as_modified_dh():
-    # The PUMA reference (robotics-toolbox) is a standard-DH model with inertias in the distal
+    # The PUMA reference (robotics-toolbox) is a standard-DH robot with inertias in the distal
     # frames; tests/data/robots/puma560.json carries them moved to Craig's frames. Write the
     # table back in standard DH (a_i, alpha_i move up one row), move each inertia back to its
     # distal frame by hand, and the loader must reproduce the reference torques.

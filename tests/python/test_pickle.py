@@ -50,7 +50,7 @@ URDF = """<robot name="two_axes">
 
 
 def _robots():
-    """One robot per loader, with everything a model can carry."""
+    """One robot per loader, with everything a robot can carry."""
     tilt = np.eye(4)
     tilt[:3, :3] = [[1, 0, 0], [0, np.cos(0.3), -np.sin(0.3)], [0, np.sin(0.3), np.cos(0.3)]]
     tilt[:3, 3] = [0.1, -0.2, 0.35]
@@ -124,7 +124,7 @@ def test_model_state_guards():
         fresh.__setstate__((version, core))
     with pytest.raises(TypeError, match="expected a tuple, got list"):
         fresh.__setstate__([version, core, extra])
-    # The restored model goes through the Robot constructor's checks: a non-rigid link is refused.
+    # The restored robot goes through the Robot constructor's checks: a non-rigid link is refused.
     links = list(core[0])
     bad = np.array(links[0][0])
     bad[0, 0] = 2.0

@@ -158,7 +158,7 @@ def test_float32_pose_accepted_everywhere_and_projected():
     np.testing.assert_array_equal(path.q[0], ref.q)
     solver = directik.Solver(robot)
     assert solver.error_at(T32, ref.q) == solver.error_at(P, ref.q)
-    # a model's base and tool transforms take float32 too
+    # a robot's base and tool transforms take float32 too
     rows = [(0, 0, 0.3, 0, "R"), (0.4, 0, 0, 0, "R")]
     arm = directik.Robot.from_modified_dh(rows, base=T32, tool=T32)
     np.testing.assert_allclose(arm.base, P, atol=0)

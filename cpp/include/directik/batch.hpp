@@ -53,7 +53,7 @@ struct BatchControl {
 /// Solves N targets. seeds: (N, n) or empty (then every solve starts at the mid-point of the
 /// limits). threads <= 0 means std::thread::hardware_concurrency(); at most 4 per core and one per
 /// target are started. control (optional) stops it early and reports progress (see BatchControl).
-/// @throws InvalidArgument on a null model, invalid options, a wrong-shaped seed matrix or a seed
+/// @throws InvalidArgument on a null robot, invalid options, a wrong-shaped seed matrix or a seed
 ///         that is non-finite or outside the limits by more than Solver's 1e-12 (all checked
 ///         before any thread starts).
 /// @throws Interrupted when control stopped it before every target was solved.

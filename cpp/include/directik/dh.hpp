@@ -27,14 +27,14 @@ struct DHRow {
 /// Which DH convention the rows follow.
 enum class DHConvention { Modified, Standard };
 
-/// Converts DH rows into model links. For the standard convention the trailing
+/// Converts DH rows into robot links. For the standard convention the trailing
 /// TransX(a_n) RotX(alpha_n) of the last row cannot live in a link and is returned in
 /// `tail` (to be pre-multiplied onto the tool); for the modified convention tail is identity.
 /// @throws InvalidArgument on an empty table or non-finite values.
 std::vector<Link> links_from_dh(const std::vector<DHRow>& rows, DHConvention convention, Transform& tail);
 
 /// Re-expresses link inertias given in the DH convention's link frames (standard DH: distal
-/// frame i) in the model's link frames (frame after joint i's motion); identity for modified DH.
+/// frame i) in the robot's link frames (frame after joint i's motion); identity for modified DH.
 /// @throws InvalidArgument when inertias and rows differ in number.
 void inertias_to_link_frames(const std::vector<DHRow>& rows, DHConvention convention, std::vector<Inertia>& inertias);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file dynamics.hpp
-/// Rigid-body dynamics of the serial chain from the model's link inertias and gravity:
+/// Rigid-body dynamics of the serial chain from the robot's link inertias and gravity:
 /// recursive Newton–Euler inverse dynamics (RNEA), the joint-space inertia matrix by the
 /// composite-rigid-body algorithm (CRBA), the bias C(q, q̇)q̇, the gravity torque g(q) and
 /// forward dynamics through a kept Cholesky (LLT) factorisation of M(q).
@@ -14,7 +14,7 @@
 ///
 /// Every method takes (DynamicsWorkspace&, inputs…, outputs…): robot.inverse_dynamics(ws, q, qd, qdd, tau). Inputs are
 /// validated once at entry (size, finiteness); after that nothing allocates: every buffer
-/// lives in the workspace. A model is shareable across threads; a workspace is not — give
+/// lives in the workspace. A robot is shareable across threads; a workspace is not — give
 /// each thread its own.
 
 #include <Eigen/Cholesky>

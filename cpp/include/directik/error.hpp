@@ -14,7 +14,7 @@ class InvalidArgument : public std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
 
-/// Thrown where an operation needs data the model does not have (e.g. dynamics
+/// Thrown where an operation needs data the robot does not have (e.g. dynamics
 /// without link inertias).
 class MissingData : public std::logic_error {
  public:

@@ -27,7 +27,7 @@ struct PathResult {
 /// Solves targets in order from seed; point k starts from the solution of the last point that
 /// converged (or from seed). max_joint_step (rad / m) > 0. A failed point has success 0, its
 /// failure status, jump 1 and joint_step NaN; its q is the best configuration the search found.
-/// @throws InvalidArgument on a null model, invalid options, max_joint_step, or a seed of the
+/// @throws InvalidArgument on a null robot, invalid options, max_joint_step, or a seed of the
 ///         wrong size, non-finite or outside the limits (by more than Solver's 1e-12).
 /// @throws Interrupted when control (optional; see BatchControl) stopped it before the last point.
 PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,

@@ -114,7 +114,7 @@ RateInfo min_joint_speed(const Robot& robot, RateWorkspace& ws, const Eigen::Ref
 /// Minimum kinetic energy ½q̇ᵀM(q)q̇: q̇ = M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹ẋ (eq. 3.27); damped: (JM⁻¹Jᵀ + λ²I).
 /// Parameters as min_joint_speed.
 /// @throws InvalidArgument as min_joint_speed, or when M(q) is not positive definite
-/// @throws MissingData when the model has no inertias
+/// @throws MissingData when the robot has no inertias
 RateInfo min_kinetic_energy(const Robot& robot, RateWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
                             const Eigen::Ref<const Eigen::VectorXd>& xd, double damping,
                             Eigen::Ref<Eigen::VectorXd> qd);

@@ -55,14 +55,14 @@ std::string inertia_problem(const Inertia& inertia);
 struct DynamicsWorkspace;
 struct DHRow;
 
-/// A serial robot: immutable, shareable across threads (the one model representation; Python
+/// A serial robot: immutable, shareable across threads (the one robot representation; Python
 /// `directik.Robot`).
 ///
 /// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(q_i)) * tool.
 /// Joint limits: lower <= q <= upper; a continuous joint has lower = -inf, upper = +inf.
 class Robot {
  public:
-  /// Builds and validates a model.
+  /// Builds and validates a robot.
   /// @param links    the chain, at least one link
   /// @param lower    lower joint limits, size n (-inf allowed for continuous joints)
   /// @param upper    upper joint limits, size n (+inf allowed)
@@ -73,7 +73,7 @@ class Robot {
   /// @param name     display name
   /// @throws InvalidArgument on an empty chain, size mismatch (inertias included), NaN, lower > upper,
   ///         a translation over 1e6 m or a non-rigid transform.
-  /// Unusable link inertias (see detail::inertia_problem) do not throw: the model is built for
+  /// Unusable link inertias (see detail::inertia_problem) do not throw: the robot is built for
   /// kinematics and IK, has_inertias() is false, inertia_problem() says which link and why, and
   /// every dynamics function throws MissingData with that message.
   Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper,
@@ -138,12 +138,12 @@ class Robot {
   const Transform& base() const { return base_; }
   const Transform& tool() const { return tool_; }
   const Vector3& gravity() const { return gravity_; }
-  /// True when the model has usable link inertias (dynamics can run).
+  /// True when the robot has usable link inertias (dynamics can run).
   bool has_inertias() const { return inertias_.has_value(); }
   /// Why the link inertias given to the constructor are unusable for dynamics ("inertia of link 2
   /// (joint 'j2'): expected ..."); empty when they are usable or none were given.
   const std::string& inertia_problem() const { return inertia_problem_; }
-  /// Link inertias; throws MissingData (naming the link when they were unusable) when the model has none.
+  /// Link inertias; throws MissingData (naming the link when they were unusable) when the robot has none.
   const std::vector<Inertia>& inertias() const;
   const std::string& name() const { return name_; }
   /// True when joint i is revolute with no finite limits (it wraps to (-pi, pi]).
@@ -223,8 +223,8 @@ class Robot {
 };
 
 namespace detail {
-/// Throws MissingData for a model without usable inertias: "model 'x' has no link inertias ..."
-/// or, when they were unusable, "model 'x' has no usable link inertias ...: <inertia_problem()>".
+/// Throws MissingData for a robot without usable inertias: "robot 'x' has no link inertias ..."
+/// or, when they were unusable, "robot 'x' has no usable link inertias ...: <inertia_problem()>".
 [[noreturn]] void throw_missing_inertias(const Robot& robot);
 }  // namespace detail
 

@@ -45,7 +45,7 @@ enum class SearchStep {
 enum class Objective {
   First,           ///< the first configuration within tolerance (default)
   Distance,        ///< closest to the seed: sqrt(sum_i w_i (q_i - seed_i)^2), continuous joints wrapped
-  Manipulability,  ///< largest sqrt(det(J J^T)) (J computed from the model to score, never to step)
+  Manipulability,  ///< largest sqrt(det(J J^T)) (J computed from the robot to score, never to step)
   JointCentering,  ///< farthest from the limits: smallest mean ((q_i - mid_i) / half range_i)^2
 };
 
@@ -135,7 +135,7 @@ struct SolveResult {
   Eigen::VectorXd step;        ///< per-joint step of the last exploration of the returned start (pattern search)
 };
 
-/// Direct-search IK solver for one model. Owns its workspace (allocated in the constructor);
+/// Direct-search IK solver for one robot. Owns its workspace (allocated in the constructor);
 /// solve() allocates nothing except in the by-value overload's result. Not thread-safe: use
 /// one Solver per thread (the Robot may be shared); a solve that overlaps another on the same
 /// Solver throws InvalidArgument instead of racing on the workspace.
@@ -172,32 +172,32 @@ class Solver {
   }
 
   const SolverOptions& options() const { return options_; }
-  const Robot& robot() const { return *model_; }
+  const Robot& robot() const { return *robot_; }
   /// The orientation scale c in use (m per rad), the automatic one resolved.
   double orientation_scale() const { return c_; }
   /// Value of the error function at q for target (the quantity the search minimises).
   double error_at(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) const;
   double error_at(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
-  /// Automatic c: this factor times the model's characteristic length (chosen on the peer protocol).
+  /// Automatic c: this factor times the robot's characteristic length (chosen on the peer protocol).
   static constexpr double auto_c_factor = 0.2;
   /// Evaluations per second assumed when the progress test converts max_time into work left
   /// (the order of this library's rate on one core of a 2020s x86-64 machine).
   static constexpr double nominal_evaluation_rate = 1e7;
 
  private:
-  struct Attempt;
-  Status run_start(Attempt& a);  ///< attempt_exact or attempt_pattern, by the pattern
-  Status attempt_pattern(Attempt& a);
-  Status attempt_exact(Attempt& a);
-  bool model_step(Attempt& a);
-  void refine(Attempt& a, const Eigen::Ref<const Eigen::VectorXd>& seed);
+  struct Start;
+  Status run_start(Start& st);  ///< search_exact or search_pattern, by the pattern
+  Status search_pattern(Start& st);
+  Status search_exact(Start& st);
+  bool model_step(Start& st);
+  void refine(Start& st, const Eigen::Ref<const Eigen::VectorXd>& seed);
   double objective_cost(const Eigen::VectorXd& q, const Eigen::Ref<const Eigen::VectorXd>& seed);
-  bool converged(const detail::PointError& e, const Eigen::VectorXd& q, const Attempt& a) const;
+  bool converged(const detail::PointError& e, const Eigen::VectorXd& q, const Start& st) const;
   void compute_scale(const Eigen::VectorXd& q);
-  Status budget_status(const Attempt& a) const;
+  Status budget_status(const Start& st) const;
 
-  std::shared_ptr<const Robot> model_;
+  std::shared_ptr<const Robot> robot_;
   SolverOptions options_;
   double c_ = 0.2;
   double length_ = 1.0;

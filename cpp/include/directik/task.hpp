@@ -41,7 +41,7 @@ class Task {
   const Vector3& direction() const { return direction_; }
 
   /// The scalar-error goal the search minimises for this task (error_function.hpp).
-  detail::ErrorTarget objective(ErrorFunction function, double c) const;
+  detail::ErrorTarget error_target(ErrorFunction function, double c) const;
   /// Every constrained component of the error of flange pose T strictly below tolerance plus
   /// its bound. Pose without bounds: p - p_target (base frame) and the rotation vector of
   /// R_target^T R (within_tolerance); with bounds: both in the target frame, and with a free

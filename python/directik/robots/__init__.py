@@ -1,4 +1,4 @@
-"""Bundled robot models (directik model files shipped inside the package).
+"""Bundled robots (directik model files shipped inside the package).
 
 >>> import directik
 >>> directik.robots.names()[:3]
@@ -15,7 +15,7 @@ from .._core import InvalidArgumentError
 
 
 def names() -> list[str]:
-    """Sorted names of the bundled robot models."""
+    """Sorted names of the bundled robots."""
     return sorted(p.name[:-5] for p in resources.files(__name__).iterdir() if p.name.endswith(".json"))
 
 

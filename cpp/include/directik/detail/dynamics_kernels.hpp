@@ -10,7 +10,7 @@
 namespace directik {
 
 namespace detail {
-/// Throws MissingData unless the model has inertias, InvalidArgument unless ws fits the model.
+/// Throws MissingData unless the robot has inertias, InvalidArgument unless ws fits the robot.
 void check_dynamics(const Robot& robot, const DynamicsWorkspace& ws);
 /// RNEA core without validation. qd / qdd may be null (= zero); gravity on or off.
 void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,

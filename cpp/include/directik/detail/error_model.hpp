@@ -24,13 +24,13 @@ namespace directik::detail {
 
 /// Value of E at q and its slopes g (n) and curvatures diag (n) along every joint, from one
 /// prefix and one suffix pass (leaves ws.before and ws.after valid at q).
-double error_slopes(const Robot& robot, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+double error_slopes(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Eigen::VectorXd& g, Eigen::VectorXd& diag);
 
 /// Value, slopes g and the full model Hessian H (n x n, symmetric) of E at q: one pass at q plus,
 /// per joint j, the slopes of the joints after it at q +- h e_j (from the shared prefix and suffix):
 /// n (n - 1) single-joint slopes in all.
-double error_hessian(const Robot& robot, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                      Eigen::VectorXd& g, Eigen::MatrixXd& H);
 
 }  // namespace directik::detail

@@ -56,10 +56,10 @@ struct JointErrorTerms {
   double rc = 0, rs = 0;
 
   Goal goal = Goal::Pose;
-  /// Fills every term from A, S and the objective's target and goal (about one and a half
+  /// Fills every term from A, S and the error target's pose and goal (about one and a half
   /// link products). Pointing stores the axis residual 2|x(theta) - d|^2 with
   /// x(theta) - d = d0 + cos(theta) a0 + sin(theta) a1 (the same sinusoid as the position).
-  void compute(const Transform& A, JointType joint_type, const Transform& S, const ErrorTarget& objective);
+  void compute(const Transform& A, JointType joint_type, const Transform& S, const ErrorTarget& error_target);
   /// |p(theta) - p_D|^2 (m^2).
   double position_sq(double theta) const;
   /// sum_ij (r_ij(theta) - r_ijD)^2.

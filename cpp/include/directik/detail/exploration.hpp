@@ -35,11 +35,11 @@ inline double trial_coordinate(const Robot& robot, const SearchWorkspace& ws, in
 }
 
 /// Error at q by a full forward pass (n + 1 link products); optionally returns the pose.
-PointError evaluate(const Robot& robot, const ErrorTarget& objective, const Eigen::VectorXd& q, SearchWorkspace& ws,
+PointError evaluate(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Transform* pose = nullptr);
 
 /// Error value of a pose.
-PointError point_error(const ErrorTarget& objective, const Transform& T);
+PointError point_error(const ErrorTarget& error_target, const Transform& T);
 
 /// Fills ws.after[i] for every joint at q (one backward pass).
 void suffix_pass(const Robot& robot, const Eigen::VectorXd& q, SearchWorkspace& ws);
@@ -48,19 +48,19 @@ void prefix_pass(const Robot& robot, const Eigen::VectorXd& q, SearchWorkspace& 
 
 /// One exploration of `pattern` (Simple, Factorial or Exhaustive) about base (error base_error)
 /// with per-joint steps `step`. On improvement `out` holds the chosen point, else base.
-Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& robot, const ErrorTarget& objective,
+Exploration explore(Pattern pattern, ExplorationMode mode, const Robot& robot, const ErrorTarget& error_target,
                     const Eigen::VectorXd& base, const PointError& base_error, const Eigen::VectorXd& step,
                     Eigen::VectorXd& out, SearchWorkspace& ws);
 
 /// Exact-coordinate half sweep from the base towards the flange: joint 0, 1, ..., n-1 each moved
 /// to its exact best value given the others (Gauss-Seidel). Needs ws.after valid at q; leaves
 /// ws.before valid at the new q. Returns the error at the new q (squared error only).
-PointError sweep_forward(const Robot& robot, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws);
+PointError sweep_forward(const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q, SearchWorkspace& ws);
 /// The same from the flange back to the base; needs ws.before valid, leaves ws.after valid.
-PointError sweep_backward(const Robot& robot, const ErrorTarget& objective, Eigen::VectorXd& q, SearchWorkspace& ws);
+PointError sweep_backward(const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q, SearchWorkspace& ws);
 /// Exact-coordinate steepest descent (Gauss-Southwell): moves only the joint whose exact
 /// best value lowers the error most. Returns the new error; improved = false at a fixed point.
-Exploration exact_best_joint(const Robot& robot, const ErrorTarget& objective, Eigen::VectorXd& q,
+Exploration exact_best_joint(const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q,
                              const PointError& base_error, SearchWorkspace& ws);
 
 }  // namespace detail

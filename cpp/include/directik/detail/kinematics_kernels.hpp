@@ -131,7 +131,7 @@ inline void dh_angle(const LinkForm& f, double q, double& c, double& s) {
   s = f.sin_theta0 * cq + f.cos_theta0 * sq;
 }
 
-/// T <- T * link.fixed * Motion(q), through the model's cached DH form f when it has one
+/// T <- T * link.fixed * Motion(q), through the robot's cached DH form f when it has one
 /// (same result to rounding). With R' = R RotX(alpha) the new frame is
 /// R' RotZ(theta0 + q) (revolute) and the origin moves by a R'e_x + d R'e_z.
 inline void apply_link(Transform& T, const Link& link, const LinkForm& f, double q) {

@@ -18,7 +18,7 @@ struct PointError {
   double rotation_sq = 0.0;  ///< sum_ij (r_ij - r_ijD)^2
 };
 
-/// Work buffers for the search on one model.
+/// Work buffers for the search on one robot.
 struct SearchWorkspace {
   explicit SearchWorkspace(const Robot& robot)
       : n(robot.dof()),
@@ -67,7 +67,7 @@ struct SearchWorkspace {
   /// Curvature model (detail/error_model.hpp): slopes, curvatures, the step and its system.
   Eigen::VectorXd gradient, model_diag, slopes_plus, slopes_minus, model_step, previous_gradient, secant_point,
       gradient_change, cos_q, sin_q;
-  Eigen::VectorXd held;  ///< model step: 1 for a joint held at a limit by its slope, else 0
+  Eigen::VectorXd held;  ///< SEARCH step: 1 for a joint held at a limit by its slope, else 0
   Eigen::MatrixXd hessian, damped;
   Eigen::LLT<Eigen::MatrixXd> cholesky;
   long evaluations = 0;    ///< error values computed (trial points)

@@ -1,7 +1,7 @@
 """Every entry point that takes a robot refuses None and non-robots with an exception.
 
 Each call runs in a child interpreter: before the null checks, ``solve_batch(None, ...)`` and
-``solve_path(None, ...)`` dereferenced a null model and killed the interpreter (SIGSEGV), which
+``solve_path(None, ...)`` dereferenced a null robot and killed the interpreter (SIGSEGV), which
 a try/except in this process could not have reported."""
 
 import subprocess
@@ -73,8 +73,8 @@ def test_public_entry_points_name_the_expected_and_actual_type(entry):
 
 
 @pytest.mark.parametrize("entry", ["_core.Solver", "_core.solve_batch", "_core.solve_batch with seeds", "_core.solve_path"])
-def test_core_entry_points_refuse_a_null_model(entry):
+def test_core_entry_points_refuse_a_null_robot(entry):
     rc, out, _ = _run(CALLS[entry], "None")
     assert rc == 0
     assert out.startswith("InvalidArgumentError True\n"), out
-    assert "expected a model, got" in out
+    assert "expected a robot, got" in out
