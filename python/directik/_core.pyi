@@ -1,5 +1,5 @@
 """
-directik compiled core: model, kinematics, direct-search IK, dynamics and rate-level solutions.
+directik compiled core: robot, kinematics, direct-search IK, dynamics and rate-level solutions.
 """
 from __future__ import annotations
 import collections.abc
@@ -7,7 +7,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'load_model_file', 'load_urdf', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'solve_batch', 'solve_path']
+__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'solve_batch', 'solve_path']
 class InvalidArgumentError(ValueError):
     pass
 class MissingDataError(RuntimeError):
@@ -135,10 +135,32 @@ class DHRow:
         ...
 class Robot:
     """
-    Immutable serial-chain robot model (shareable across threads).
+    Immutable serial-chain robot (shareable across threads).
     
     Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.
     """
+    @staticmethod
+    def from_file(path: str) -> Robot:
+        """
+        The Robot a model file describes.
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Unreadable file, malformed JSON, a schema violation or an invalid robot.
+        """
+    @staticmethod
+    def from_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Robot:
+        """
+        The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself).
+        
+        Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.
+        """
     def __getstate__(self) -> tuple[int, tuple, dict]:
         ...
     @typing.overload
@@ -166,12 +188,12 @@ class Robot:
         Warns
         -----
         ModelWarning
-            Link inertias unusable for dynamics (the model still serves kinematics and IK).
+            Link inertias unusable for dynamics (the robot still serves kinematics and IK).
         """
     @typing.overload
-    def __init__(self, model: Robot) -> None:
+    def __init__(self, robot: Robot) -> None:
         """
-        A copy of a model (Robot(model) wraps what the loaders return).
+        A copy of a robot (Robot(robot) wraps what the loaders return).
         """
     def __setstate__(self, arg0: typing.Any) -> None:
         ...
@@ -415,16 +437,12 @@ class Robot:
         """
 class ModelWarning(UserWarning):
     """
-    A model loaded, but part of its data is unusable or suspicious: link inertias unusable for dynamics (kinematics and IK are unaffected; dynamics raise MissingDataError naming the link) or a joint whose lower and upper limits are equal.
+    A robot loaded, but part of its data is unusable or suspicious: link inertias unusable for dynamics (kinematics and IK are unaffected; dynamics raise MissingDataError naming the link) or a joint whose lower and upper limits are equal.
     """
 class ModelFile:
     """
     A validated directik model file (JSON), before it becomes a Robot.
     """
-    def model(self) -> typing.Any:
-        """
-        Deprecated: use robot().
-        """
     def robot(self) -> Robot:
         """
         The Robot the file describes (a bare directik._core.Robot; Robot.from_file wraps it).
@@ -712,7 +730,6 @@ class SolverOptions:
     """
     Options of the direct-search solver (see directik.Solver).
     """
-    __deprecated_aliases__: typing.ClassVar[dict] = {'error': 'error_function', 'restarts': 'max_restarts'}
     decision: Decision
     objective: Objective
     pattern: Pattern
@@ -746,14 +763,6 @@ class SolverOptions:
         ...
     @contraction.setter
     def contraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def error(self) -> typing.Any:
-        """
-        Deprecated: use error_function.
-        """
-    @error.setter
-    def error(self, arg1: typing.Any) -> None:
         ...
     @property
     def error_function(self) -> ErrorFunction:
@@ -836,14 +845,6 @@ class SolverOptions:
     def resolution(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
-    def restarts(self) -> typing.Any:
-        """
-        Deprecated: use max_restarts.
-        """
-    @restarts.setter
-    def restarts(self, arg1: typing.Any) -> None:
-        ...
-    @property
     def rng_seed(self) -> int:
         ...
     @rng_seed.setter
@@ -909,7 +910,7 @@ class SolveResult:
     @property
     def model_steps(self) -> int:
         """
-        accepted SEARCH (model) steps
+        accepted SEARCH steps (of the quadratic model)
         """
     @property
     def objective_value(self) -> float:
@@ -949,14 +950,14 @@ class SolveResult:
         """
 class Solver:
     """
-    Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:
-    one Solver per thread (the model may be shared); an overlapping second solve raises.
+    Direct-search IK solver bound to one robot; reuse it for many solves. Not thread-safe:
+    one Solver per thread (the robot may be shared); an overlapping second solve raises.
     """
-    def __init__(self, model: Robot, options: SolverOptions = ...) -> None:
+    def __init__(self, robot: Robot, options: SolverOptions = ...) -> None:
         """
         Parameters
         ----------
-        model : Robot
+        robot : Robot
         options : SolverOptions
         
         Raises
@@ -1010,50 +1011,30 @@ def checked_pose(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], wha
     """
 def inertias_to_link_frames(rows: collections.abc.Sequence[DHRow], convention: DHConvention, inertias: collections.abc.Sequence[Inertia]) -> list[Inertia]:
     """
-    Link inertias given in the convention's DH frames, re-expressed in the model's link frames.
+    Link inertias given in the convention's DH frames, re-expressed in the robot's link frames.
     """
 def links_from_dh(rows: collections.abc.Sequence[DHRow], convention: DHConvention) -> tuple[list[Link], numpy.typing.NDArray[numpy.float64]]:
     """
-    Convert DH rows to model links.
+    Convert DH rows to robot links.
     
     Returns
     -------
     (links, tail) : (list[Link], (4, 4) array)
         tail is the transform that must precede the tool (identity for modified DH).
     """
-def load_model_file(path: str) -> Robot:
-    """
-    The Robot a model file describes.
-    
-    Raises
-    ------
-    InvalidArgumentError
-        Unreadable file, malformed JSON, a schema violation or an invalid model.
-    """
-def load_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Robot:
-    """
-    The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself).
-    
-    Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.
-    
-    Raises
-    ------
-    InvalidArgumentError
-        Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.
-    """
-def min_joint_acceleration(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
+def min_joint_acceleration(robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
     """
     Compiled entry point of directik.rates.min_joint_acceleration; see that function's documentation.
     """
-def min_joint_speed(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
+def min_joint_speed(robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
     """
     Compiled entry point of directik.rates.min_joint_speed; see that function's documentation.
     """
-def min_joint_torque(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
+def min_joint_torque(robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> tuple:
     """
     Compiled entry point of directik.rates.min_joint_torque; see that function's documentation.
     """
-def min_kinetic_energy(model: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
+def min_kinetic_energy(robot: Robot, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], xd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], *, damping: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
     """
     Compiled entry point of directik.rates.min_kinetic_energy; see that function's documentation.
     """
@@ -1085,13 +1066,13 @@ def read_model_file(path: str) -> ModelFile:
     InvalidArgumentError
         Unreadable file, malformed JSON or a schema violation (the message names the key).
     """
-def solve_batch(model: Robot, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
+def solve_batch(robot: Robot, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
     """
     Core of directik.solve_batch: solves (N, 4, 4) targets (or a list of Tasks) on a thread pool; returns a dict of arrays.
     Ctrl-C raises KeyboardInterrupt (threads joined first); progress(k), if given, is called with the
     number of targets finished since its last call.
     """
-def solve_path(model: Robot, options: SolverOptions, targets: typing.Any, seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_joint_step: typing.SupportsFloat | typing.SupportsIndex, progress: typing.Any = None) -> dict:
+def solve_path(robot: Robot, options: SolverOptions, targets: typing.Any, seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_joint_step: typing.SupportsFloat | typing.SupportsIndex, progress: typing.Any = None) -> dict:
     """
     Core of directik.solve_path: warm-started solves along (N, 4, 4) targets (or a list of Tasks); returns a dict of arrays.
     Ctrl-C raises KeyboardInterrupt; progress(k) as for solve_batch.

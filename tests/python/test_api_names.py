@@ -50,7 +50,7 @@ def test_each_loader_has_one_spelling():
     robot = directik.Robot.from_urdf(DATA / "urdf" / "ur5_robot.urdf", "base_link", "tool0")
     assert robot.dof == 6
     assert directik.Robot.from_file(DATA / "robots" / "puma560.json").dof == 6
-    assert directik.model_file.read_model_file(DATA / "robots" / "puma560.json")[0] == "modified"
+    assert importlib.import_module("directik.model_file").read_model_file(DATA / "robots" / "puma560.json")[0] == "modified"
     with pytest.raises(ModuleNotFoundError):
         importlib.import_module("directik.urdf")
     for old in ("load_urdf", "load_model_file"):
