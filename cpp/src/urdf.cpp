@@ -1,4 +1,14 @@
-#include "directik/urdf.hpp"
+// The URDF loader, Robot::from_urdf (its rules are documented at the declaration in robot.hpp).
+//
+// The parser is TinyXML-2 (no DTD processing at all; the loader refuses DTD declarations
+// before parsing, so neither entity expansion nor external entities can happen). urdfdom (the
+// ROS parser) was not used: its parseURDF returns null and reports why only through
+// console_bridge's log, so no message could name the joint or list the links; it requires
+// <limit> on revolute joints and a single-rooted tree of the whole file (visuals, materials
+// included), which refuses chains of files whose other parts it dislikes; Debian's 3.0 builds on
+// the unmaintained TinyXML 1 (in its public header) and exports absolute library paths rather
+// than targets. What the loader needs (joints, origins, axes, limits, mimic, inertials) is a
+// small part of the format.
 
 #include <tinyxml2.h>
 
@@ -15,6 +25,7 @@
 #include <sstream>
 
 #include "directik/error.hpp"
+#include "directik/robot.hpp"
 #include "utf8.hpp"
 
 namespace directik {
@@ -333,11 +344,11 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
           std::ostringstream msg;
           if (!limit->Attribute("lower") && !limit->Attribute("upper")) {
             msg << where << ": <limit> gives neither lower nor upper, so both are 0 (the URDF default): lower == upper "
-                << "== 0 and the joint cannot move; it stays a joint of the model, held at 0 by its limits (a joint "
+                << "== 0 and the joint cannot move; it stays a joint of the robot, held at 0 by its limits (a joint "
                    "meant to turn freely is type=\"continuous\")";
           } else {
             msg << where << ": lower == upper == " << lower.back()
-                << ", so the joint cannot move; it stays a joint of the model, held at that value by its limits";
+                << ", so the joint cannot move; it stays a joint of the robot, held at that value by its limits";
           }
           warnings->push_back(msg.str());
         }
@@ -375,7 +386,7 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
       if (!problem.empty() && warnings) {
         warnings->push_back(src.where + ": the inertia of the body that joint " + quoted(out_links[i].joint_name) +
                             " moves (URDF links " + body_links[i] + ") is unusable for dynamics: " + problem +
-                            "; the model loads for kinematics and IK, and its dynamics raise MissingData");
+                            "; the robot loads for kinematics and IK, and its dynamics raise MissingData");
       }
       inertias->push_back(I);
     }
@@ -388,23 +399,18 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
 
 }  // namespace
 
-Robot load_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                std::vector<std::string>* warnings) {
+Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+                       std::vector<std::string>* warnings) {
   std::vector<std::string> found;
   try {
-    Robot model = load_chain(path_or_xml, base_link, tip_link, &found);
+    Robot robot = load_chain(path_or_xml, base_link, tip_link, &found);
     if (warnings) {
       for (const std::string& w : found) warnings->push_back(detail::valid_utf8(w));
     }
-    return model;
+    return robot;
   } catch (const InvalidArgument& e) {
     throw InvalidArgument(detail::valid_utf8(e.what()));
   }
-}
-
-Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                       std::vector<std::string>* warnings) {
-  return load_urdf(path_or_xml, base_link, tip_link, warnings);
 }
 
 }  // namespace directik

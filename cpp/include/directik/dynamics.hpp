@@ -1,6 +1,6 @@
 #pragma once
 /// @file dynamics.hpp
-/// Rigid-body dynamics of the serial chain from the model's link inertias and gravity:
+/// Rigid-body dynamics of the serial chain from the robot's link inertias and gravity:
 /// recursive Newton–Euler inverse dynamics (RNEA), the joint-space inertia matrix by the
 /// composite-rigid-body algorithm (CRBA), the bias C(q, q̇)q̇, the gravity torque g(q) and
 /// forward dynamics through a kept Cholesky (LLT) factorisation of M(q).
@@ -14,7 +14,7 @@
 ///
 /// Every method takes (DynamicsWorkspace&, inputs…, outputs…): robot.inverse_dynamics(ws, q, qd, qdd, tau). Inputs are
 /// validated once at entry (size, finiteness); after that nothing allocates: every buffer
-/// lives in the workspace. A model is shareable across threads; a workspace is not — give
+/// lives in the workspace. A robot is shareable across threads; a workspace is not — give
 /// each thread its own.
 
 #include <Eigen/Cholesky>
@@ -50,52 +50,5 @@ struct DynamicsWorkspace {
   Eigen::MatrixXd M;            ///< joint-space inertia matrix of the last mass_matrix/forward_dynamics (n x n)
   Eigen::LLT<Eigen::MatrixXd> llt;  ///< Cholesky factor of M, kept for repeated solves
 };
-
-// The dynamics are methods of Robot (robot.hpp: inverse_dynamics, bias, gravity_torque,
-// nonlinear_effects, mass_matrix, factorize_mass_matrix, forward_dynamics). The free-function
-// spellings below are kept for one release.
-
-/// Deprecated: use robot.inverse_dynamics(ws, q, qd, qdd, tau).
-[[deprecated("use robot.inverse_dynamics(ws, q, qd, qdd, tau)")]] inline void inverse_dynamics(
-    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& qdd,
-    Eigen::Ref<Eigen::VectorXd> tau) {
-  robot.inverse_dynamics(ws, q, qd, qdd, tau);
-}
-/// Deprecated: use robot.bias(ws, q, qd, c).
-[[deprecated("use robot.bias(ws, q, qd, c)")]] inline void bias(const Robot& robot, DynamicsWorkspace& ws,
-                                                               const Eigen::Ref<const Eigen::VectorXd>& q,
-                                                               const Eigen::Ref<const Eigen::VectorXd>& qd,
-                                                               Eigen::Ref<Eigen::VectorXd> c) {
-  robot.bias(ws, q, qd, c);
-}
-/// Deprecated: use robot.gravity_torque(ws, q, g).
-[[deprecated("use robot.gravity_torque(ws, q, g)")]] inline void gravity_torque(
-    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> g) {
-  robot.gravity_torque(ws, q, g);
-}
-/// Deprecated: use robot.nonlinear_effects(ws, q, qd, h).
-[[deprecated("use robot.nonlinear_effects(ws, q, qd, h)")]] inline void nonlinear_effects(
-    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-    const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> h) {
-  robot.nonlinear_effects(ws, q, qd, h);
-}
-/// Deprecated: use robot.mass_matrix(ws, q, M).
-[[deprecated("use robot.mass_matrix(ws, q, M)")]] inline void mass_matrix(
-    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::MatrixXd> M) {
-  robot.mass_matrix(ws, q, M);
-}
-/// Deprecated: use robot.factorize_mass_matrix(ws, q).
-[[deprecated("use robot.factorize_mass_matrix(ws, q)")]] inline bool factorize_mass_matrix(
-    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
-  return robot.factorize_mass_matrix(ws, q);
-}
-/// Deprecated: use robot.forward_dynamics(ws, q, qd, tau, qdd).
-[[deprecated("use robot.forward_dynamics(ws, q, qd, tau, qdd)")]] inline bool forward_dynamics(
-    const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-    const Eigen::Ref<const Eigen::VectorXd>& qd, const Eigen::Ref<const Eigen::VectorXd>& tau,
-    Eigen::Ref<Eigen::VectorXd> qdd) {
-  return robot.forward_dynamics(ws, q, qd, tau, qdd);
-}
 
 }  // namespace directik

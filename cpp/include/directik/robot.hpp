@@ -55,14 +55,14 @@ std::string inertia_problem(const Inertia& inertia);
 struct DynamicsWorkspace;
 struct DHRow;
 
-/// A serial robot: immutable, shareable across threads (the one model representation; Python
+/// A serial robot: immutable, shareable across threads (the one robot representation; Python
 /// `directik.Robot`).
 ///
 /// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(q_i)) * tool.
 /// Joint limits: lower <= q <= upper; a continuous joint has lower = -inf, upper = +inf.
 class Robot {
  public:
-  /// Builds and validates a model.
+  /// Builds and validates a robot.
   /// @param links    the chain, at least one link
   /// @param lower    lower joint limits, size n (-inf allowed for continuous joints)
   /// @param upper    upper joint limits, size n (+inf allowed)
@@ -73,7 +73,7 @@ class Robot {
   /// @param name     display name
   /// @throws InvalidArgument on an empty chain, size mismatch (inertias included), NaN, lower > upper,
   ///         a translation over 1e6 m or a non-rigid transform.
-  /// Unusable link inertias (see detail::inertia_problem) do not throw: the model is built for
+  /// Unusable link inertias (see detail::inertia_problem) do not throw: the robot is built for
   /// kinematics and IK, has_inertias() is false, inertia_problem() says which link and why, and
   /// every dynamics function throws MissingData with that message.
   Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper,
@@ -95,10 +95,39 @@ class Robot {
                                 Transform base = Transform::identity(), Transform tool = Transform::identity(),
                                 Vector3 gravity = Vector3(0.0, 0.0, -9.81),
                                 std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
-  /// Robot from the chain base_link -> tip_link of a URDF (path or XML text): load_urdf in urdf.hpp.
+  /// Robot from the serial chain base_link -> tip_link of a URDF (urdf.cpp).
+  /// @param path_or_xml  a file path, or the URDF XML text itself (a string whose first non-blank
+  ///                     character is '<')
+  /// @param base_link    the chain's first link: its frame is the robot's base (world) frame
+  /// @param tip_link     the chain's last link: its frame is the flange
+  /// @param warnings     when not null, receives one message per warning (see below)
+  ///
+  /// Each moving joint (revolute, continuous, prismatic) becomes one Link whose fixed transform is
+  /// (everything since the previous moving joint) · origin · R_axis, where R_axis turns local z
+  /// onto the joint axis (any non-zero axis, normalised), so the joint moves about/along z as a
+  /// Link requires. Fixed joints fold into the neighbouring transforms, and the inertials of the
+  /// links they attach merge (parallel-axis theorem) into the moving body they ride on; what
+  /// follows the last moving joint becomes the tool transform. Limits: continuous joints, and
+  /// revolute/prismatic joints without <limit>, are unlimited; a missing lower/upper attribute is
+  /// 0 (the URDF default).
+  ///
+  /// Refused with InvalidArgument, the message naming the file (or "URDF text"), the joint and the
+  /// expected and actual value: malformed XML; a document that declares entities (<!ENTITY>: no
+  /// entity expansion, no external entities) or an external DTD; xacro input (<xacro:...> elements or
+  /// ${...} / $(...) substitutions; expand it first:
+  /// `xacro robot.urdf.xacro > robot.urdf`); a missing link (the message lists the links); two
+  /// parents for one link or a cycle; no serial chain from base_link down to tip_link; floating or
+  /// planar joints; <mimic> joints in the chain (coupled joints are not part of a Robot: one
+  /// independent coordinate per joint); malformed numbers or a zero axis.
+  ///
+  /// Warnings (appended to *warnings when given, never thrown): a moving joint with lower == upper
+  /// (kept as a joint that its limits hold still, so q keeps one entry per URDF joint), and link
+  /// inertias unusable for dynamics (see detail::inertia_problem: the robot still loads for
+  /// kinematics and IK; its dynamics throw MissingData naming the link).
   static Robot from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
                          std::vector<std::string>* warnings = nullptr);
-  /// Robot from a directik model file (JSON): load_model_file in model_file.hpp.
+  /// Robot from a directik model file (JSON): read_model_file(path).robot() (model_file.hpp).
+  /// @throws InvalidArgument as read_model_file and ModelFile::robot
   static Robot from_file(const std::string& path);
 
   /// Number of joints n.
@@ -109,12 +138,12 @@ class Robot {
   const Transform& base() const { return base_; }
   const Transform& tool() const { return tool_; }
   const Vector3& gravity() const { return gravity_; }
-  /// True when the model has usable link inertias (dynamics can run).
+  /// True when the robot has usable link inertias (dynamics can run).
   bool has_inertias() const { return inertias_.has_value(); }
   /// Why the link inertias given to the constructor are unusable for dynamics ("inertia of link 2
   /// (joint 'j2'): expected ..."); empty when they are usable or none were given.
   const std::string& inertia_problem() const { return inertia_problem_; }
-  /// Link inertias; throws MissingData (naming the link when they were unusable) when the model has none.
+  /// Link inertias; throws MissingData (naming the link when they were unusable) when the robot has none.
   const std::vector<Inertia>& inertias() const;
   const std::string& name() const { return name_; }
   /// True when joint i is revolute with no finite limits (it wraps to (-pi, pi]).
@@ -194,8 +223,8 @@ class Robot {
 };
 
 namespace detail {
-/// Throws MissingData for a model without usable inertias: "model 'x' has no link inertias ..."
-/// or, when they were unusable, "model 'x' has no usable link inertias ...: <inertia_problem()>".
+/// Throws MissingData for a robot without usable inertias: "robot 'x' has no link inertias ..."
+/// or, when they were unusable, "robot 'x' has no usable link inertias ...: <inertia_problem()>".
 [[noreturn]] void throw_missing_inertias(const Robot& robot);
 }  // namespace detail
 
