@@ -21,7 +21,7 @@ from .solver import make_options, require_robot
 __all__ = ["BatchResult", "PathResult", "solve_batch", "solve_path"]
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(frozen=True, repr=False)
 class BatchResult:
     """Per-target outcomes of `solve_batch` (N targets, n joints).
 
@@ -59,8 +59,17 @@ class BatchResult:
     def solve_rate(self) -> float:
         return float(np.mean(self.success)) if len(self.success) else 0.0
 
+    def _summary(self) -> str:
+        n = len(self.success)
+        median = f", median {1e6 * float(np.median(self.elapsed)):.1f} us" if n else ""
+        return f"{n} solves, {int(np.sum(self.success))} solved ({100 * self.solve_rate:.1f}%){median}"
 
-@dataclasses.dataclass(frozen=True)
+    def __repr__(self) -> str:
+        # The arrays are the attributes; printing them all would bury the summary.
+        return f"BatchResult({self._summary()}, threads={self.threads})"
+
+
+@dataclasses.dataclass(frozen=True, repr=False)
 class PathResult(BatchResult):
     """Per-point outcomes of `solve_path`: those of `BatchResult` plus
 
@@ -81,13 +90,19 @@ class PathResult(BatchResult):
     joint_step: np.ndarray = None  # type: ignore[assignment]
     total_time: float = 0.0
 
+    def __repr__(self) -> str:
+        return (f"PathResult({self._summary()}, {int(np.sum(self.jump))} jumps, "
+                f"total_time={self.total_time:.4g} s)")
+
 
 def progress_bar(total: int, unit: str) -> Any:
-    """A tqdm bar for `total` items, or None when tqdm is not installed (it is optional)."""
+    """A tqdm bar for `total` items. tqdm is optional (the ``progress`` extra): asked for without it,
+    this raises before any work starts instead of showing nothing."""
     try:
         from tqdm import tqdm
-    except ImportError:
-        return None
+    except ImportError as exc:
+        raise InvalidArgumentError('progress=True: needs tqdm, which is not installed (pip install tqdm, or '
+                                   'pip install ".[progress]" from the directik source tree)') from exc
     return tqdm(total=total, unit=unit)
 
 
@@ -185,7 +200,7 @@ def solve_batch(
 def solve_path(
     robot: _core.Robot,
     targets: Any,
-    seed: Any,
+    seed: Any = None,
     *,
     max_joint_step: float = 0.5,
     progress: bool = False,
@@ -204,8 +219,9 @@ def solve_path(
     ----------
     robot : Robot
     targets : (N, 4, 4) array, or a list of `directik.Task`
-    seed : (n,) array
-        The robot's configuration before the path (within limits).
+    seed : (n,) array, optional
+        The robot's configuration before the path (within limits); None: the mid-point of the
+        limits, as for `solve` and `solve_batch`.
     max_joint_step : float
         Jump threshold, > 0.
     progress : bool
@@ -222,7 +238,8 @@ def solve_path(
         raise InvalidArgumentError(f"max_joint_step: expected a number, got {max_joint_step!r}") from exc
     bar = progress_bar(len(T), "point") if progress else None
     try:
-        r = _core.solve_path(robot, make_options(**options), T, _floats(seed, "seed"), step,
+        q0 = robot.mid_configuration() if seed is None else _floats(seed, "seed")
+        r = _core.solve_path(robot, make_options(**options), T, q0, step,
                              None if bar is None else bar.update)
     finally:
         if bar is not None:

@@ -57,6 +57,10 @@ def load_robot(spec: str, base: Optional[str] = None, tip: Optional[str] = None)
     bundled model's name. Raises InvalidArgumentError saying which of the three was expected."""
     from .robot import Robot
 
+    if spec.lower().endswith(".xacro"):
+        raise InvalidArgumentError(
+            f"ROBOT: {spec!r} is a xacro file; expand it to a URDF first (ROS: `xacro {spec} > robot.urdf`, "
+            "or `pip install xacro`), then pass the .urdf")
     is_urdf = spec.lower().endswith(URDF_SUFFIXES)
     if (base is not None or tip is not None) and not is_urdf:
         raise InvalidArgumentError(f"--base/--tip: only for a URDF file (.urdf), got ROBOT {spec!r}")
@@ -132,8 +136,10 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
         targets = list(robot.fk(rng.uniform(lo, hi, size=(args.count, robot.dof))))
     solver = Solver(robot, tolerance=args.tolerance, max_time=args.max_time, rng_seed=args.rng_seed)
-    print(f"{robot.name or args.robot}: direct search (pattern {solver.options.pattern.name}, decision "
-          f"{solver.options.decision.name}, c = {solver.orientation_scale:.3f} m), seed = mid-point of the limits")
+    print(f"{robot.name or args.robot}: {robot.dof} joints ({', '.join(robot.joint_names)}); direct search "
+          f"(pattern {solver.options.pattern.name}, decision {solver.options.decision.name}, "
+          f"c = {solver.orientation_scale:.3f} m), tolerance {solver.options.tolerance:g}, "
+          f"{1e3 * solver.options.max_time:g} ms per target, seed = mid-point of the limits")
     print(f"{'#':>4}  {'status':<14} {'pos err (m)':>11} {'ori err (rad)':>13} {'time (us)':>10} {'restarts':>8}")
     times, ok = [], 0
     for k, T in enumerate(targets):
@@ -171,18 +177,35 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     return 0
 
 
+def require_module(module: str, option: str, extra: str) -> None:
+    """InvalidArgumentError naming the pip extra when an optional dependency is missing."""
+    import importlib
+
+    try:
+        importlib.import_module(module)
+    except ImportError as exc:
+        raise InvalidArgumentError(f"{option}: needs {module}, which is not installed (pip install {module}, "
+                                   f'or pip install ".[{extra}]" from the directik source tree)') from exc
+
+
 def _cmd_reach(args: argparse.Namespace) -> int:
     import time
 
     from .reach import reachability_map
 
     robot = _robot(args)
+    # Optional dependencies are checked before the map is computed, not after (which would lose it).
+    if args.plot:
+        require_module("matplotlib", "--plot", "plot")
+    if args.progress:
+        require_module("tqdm", "--progress", "progress")
     client = None
     if args.scheduler:
         try:
             from distributed import Client
         except ImportError as exc:
-            raise InvalidArgumentError("--scheduler: needs dask.distributed (pip install directik[distributed])") from exc
+            raise InvalidArgumentError('--scheduler: needs dask.distributed (pip install ".[distributed]" '
+                                       "from the directik source tree)") from exc
         client = Client(args.scheduler)
     t0 = time.perf_counter()
     try:
@@ -261,11 +284,11 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--resolution", type=float, default=0.05, help="voxel edge in m (default 0.05)")
     s.add_argument("--orientations", type=int, default=32, help="approach directions per voxel (default 32)")
     s.add_argument("--out", help="write the map (.npz, one bit per pose)")
-    s.add_argument("--plot", help="write a PNG of the index in one horizontal slice")
+    s.add_argument("--plot", help="write a PNG of the index in one horizontal slice (needs matplotlib: the 'plot' extra)")
     s.add_argument("--z", type=float, help="height of the plotted slice in m (default: the best-reached layer)")
     s.add_argument("--threads", type=int, help="local threads (default all cores)")
     s.add_argument("--scheduler", metavar="ADDRESS", help="Dask scheduler address (tcp://host:8786): map over its workers")
-    s.add_argument("--progress", action="store_true", help="show a progress bar (needs tqdm)")
+    s.add_argument("--progress", action="store_true", help="show a progress bar (needs tqdm: the 'progress' extra)")
     s.set_defaults(func=_cmd_reach)
     return p
 
@@ -282,6 +305,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except (InvalidArgumentError, ValueError) as exc:
         print(f"directik: error: {exc}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("directik: interrupted", file=sys.stderr)
+        return 130  # 128 + SIGINT, as a shell reports a command stopped by Ctrl-C
 
 
 if __name__ == "__main__":

@@ -91,7 +91,7 @@ def reach_sphere(robot: _core.Robot) -> tuple:
     return centre, radius
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
 class ReachabilityMap:
     """Outcome of `reachability_map` (see the module docstring for the layout and file format).
 
@@ -122,6 +122,14 @@ class ReachabilityMap:
     @property
     def shape(self) -> tuple:
         return self.reachable.shape
+
+    def __repr__(self) -> str:
+        X, Y, Z, K = self.shape
+        solved = self.index[self.solved]
+        mean = f", mean index of the solved voxels {solved.mean():.3f}" if solved.size else ""
+        return (f"ReachabilityMap({self.robot_name!r}, {X}x{Y}x{Z} voxels of {100 * self.resolution:g} cm x {K} "
+                f"orientations, {int(self.solved.sum())} voxels solved, {int(self.reachable.sum())} poses "
+                f"reachable{mean})")
 
     @property
     def index(self) -> np.ndarray:

@@ -1,6 +1,7 @@
 """solve_batch (thread pool), solve_path (warm-started tracking), concurrency and
 unreachable targets."""
 
+import sys
 import threading
 
 import numpy as np
@@ -242,3 +243,32 @@ def test_seed_limit_slack_is_the_solvers_everywhere(ur5, targets):
             else:
                 with pytest.raises(InvalidArgumentError, match="expected joint 3 within"):
                     call()
+
+
+def test_results_have_short_reprs(puma):
+    T = puma.fk(np.tile(puma.mid_configuration() + 0.1, (50, 1)))
+    b = directik.solve_batch(puma, T, threads=1)
+    p = directik.solve_path(puma, T)
+    for r, name in ((b, "BatchResult"), (p, "PathResult")):
+        text = repr(r)
+        assert text.startswith(name + "(50 solves, 50 solved (100.0%)"), text
+        assert "\n" not in text and len(text) < 200, text
+    assert "0 jumps" in repr(p)
+
+
+def test_solve_path_seed_defaults_to_the_mid_point(puma):
+    T = puma.fk(np.tile(puma.mid_configuration() + 0.05, (3, 1)))
+    default = directik.solve_path(puma, T, max_restarts=0)
+    explicit = directik.solve_path(puma, T, puma.mid_configuration(), max_restarts=0)
+    np.testing.assert_array_equal(default.q, explicit.q)
+    # the first point's step is measured from the mid-point: the seed really was used
+    assert default.joint_step[0] == pytest.approx(np.max(np.abs(default.q[0] - puma.mid_configuration())), abs=1e-12)
+
+
+def test_progress_without_tqdm_is_refused_before_solving(puma, monkeypatch):
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    T = puma.fk(puma.mid_configuration())
+    for call in (lambda: directik.solve_batch(puma, T, progress=True),
+                 lambda: directik.solve_path(puma, T, progress=True)):
+        with pytest.raises(directik.InvalidArgumentError, match="progress=True: needs tqdm"):
+            call()

@@ -133,3 +133,53 @@ def test_bench_runs_the_protocol_for_directik():
         assert 0.0 <= rate <= 100.0 and float(row[2]) > 0 and float(row[3]) > 0
     out = run("bench", "--robots", "r2d2")
     assert out.returncode == 2 and "expected a bundled robot" in out.stderr
+
+
+def test_xacro_file_gets_the_xacro_message(tmp_path):
+    path = tmp_path / "arm.urdf.xacro"
+    path.write_text("<robot/>")
+    out = run("fk", str(path), "0")
+    assert out.returncode == 2
+    assert "xacro" in out.stderr and "expand it to a URDF" in out.stderr, out.stderr
+
+
+def test_solve_header_names_dof_joints_and_tolerance():
+    out = run("solve", str(DATA / "urdf" / "panda.urdf"), "--base", "panda_link0", "--tip", "panda_link8",
+              "--count", "1", "--tolerance", "1e-7")
+    header = out.stdout.splitlines()[0]
+    assert "7 joints (panda_joint1, panda_joint2" in header and "tolerance 1e-07" in header, header
+    assert "20 ms per target" in header, header
+
+
+def test_ctrl_c_exits_130_with_one_line():
+    import signal
+    import time
+
+    # Long single solves (an unreachable target, no clock budget to speak of) so that SIGINT lands
+    # inside a solve, not between solves.
+    proc = subprocess.Popen([sys.executable, "-m", "directik", "solve", "puma560", "--count", "100000",
+                             "--max-time", "1"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        assert proc.stdout.readline().startswith("puma560")  # the header: the solves have started
+        time.sleep(0.3)
+        proc.send_signal(signal.SIGINT)
+        _, err = proc.communicate(timeout=60)
+    finally:
+        proc.kill()
+    assert proc.returncode == 130, err
+    assert err.strip() == "directik: interrupted", err
+
+
+def test_reach_checks_optional_dependencies_before_computing(tmp_path, monkeypatch, capsys):
+    from directik import cli
+
+    # A missing module: importing it raises ImportError (None in sys.modules means "not importable").
+    monkeypatch.setitem(sys.modules, "matplotlib", None)
+    solved = []
+    monkeypatch.setattr("directik.reach.reachability_map", lambda *a, **k: solved.append(1))
+    assert cli.main(["reach", "planar3r", "--plot", str(tmp_path / "m.png")]) == 2
+    assert "--plot: needs matplotlib" in capsys.readouterr().err
+    monkeypatch.setitem(sys.modules, "tqdm", None)
+    assert cli.main(["reach", "planar3r", "--progress"]) == 2
+    assert "--progress: needs tqdm" in capsys.readouterr().err
+    assert solved == []  # refused before the map was computed

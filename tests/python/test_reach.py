@@ -180,3 +180,12 @@ def test_forward_sampled_map_finds_the_workspace(ur5, local_map):
     assert covered > 0.95
     with pytest.raises(InvalidArgumentError, match="samples: expected an integer >= 1, got 0"):
         sampled_reachability_map(ur5, samples=0)
+
+
+def test_map_repr_is_a_summary():
+    robot = directik.robots.load("planar3r")
+    m = directik.reachability_map(robot, resolution=0.5, orientations=2)
+    text = repr(m)
+    X, Y, Z, K = m.shape
+    assert text.startswith(f"ReachabilityMap('{m.robot_name}', {X}x{Y}x{Z} voxels of 50 cm x {K} orientations"), text
+    assert "\n" not in text and len(text) < 250, text
