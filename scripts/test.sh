@@ -25,13 +25,14 @@ if [ -n "$missing" ]; then
 fi
 
 step "python environment"
-# A Python whose pip refuses system-wide installs (PEP 668: Debian 12, Ubuntu 24.04) gets a
-# virtual environment in build/venv; a venv already active, or a Python of one's own
-# (pyenv, conda), is used as it is.
-if "$PY" -c 'import sys, sysconfig, os; sys.exit(0 if sys.prefix == sys.base_prefix and os.path.exists(os.path.join(sysconfig.get_path("stdlib"), "EXTERNALLY-MANAGED")) else 1)'; then
-  [ -x build/venv/bin/python ] || "$PY" -m venv build/venv
-  PY="$PWD/build/venv/bin/python"
-fi
+# The tests get their own virtual environment under build/ (the peers and tools they install come
+# to about 1.4 GB): the Python that runs this script, an active venv included, is left as it was.
+# DIRECTIK_TEST_VENV names another place for it.
+CALLER_PY="$PY"
+CALLER_PACKAGES="$("$CALLER_PY" -m pip freeze 2>/dev/null || true)"
+VENV="${DIRECTIK_TEST_VENV:-$PWD/build/test-venv}"
+[ -x "$VENV/bin/python" ] || "$PY" -m venv "$VENV"
+PY="$VENV/bin/python"
 echo "using $PY ($("$PY" --version))"
 
 step "python packages"
@@ -105,6 +106,12 @@ if [ "$rc" = 5 ]; then echo "no benchmarks collected: that is a failure here" >&
 [ "$rc" = 0 ] || exit "$rc"
 step "peer protocol script (short: 20 targets per robot; table + figure in build/peer_protocol/)"
 "$PY" benchmarks/peer_protocol.py --count 20
+
+step "the calling Python's packages are as they were"
+if [ "$("$CALLER_PY" -m pip freeze 2>/dev/null || true)" != "$CALLER_PACKAGES" ]; then
+  echo "scripts/test.sh changed the packages of $CALLER_PY; it must install only into $VENV" >&2
+  exit 1
+fi
 
 echo
 echo "all tests passed"
