@@ -253,30 +253,6 @@ void bind_search(py::module_& m) {
       .def_readwrite("max_restarts", &SolverOptions::max_restarts,
                      "new starts allowed after the first (SolveResult.restarts counts those used)")
       .def_readwrite("rng_seed", &SolverOptions::rng_seed);
-  // The options' old names, kept for one release: they warn, then read and write the new field.
-  py::object options_class = m.attr("SolverOptions");
-  py::dict aliases;
-  aliases["error"] = "error_function";
-  aliases["restarts"] = "max_restarts";
-  options_class.attr("__deprecated_aliases__") = aliases;
-  for (auto item : aliases) {
-    const std::string old_name = py::str(item.first), new_name = py::str(item.second);
-    const std::string message = "SolverOptions." + old_name + " is now SolverOptions." + new_name +
-                                "; the old name will be removed in the next release";
-    auto warn = [message]() {
-      if (PyErr_WarnEx(PyExc_DeprecationWarning, message.c_str(), 2) != 0) throw py::error_already_set();
-    };
-    py::cpp_function getter([warn, new_name](const py::object& self) -> py::object {
-      warn();
-      return self.attr(new_name.c_str());
-    });
-    py::cpp_function setter([warn, new_name](const py::object& self, const py::object& value) {
-      warn();
-      self.attr(new_name.c_str()) = value;
-    });
-    options_class.attr(old_name.c_str()) =
-        py::module_::import("builtins").attr("property")(getter, setter, py::none(), "Deprecated: use " + new_name + ".");
-  }
 
   py::class_<SolveResult>(m, "SolveResult", "Outcome of one solve.")
       .def_readonly("q", &SolveResult::q, "(n,) best joint vector found (within limits)")
@@ -289,7 +265,7 @@ void bind_search(py::module_& m) {
       .def_readonly("evaluations", &SolveResult::evaluations)
       .def_readonly("link_products", &SolveResult::link_products)
       .def_readonly("restarts", &SolveResult::restarts)
-      .def_readonly("model_steps", &SolveResult::model_steps, "accepted SEARCH (model) steps")
+      .def_readonly("model_steps", &SolveResult::model_steps, "accepted SEARCH steps (of the quadratic model)")
       .def_readonly("objective_value", &SolveResult::objective_value,
                     "the objective at q (distance, manipulability or centering measure); NaN for objective='none'")
       .def_readonly("elapsed", &SolveResult::elapsed, "s")
@@ -305,13 +281,13 @@ void bind_search(py::module_& m) {
       });
 
   py::class_<Solver>(m, "Solver",
-                     "Direct-search IK solver bound to one model; reuse it for many solves. Not thread-safe:\n"
-                     "one Solver per thread (the model may be shared); an overlapping second solve raises.")
-      .def(py::init([](std::shared_ptr<Robot> model, const SolverOptions& options) {
-             return std::make_unique<Solver>(std::shared_ptr<const Robot>(std::move(model)), options);
+                     "Direct-search IK solver bound to one robot; reuse it for many solves. Not thread-safe:\n"
+                     "one Solver per thread (the robot may be shared); an overlapping second solve raises.")
+      .def(py::init([](std::shared_ptr<Robot> robot, const SolverOptions& options) {
+             return std::make_unique<Solver>(std::shared_ptr<const Robot>(std::move(robot)), options);
            }),
-           py::arg("model"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
-           "Parameters\n----------\nmodel : Robot\noptions : SolverOptions\n\n"
+           py::arg("robot"), py::arg_v("options", SolverOptions(), "SolverOptions()"),
+           "Parameters\n----------\nrobot : Robot\noptions : SolverOptions\n\n"
            "Raises\n------\nInvalidArgumentError\n    Invalid options.")
       .def("solve", &solve_py, py::arg("target"), py::arg("seed") = py::none(),
            "Solve for a flange pose.\n\nParameters\n----------\ntarget : (4, 4) array\n    Rigid transform "

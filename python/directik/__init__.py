@@ -1,7 +1,7 @@
 """directik: inverse kinematics for any serial robot by direct search, with the classical
 analytic rate-level solutions beside it.
 
-A `Robot` (one model representation, loaded from modified/standard DH, a URDF chain or
+A `Robot` (one representation, loaded from modified/standard DH, a URDF chain or
 a model file) gives forward kinematics, the geometric Jacobian and J̇·q̇. See README.md
 for the conventions (metres, radians, Craig's modified DH, poses as 4x4 arrays).
 
@@ -31,17 +31,6 @@ from .pose import ROTATION_TOLERANCE, orthonormalize, pose
 from .solver import (Decision, ErrorFunction, JointScaling, Objective, Pattern, SearchStep, SolveResult, Solver,
                      SolverOptions, Status, Strategy, solve)
 from .solve_all import solve_all
-
-
-def __getattr__(name: str):
-    # Names kept for one release after a rename (the old spelling warns, then works).
-    if name == "Model":
-        import warnings
-
-        warnings.warn("directik.Model is now directik.Robot (the C++ directik::Robot); "
-                      "the old name will be removed in the next release", DeprecationWarning, stacklevel=2)
-        return Robot
-    raise AttributeError(f"module 'directik' has no attribute {name!r}")
 
 
 try:

@@ -44,7 +44,7 @@ from . import _core
 from ._convert import real_array
 from ._core import InvalidArgumentError, JointType
 from .batch import progress_bar
-from .solver import current_option_names, make_options, require_robot
+from .solver import make_options, require_robot
 
 __all__ = ["ReachabilityMap", "approach_directions", "orientation_frames", "reach_sphere", "reachability_map",
            "sampled_reachability_map"]
@@ -112,7 +112,7 @@ def reach_sphere(robot: _core.Robot) -> tuple:
     return centre, radius
 
 
-@dataclasses.dataclass(frozen=True, eq=False)
+@dataclasses.dataclass(frozen=True, eq=False, repr=False)
 class ReachabilityMap:
     """Outcome of `reachability_map` (see the module docstring for the layout and file format).
 
@@ -143,6 +143,14 @@ class ReachabilityMap:
     @property
     def shape(self) -> tuple:
         return self.reachable.shape
+
+    def __repr__(self) -> str:
+        X, Y, Z, K = self.shape
+        solved = self.index[self.solved]
+        mean = f", mean index of the solved voxels {solved.mean():.3f}" if solved.size else ""
+        return (f"ReachabilityMap({self.robot_name!r}, {X}x{Y}x{Z} voxels of {100 * self.resolution:g} cm x {K} "
+                f"orientations, {int(self.solved.sum())} voxels solved, {int(self.reachable.sum())} poses "
+                f"reachable{mean})")
 
     @property
     def index(self) -> np.ndarray:
@@ -420,7 +428,7 @@ def reachability_map(
         raise InvalidArgumentError(f"threads: expected an integer >= 1 or None, got {threads!r}")
     rotations = orientation_frames(orientations)
     K = len(rotations)
-    options_used = dict(MAP_SOLVE_OPTIONS, **current_option_names(solve_options))
+    options_used = dict(MAP_SOLVE_OPTIONS, **solve_options)
     opts = make_options(**options_used)
     _core.Solver(robot, opts)  # invalid option values fail here, before any work is sent out
     origin, shape, centre, radius = _grid(robot, res, extent)
