@@ -99,7 +99,7 @@ void bind_kinematics(py::module_& m) {
   // Pose input: the acceptance rule every pose argument goes through, and the repair helpers.
   m.attr("ROTATION_TOLERANCE") = kRotationTolerance;
   m.def(
-      "checked_pose", [](const DoubleArray& T, const std::string& what) -> Shaped<shape::Pose> {
+      "checked_pose", [](const DoubleArg& T, const std::string& what) -> Shaped<shape::Pose> {
         return to_array(to_transform(T, what.c_str()));
       },
       py::arg("T"), py::arg("what") = "pose",
@@ -108,7 +108,7 @@ void bind_kinematics(py::module_& m) {
       "Raises\n------\nInvalidArgumentError\n    Not finite, last row not [0 0 0 1], defect above the tolerance, det < 0.");
   m.def(
       "orthonormalize",
-      [](const DoubleArray& T) -> Shaped<shape::Pose> {
+      [](const DoubleArg& T) -> Shaped<shape::Pose> {
         check_shape("T", T, {4, 4});
         return to_array(orthonormalize(Eigen::Map<const Eigen::Matrix<double, 4, 4, Eigen::RowMajor>>(T.data()), "T"));
       },
@@ -118,7 +118,7 @@ void bind_kinematics(py::module_& m) {
       "Raises\n------\nInvalidArgumentError\n    Not finite, last row not [0 0 0 1], det of the rotation block <= 0.");
   m.def(
       "nearest_rotation",
-      [](const DoubleArray& R) -> Shaped<shape::Rotation> {
+      [](const DoubleArg& R) -> Shaped<shape::Rotation> {
         check_shape("R", R, {3, 3});
         const Matrix3 out = nearest_rotation(Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(R.data()), "R");
         py::array_t<double> a = new_array({3, 3});
