@@ -121,11 +121,14 @@ void bind_search(py::module_& m) {
       .value("SumRotationElements", ErrorFunction::SumRotationElements, "E_p + c E_o, E_o of eq. 3.54")
       .value("SumXYZAngles", ErrorFunction::SumXYZAngles, "E_p + c E_o, E_o of eq. 3.49 / 3.53")
       .finalize();
-  py::native_enum<SearchStep>(m, "SearchStep", "enum.Enum", "SEARCH step of the exact-coordinate search (search/poll).")
-      .value("Off", SearchStep::Off, "poll only: coordinate sweeps and the decision's move")
+  py::native_enum<SearchStep>(m, "SearchStep", "enum.Enum",
+                              "SEARCH step of the exact-coordinate search (search/poll). Curvature and Secant\n"
+                              "evaluate derivatives of the scalar error (per joint, from the closed forms) and solve\n"
+                              "an n x n system by Cholesky; Off evaluates none.")
+      .value("Off", SearchStep::Off, "poll only: coordinate sweeps and the decision's move; no derivative evaluated")
       .value("Curvature", SearchStep::Curvature,
-             "damped Newton step on the quadratic model whose Hessian is exact from the per-joint closed forms")
-      .value("Secant", SearchStep::Secant, "quasi-Newton step: exact curvatures, BFGS-updated from the closed-form slopes")
+             "damped Newton step on the error's gradient and exact Hessian, from the per-joint closed forms")
+      .value("Secant", SearchStep::Secant, "quasi-Newton step: the error's gradient and exact curvatures, BFGS-updated")
       .finalize();
   py::native_enum<Strategy>(m, "Strategy", "enum.Enum", "How a new start is chosen after a local minimum or a stall.")
       .value("Restarts", Strategy::Restarts, "uniformly within the limits")
@@ -139,7 +142,8 @@ void bind_search(py::module_& m) {
       .finalize();
   py::native_enum<JointScaling>(m, "JointScaling", "enum.Enum", "Per-joint scale factors of the step.")
       .value("Uniform", JointScaling::Uniform, "same step on every joint")
-      .value("LeverArm", JointScaling::LeverArm, "revolute step ~ 1 / lever arm to the flange")
+      .value("LeverArm", JointScaling::LeverArm,
+             "revolute step ~ 1 / lever arm |z_i x (p_flange - o_i)| (a pose derivative's norm; sizes steps only)")
       .finalize();
   py::native_enum<Status>(m, "Status", "enum.Enum", "How a solve ended.")
       .value("Converged", Status::Converged, "within tolerance")

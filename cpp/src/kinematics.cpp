@@ -2,16 +2,9 @@
 #include "directik/detail/kinematics_kernels.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 
 namespace directik {
-
-namespace {
-std::atomic<long> jacobian_count{0};
-}  // namespace
-
-long detail::jacobian_evaluations() { return jacobian_count.load(std::memory_order_relaxed); }
 
 // Every chain walk goes through detail::apply_link, which uses the model's cached DH form of
 // each fixed transform (detail::link_forms) where there is one.
@@ -47,7 +40,6 @@ void Robot::link_frames(const Eigen::Ref<const Eigen::VectorXd>& q, Transform* f
 
 void Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const {
   const Robot& model = *this;
-  jacobian_count.fetch_add(1, std::memory_order_relaxed);
   const auto& links = model.links();
   // First pass stores joint origins in the top rows and axes in the bottom rows; once the
   // flange origin is known the top rows become z x (p_e - p_i). No scratch storage needed.
@@ -75,7 +67,6 @@ void Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matr
 Vector6 Robot::jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q,
                 const Eigen::Ref<const Eigen::VectorXd>& qd) const {
   const Robot& model = *this;
-  jacobian_count.fetch_add(1, std::memory_order_relaxed);
   // Velocity/acceleration recursion along the chain at qdd = 0: omega, alpha are the
   // angular velocity/acceleration of the current body, v, a the classical linear velocity
   // and acceleration of the current frame origin, all in the world frame.

@@ -14,7 +14,6 @@
 #include "test_models.hpp"
 #include "directik/error.hpp"
 #include "directik/kinematics.hpp"
-#include "directik/rates.hpp"
 #include "directik/search.hpp"
 
 using namespace directik;
@@ -139,49 +138,6 @@ TEST_CASE("Solvers live in a std::vector, one per thread, and moved ones still s
   const SolveResult first = solvers.front().solve(target);
   CHECK(first.success);
   for (Solver& s : solvers) CHECK(s.solve(target).q == first.q);
-}
-
-TEST_CASE("the search computes no Jacobian: a counter around jacobian() and jdot_qd() stays put") {
-  auto model = puma();
-  Eigen::VectorXd qt(6);
-  qt << 0.5, 0.2, -0.3, 0.4, 0.6, 0.1;
-  const Transform target = model->fk(qt);
-  for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant, SearchStep::Off}) {
-    for (const Pattern pattern : {Pattern::ExactCoordinate, Pattern::Simple}) {
-      SolverOptions o;
-      o.search_step = step;
-      o.pattern = pattern;
-      o.tolerance = 1e-9;
-      Solver solver(model, o);
-      const long before = detail::jacobian_evaluations();
-      const SolveResult r = solver.solve(target);
-      CHECK(detail::jacobian_evaluations() == before);
-      CHECK(r.evaluations > 0);
-      if (step == SearchStep::Curvature && pattern == Pattern::ExactCoordinate) CHECK(r.model_steps > 0);
-    }
-  }
-  // Negative control: the counter does count, direct calls and calls made inside the library.
-  const long before = detail::jacobian_evaluations();
-  Matrix6Xd J(6, 6);
-  model->jacobian(qt, J);
-  CHECK(detail::jacobian_evaluations() == before + 1);
-  model->jdot_qd(qt, Eigen::VectorXd::Ones(6));
-  CHECK(detail::jacobian_evaluations() == before + 2);
-  RateWorkspace ws(*model);
-  Eigen::VectorXd qd(6);
-  Vector6 xd;
-  xd << 0.1, 0, 0, 0, 0, 0;
-  min_joint_speed(*model, ws, qt, xd, 0.0, qd);
-  CHECK(detail::jacobian_evaluations() > before + 2);
-  // ... and inside a solve: the manipulability objective scores candidates with the Jacobian
-  // (after the search has met the task), so the counter sees it through Solver too.
-  SolverOptions scored;
-  scored.objective = Objective::Manipulability;
-  scored.max_time = std::numeric_limits<double>::infinity();
-  scored.max_evaluations = 20000;
-  const long before_solve = detail::jacobian_evaluations();
-  Solver(model, scored).solve(model->fk(qt));
-  CHECK(detail::jacobian_evaluations() > before_solve);
 }
 
 TEST_CASE("success means every pose-error component below the tolerance") {

@@ -193,6 +193,72 @@ def test_from_a_singular_seed_newton_stalls_where_direct_search_solves(case):
     assert robot.within_limits(res.q)
 
 
+# ---------------------------------------------------------------- value-only decisions
+def _two_joint_arm():
+    """A spatial RR arm with a tool offset, no limits: every joint moves the flange origin, and a
+    point off its surface has distinct local minima of the distance (restarts run)."""
+    tool = np.eye(4)
+    tool[:3, 3] = [0.4, 0.0, 0.1]
+    return directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (0.3, np.pi / 2, 0, 0, "R")], tool=tool)
+
+
+def _solve_both_forms(robot, task, seed, **options):
+    """The same solve with the squared error and with the source's sum form. On a position task
+    the sum form is E_p = |p - p_D|, the square root of the squared form's |p - p_D|^2."""
+    a = directik.solve(robot, task, seed, **options)
+    b = directik.solve(robot, task, seed, error_function="sum_rotation_elements", **options)
+    assert b.error == pytest.approx(np.sqrt(a.error), rel=1e-12) and a.error != b.error  # two different errors
+    return a, b
+
+
+def _same_search(a, b):
+    return a.q.tobytes() == b.q.tobytes() and (a.status, a.iterations, a.evaluations, a.restarts) == (
+        b.status, b.iterations, b.evaluations, b.restarts)
+
+
+# The tree patterns decide by comparing error values and use nothing else of the error
+# (docs/search.md, "What each mode evaluates"), so a strictly increasing transform of the error
+# cannot change their search: the same trials, the same moves, bit for bit. Excluded, because
+# its search compares two roundings of one configuration's error (the exploration about the
+# pattern point includes the current best point), which a transform may turn into a tie:
+# Decision.PatternMove. Targets off the arm's surface make every start end at a local minimum,
+# so the restarts run too; resolution 1e-4 ends each start while compared values still differ
+# by far more than rounding.
+OFF_SURFACE = [(0.2, 0.1, 0.9), (0.9, 0.0, 0.0), (0.1, 0.5, -0.4), (0.6, -0.5, 0.5)]
+
+
+@pytest.mark.parametrize("pattern", [Pattern.Simple, Pattern.Factorial, Pattern.Exhaustive])
+def test_tree_patterns_decide_by_comparisons_of_error_values_only(pattern):
+    robot = _two_joint_arm()
+    reachable = robot.fk(np.array([0.7, -1.1]))[:3, 3]
+    for point in OFF_SURFACE + [tuple(reachable)]:
+        for decision in (Decision.SteepestDescent, Decision.Opportunistic):
+            for scaling in ("uniform", "lever_arm"):
+                a, b = _solve_both_forms(robot, directik.Task.position(point), np.array([0.3, -0.4]), pattern=pattern,
+                                         decision=decision, scaling=scaling, tolerance=1e-4, resolution=1e-4,
+                                         max_time=np.inf, max_restarts=20, rng_seed=0)
+                assert _same_search(a, b), (point, decision, scaling, a, b)
+                assert a.status == (Status.Converged if point == tuple(reachable) else Status.LocalMinimum)
+                assert point == tuple(reachable) or a.restarts == 20
+
+
+def test_annealing_weighs_error_differences_so_the_transform_changes_it():
+    # Negative control of the test above: the annealing strategy's Metropolis rule accepts a worse
+    # end point with probability exp(-(E - E_current) / temperature), a function of error
+    # magnitudes, so the square root of the error changes which starts follow, and the same
+    # comparison tells the two searches apart.
+    robot = _two_joint_arm()
+    differ = 0
+    for point in OFF_SURFACE:
+        for pattern in (Pattern.Simple, Pattern.Factorial, Pattern.Exhaustive):
+            a, b = _solve_both_forms(robot, directik.Task.position(point), np.array([0.3, -0.4]), pattern=pattern,
+                                     decision=Decision.SteepestDescent, scaling="uniform", tolerance=1e-6,
+                                     resolution=1e-4, max_time=np.inf, max_restarts=20, rng_seed=0,
+                                     strategy="annealing")
+            differ += not _same_search(a, b)
+    assert differ >= 6, differ  # 9 of the 12 differ
+
+
 # ---------------------------------------------------------------- exhaustive local minimum
 @pytest.mark.parametrize("name", ["planar3r", "puma560"])
 def test_exhaustive_local_minimum_has_no_better_neighbour(name):

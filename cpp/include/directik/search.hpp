@@ -1,8 +1,22 @@
 #pragma once
 /// @file search.hpp
-/// The direct-search IK solver (source §3.2): an exploration pattern (patterns.hpp), a
-/// decision rule, step control, termination and seeded random restarts. Decides only from
-/// error values of trial points: no Jacobian, no finite differences, no matrix inversion.
+/// The IK solver (source §3.2): an exploration pattern (patterns.hpp), a decision rule, step
+/// control, termination and seeded random restarts, plus, with the exact-coordinate pattern, a
+/// SEARCH step (SearchStep).
+///
+/// What each mode evaluates (docs/search.md, "What each mode evaluates"):
+/// - the tree patterns (Simple, Factorial, Exhaustive) with any decision compare error values of
+///   trial points and nothing else; with JointScaling::LeverArm (their default) the step sizes
+///   also come from each joint's lever arm to the flange, a pose derivative's norm, never from
+///   the error;
+/// - the exact-coordinate sweeps and the PARTAN move (SearchStep::Off) use error values and the
+///   exact minimiser of the error along one joint, from its closed form; no derivative;
+/// - SearchStep::Curvature (the default) and SearchStep::Secant evaluate derivatives of the
+///   scalar error (slopes, curvatures), one joint at a time from the closed forms, and solve an
+///   n x n system by Cholesky. That is outside the source's definition of direct search (a
+///   method that does not explicitly evaluate derivatives).
+/// No mode forms or inverts the 6 x n Jacobian; Objective::Manipulability computes it to score
+/// candidates, never to step.
 
 #include <Eigen/Core>
 #include <atomic>
@@ -29,13 +43,15 @@ enum class Decision {
 
 /// The SEARCH step of the exact-coordinate search (Torczon's search/poll framework): a trial
 /// point proposed by a quadratic model of the squared error, accepted only if its error is
-/// lower; when it fails the POLL step (the coordinate sweeps of the pattern) runs. The models
-/// are built from the per-joint closed forms (values, slopes, curvatures along single joints;
-/// detail/error_model.hpp), never from a Jacobian.
+/// lower; when it fails the POLL step (the coordinate sweeps of the pattern) runs. Curvature and
+/// Secant evaluate the error's derivatives: its slopes dE/dq_i (the residual dotted with the
+/// derivative of the flange pose along joint i, i.e. with Jacobian column i, computed one joint
+/// at a time and never assembled into a matrix) and curvatures, from the per-joint closed forms
+/// (detail/error_model.hpp); the step solves (H + lambda diag|H|) s = -g, n x n, by Cholesky.
 enum class SearchStep {
-  Off,        ///< poll only: exact coordinate sweeps and the decision's move
-  Curvature,  ///< damped Newton step on the model whose Hessian is exact from the closed forms (2n + 1 passes)
-  Secant,     ///< quasi-Newton step: model Hessian from the exact curvatures, BFGS-updated from the slopes (1 pass)
+  Off,        ///< poll only: exact coordinate sweeps and the decision's move; no derivative evaluated
+  Curvature,  ///< damped Newton step: gradient and exact Hessian of E from the closed forms (2n + 1 passes)
+  Secant,     ///< quasi-Newton step: gradient and exact curvatures H_ii each step, BFGS-updated (1 pass)
 };
 
 /// What the freedom the task leaves (redundant arms, partial tasks, several solutions) is used for.
@@ -60,8 +76,10 @@ enum class Strategy {
 /// Per-joint scale factors of the step (pattern search).
 enum class JointScaling {
   Uniform,   ///< the same step on every joint
-  LeverArm,  ///< revolute step ~ 1 / (distance from the joint axis to the flange), so every
-             ///< trial moves the flange about equally; prismatic steps in metres per radian of the mean lever
+  LeverArm,  ///< revolute step ~ 1 / |z_i x (p_flange - o_i)| (the lever arm: the norm of the position
+             ///< part of Jacobian column i, computed per joint at the start and at each scale adaptation),
+             ///< so every trial moves the flange about equally; prismatic steps in metres per radian of
+             ///< the mean lever
 };
 
 /// How a solve ended.

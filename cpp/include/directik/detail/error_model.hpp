@@ -11,9 +11,13 @@
 /// b0 + b1 cos q_j + b2 sin q_j of q_j, and
 ///     H_ij = (g_i(q + h e_j) - g_i(q - h e_j)) / (2 sin h)      (revolute j)
 ///     H_ij = (g_i(q + h e_j) - g_i(q - h e_j)) / (2 h)          (prismatic j: g_i is affine in d_j)
-/// holds exactly for any h, without the truncation error of a finite difference. No pose
-/// derivative (Jacobian) is formed: only values, slopes and curvatures of the scalar error
-/// along single joints, which the closed forms give.
+/// holds exactly for any h, without the truncation error of a finite difference.
+///
+/// These are derivatives of the scalar error, evaluated explicitly: each slope is the residual
+/// dotted with the derivative of the flange pose along one joint (dr = c Q - s P, i.e.
+/// z_i x (p - o_i), and the derivatives of the rotated frame columns: Jacobian column i in
+/// another form), computed one joint at a time. No 6 x n Jacobian is assembled, and the n x n H
+/// is the exact Hessian of E, residual-curvature terms included (Gauss-Newton drops them).
 
 #include <Eigen/Core>
 
