@@ -536,16 +536,18 @@ class ErrorFunction(enum.Enum):
         ...
 class SearchStep(enum.Enum):
     """
-    SEARCH step of the exact-coordinate search (search/poll).
+    SEARCH step of the exact-coordinate search (search/poll). Curvature and Secant
+    evaluate derivatives of the scalar error (per joint, from the closed forms) and solve
+    an n x n system by Cholesky; Off evaluates none.
     
     Members
     -------
     Off
-        poll only: coordinate sweeps and the decision's move
+        poll only: coordinate sweeps and the decision's move; no derivative evaluated
     Curvature
-        damped Newton step on the quadratic model whose Hessian is exact from the per-joint closed forms
+        damped Newton step on the error's gradient and exact Hessian, from the per-joint closed forms
     Secant
-        quasi-Newton step: exact curvatures, BFGS-updated from the closed-form slopes
+        quasi-Newton step: the error's gradient and exact curvatures, BFGS-updated
     """
     Curvature: typing.ClassVar[SearchStep]
     Off: typing.ClassVar[SearchStep]
@@ -600,7 +602,7 @@ class JointScaling(enum.Enum):
     Uniform
         same step on every joint
     LeverArm
-        revolute step ~ 1 / lever arm to the flange
+        revolute step ~ 1 / lever arm |z_i x (p_flange - o_i)| (a pose derivative's norm; sizes steps only)
     """
     LeverArm: typing.ClassVar[JointScaling]
     Uniform: typing.ClassVar[JointScaling]

@@ -1,4 +1,11 @@
-"""Direct-search inverse kinematics: `solve` and the reusable `Solver`.
+"""Inverse kinematics by search over joint vectors: `solve` and the reusable `Solver`.
+
+By default each joint in turn moves to the exact minimiser of the error along it (closed form),
+and a damped Newton SEARCH step on the scalar error joins once those sweeps slow down; that step
+evaluates the error's gradient and Hessian (per joint, from the closed forms; no 6 x n Jacobian)
+and solves an n x n system by Cholesky. The source's direct searches (``pattern="simple"``,
+``"factorial"``, ``"exhaustive"``), and the sweeps with ``search_step="off"``, decide from error
+values and evaluate no derivative of the error. docs/search.md says what each mode evaluates.
 
 The search itself lives in the compiled core (`directik._core.Solver`); this module only
 turns keyword options into `SolverOptions` (accepting enum members or their names as
@@ -88,18 +95,35 @@ def make_options(**options: Any) -> SolverOptions:
 
 
 class Solver(_core.Solver):
-    """Direct-search IK solver for one robot, reusable for many targets without re-allocation.
+    """IK solver for one robot, reusable for many targets without re-allocation.
 
     Parameters
     ----------
     robot : Robot
-        The model (shared, not copied).
+        The robot (shared, not copied).
     **options
-        Any `SolverOptions` field: pattern, decision, error_function, orientation_scale (c, m/rad; <= 0 =
-        automatic), tolerance (m and rad), initial_step, contraction, expansion, scaling,
-        max_scale_adaptations, resolution, stall_iterations, stall_factor, max_evaluations,
-        max_iterations, max_time (s), max_restarts, rng_seed. The old names ``error`` and
-        ``restarts`` still work for one release, with a DeprecationWarning.
+        Any `SolverOptions` field; enum options also as lowercase names (``pattern="exhaustive"``).
+        Defaults in brackets.
+
+        * Success and budgets: ``tolerance`` [1e-6]: every component of the position error (m) and
+          of the rotation vector of R_target^T R (rad) below it; ``max_time`` [0.02] s;
+          ``max_evaluations`` [1e8]; ``max_iterations`` [1e8]; ``max_restarts`` [1000].
+        * Error: ``error_function`` [``"squared"``; ``"sum_rotation_elements"``,
+          ``"sum_xyz_angles"``: the source's eqs. 3.47-3.54]; ``orientation_scale`` c (m/rad)
+          [0: automatic, 0.2 x (the summed link offsets + the tool offset)].
+        * Search: ``pattern`` [``"exact_coordinate"``; ``"simple"``, ``"factorial"``,
+          ``"exhaustive"``]; ``decision`` [``"pattern_move"``; ``"steepest_descent"``,
+          ``"opportunistic"``]; ``search_step`` [``"curvature"``; ``"secant"``, ``"off"``: the
+          SEARCH step of the exact-coordinate pattern; ``"off"`` evaluates no derivative];
+          ``search_switch`` [0.3].
+        * Step control of the tree patterns: ``initial_step`` [0.25] rad; ``contraction`` [0.5];
+          ``expansion`` [1.0]; ``scaling`` [``"lever_arm"``; ``"uniform"``];
+          ``max_scale_adaptations`` [2]; ``resolution`` [1e-10] rad or m.
+        * Restarts: ``stall_iterations`` [8]; ``stall_factor`` [0.999]; ``strategy``
+          [``"restarts"``; ``"annealing"``]; ``annealing_step`` [0.3]; ``annealing_cooling`` [0.8];
+          ``rng_seed`` [0]: same inputs and seed give the same result, unless cut off by max_time.
+        * Objective (after the first solution): ``objective`` [``"none"``; ``"distance"``,
+          ``"manipulability"``, ``"joint_centering"``]; ``objective_weights`` [all 1].
 
     Raises
     ------
@@ -120,7 +144,7 @@ class Solver(_core.Solver):
 
 
 def solve(robot: _core.Robot, target: np.ndarray, seed: Optional[np.ndarray] = None, **options: Any) -> SolveResult:
-    """Solve the inverse kinematics of `robot` for flange pose `target` by direct search.
+    """Solve the inverse kinematics of `robot` for flange pose `target`.
 
     Parameters
     ----------
@@ -130,7 +154,8 @@ def solve(robot: _core.Robot, target: np.ndarray, seed: Optional[np.ndarray] = N
     seed : (n,) array, optional
         Start within the limits; default the mid-point of the limits.
     **options
-        As for `Solver` (pattern, decision, error_function, tolerance, max_time, max_restarts, rng_seed, ...).
+        As for `Solver`: defaults ``tolerance=1e-6``, ``max_time=0.02`` s, ``max_restarts=1000``,
+        ``rng_seed=0``.
 
     Returns
     -------
