@@ -2,8 +2,8 @@
 # The whole test suite on a fresh machine: installs what it needs (Debian + PyPI packages),
 # builds and runs the C++ tests (ctest), installs the C++ package into a temporary prefix
 # and builds/runs the consumer project, the examples and README.md's C++ blocks against it,
-# installs the Python package, runs the Python tests (pytest) and the benchmark suite in
-# short mode.
+# installs the Python package, builds the docs (Sphinx, -W), runs the Python tests (pytest) and
+# the benchmark suite in short mode.
 #
 #   bash scripts/test.sh            # everything
 #   DIRECTIK_SKIP_PEERS=1 bash scripts/test.sh   # without installing the benchmark peers
@@ -73,6 +73,10 @@ step "README C++ blocks (each built against the installed package and run; negat
 
 step "Python package (pip install .)"
 "$PY" -m pip install -q --disable-pip-version-check --no-build-isolation .
+
+step "API reference and docs (Sphinx, warnings as errors)"
+"$PY" -m pip install -q --disable-pip-version-check -r docs/requirements.txt
+"$PY" -m sphinx -W -b html docs build/docs
 
 step "C++ consumer's URDF FK equals Python's (installed C++ package vs installed Python package)"
 "$PREFIX/consumer/consumer" tests/data/urdf/panda.urdf panda_link0 panda_link8 tests/data/robots/panda.json \

@@ -143,7 +143,7 @@ void bind_search(py::module_& m) {
   py::native_enum<JointScaling>(m, "JointScaling", "enum.Enum", "Per-joint scale factors of the step.")
       .value("Uniform", JointScaling::Uniform, "same step on every joint")
       .value("LeverArm", JointScaling::LeverArm,
-             "revolute step ~ 1 / lever arm |z_i x (p_flange - o_i)| (a pose derivative's norm; sizes steps only)")
+             "revolute step ~ 1 / lever arm, the norm of z_i x (p_flange - o_i); sizes steps only")
       .finalize();
   py::native_enum<Status>(m, "Status", "enum.Enum", "How a solve ended.")
       .value("Converged", Status::Converged, "within tolerance")

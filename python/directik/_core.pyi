@@ -602,7 +602,7 @@ class JointScaling(enum.Enum):
     Uniform
         same step on every joint
     LeverArm
-        revolute step ~ 1 / lever arm |z_i x (p_flange - o_i)| (a pose derivative's norm; sizes steps only)
+        revolute step ~ 1 / lever arm, the norm of z_i x (p_flange - o_i); sizes steps only
     """
     LeverArm: typing.ClassVar[JointScaling]
     Uniform: typing.ClassVar[JointScaling]

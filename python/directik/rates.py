@@ -6,9 +6,9 @@ minimise one criterion:
 =========================  =====================  ===========================================
 function                   criterion              solution
 =========================  =====================  ===========================================
-`min_joint_speed`          q̇ᵀq̇                   q̇ = Jᵀ(JJᵀ)⁻¹ẋ (eq. 3.18)
+`min_joint_speed`          q̇ᵀq̇                    q̇ = Jᵀ(JJᵀ)⁻¹ẋ (eq. 3.18)
 `min_kinetic_energy`       q̇ᵀM q̇                  q̇ = M⁻¹Jᵀ(JM⁻¹Jᵀ)⁻¹ẋ (eq. 3.27)
-`min_joint_acceleration`   q̈ᵀq̈                   q̈ = Jᵀ(JJᵀ)⁻¹(ẍ − J̇q̇) (eq. 3.37)
+`min_joint_acceleration`   q̈ᵀq̈                    q̈ = Jᵀ(JJᵀ)⁻¹(ẍ − J̇q̇) (eq. 3.37)
 `min_joint_torque`         τᵀτ                    τ = M⁻¹Jᵀ(JM⁻²Jᵀ)⁻¹(ẍ − J̇q̇ + JM⁻¹(c + g))
                                                   (eq. 3.46 with its sign error corrected)
 =========================  =====================  ===========================================

@@ -9,7 +9,7 @@ Layout of a map with X x Y x Z voxels and K orientations:
 * orientation k is a flange frame whose z axis is the approach direction ``d_k``: K points
   evenly on the unit sphere (Fibonacci / golden-angle spiral, z_k = 1 - (2k + 1)/K,
   azimuth k * pi * (3 - sqrt 5)), deterministic; the roll about d_k is fixed by the flange x axis
-  = normalise(world_z x d_k) (never degenerate: |z_k| < 1);
+  = normalise(world_z x d_k) (never degenerate: abs(z_k) < 1);
 * ``reachable[i, j, k, o]`` is True when IK converged for (centre, orientation o) within the
   solve tolerance; ``index = reachable.mean(-1)`` is the reachability index; voxels whose centre
   lies beyond the robot's reach (an upper bound from the link lengths, `reach_sphere`) are not
