@@ -220,7 +220,7 @@ def _same_search(a, b):
 # (docs/search.md, "What each mode evaluates"), so a strictly increasing transform of the error
 # cannot change their search: the same trials, the same moves, bit for bit. Excluded, because
 # its search compares two roundings of one configuration's error (the exploration about the
-# pattern point includes the current best point), which a transform may turn into a tie:
+# pattern point can include the current best point), which a transform may turn into a tie:
 # Decision.PatternMove. Targets off the arm's surface make every start end at a local minimum,
 # so the restarts run too; resolution 1e-4 ends each start while compared values still differ
 # by far more than rounding.
