@@ -4,6 +4,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "gil.hpp"
 #include "directik/batch.hpp"
 #include "directik/path.hpp"
 #include "directik/task.hpp"
@@ -69,15 +70,20 @@ class PythonWatch {
 
  private:
   bool check() {
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) return !(failed_ = true);
-    try {
-      report();
-    } catch (py::error_already_set& e) {
-      e.restore();
-      return !(failed_ = true);
-    }
-    return true;
+    bool go_on = true;
+    const bool running = with_gil([this, &go_on] {
+      if (PyErr_CheckSignals() != 0) {
+        go_on = !(failed_ = true);
+        return;
+      }
+      try {
+        report();
+      } catch (py::error_already_set& e) {
+        e.restore();
+        go_on = !(failed_ = true);
+      }
+    });
+    return running && go_on;  // not running: the interpreter is exiting, stop (the thread then parks)
   }
   void report() {
     if (progress_.is_none()) return;
@@ -100,18 +106,17 @@ void bind_batch(py::module_& m) {
          const py::object& seeds, int threads, py::object progress) {
         require_model(model.get(), "solve_batch");
         std::vector<Task> T;
-        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(targets.cast<DoubleArray>()));
+        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(to_double_array(targets, "targets", "an (N, 4, 4) array or a list of Tasks")));
         RowMatrixXd S;
         if (!seeds.is_none()) {
-          DoubleArray s = DoubleArray::ensure(seeds);
-          if (!s) throw InvalidArgument("seeds: expected a float array of shape (N, n)");
+          const DoubleArray s = to_double_array(seeds, "seeds", "an array of shape (N, n)");
           check_shape("seeds", s, {static_cast<py::ssize_t>(T.size()), model->dof()});
           S = Eigen::Map<const RowMatrixXd>(s.data(), s.shape(0), s.shape(1));
         }
         BatchResult r;
         PythonWatch watch(std::move(progress));
         try {
-          py::gil_scoped_release release;
+          ReleasedGil release;
           r = solve_batch(model, options, T, S, threads, watch.control());
         } catch (const Interrupted&) {
           watch.rethrow_or_report();
@@ -133,12 +138,12 @@ void bind_batch(py::module_& m) {
          const DoubleArray& seed, double max_joint_step, py::object progress) {
         require_model(model.get(), "solve_path");
         std::vector<Task> T;
-        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(targets.cast<DoubleArray>()));
+        if (!to_tasks(targets, T)) T = pose_tasks(to_targets(to_double_array(targets, "targets", "an (N, 4, 4) array or a list of Tasks")));
         Eigen::VectorXd q0 = to_vector(seed, model->dof(), "seed");
         PathResult r;
         PythonWatch watch(std::move(progress));
         try {
-          py::gil_scoped_release release;
+          ReleasedGil release;
           r = solve_path(model, options, T, q0, max_joint_step, watch.control());
         } catch (const Interrupted&) {
           watch.rethrow_or_report();

@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "gil.hpp"
 #include "directik/kinematics.hpp"
 
 namespace directik::bindings {
@@ -42,7 +43,7 @@ Shaped<shape::PoseOrPoses> fk(const Robot& model, const DoubleArg& q) {
   double* dst = out.mutable_data();
   const double* src = q.data();
   {
-    py::gil_scoped_release release;
+    ReleasedGil release;
     for (py::ssize_t k = 0; k < N; ++k) {
       Eigen::Map<const Eigen::VectorXd> qk(src + k * n, n);
       write_matrix(model.fk(qk), dst + 16 * k);

@@ -44,7 +44,7 @@ py::tuple link_state(const Link& l) { return py::make_tuple(to_array(l.fixed), l
 
 Link link_from_state(const py::object& state) {
   py::tuple t = check_tuple(state, 3, "Link");
-  return Link{to_transform(t[0].cast<DoubleArray>(), "Link.fixed"), t[1].cast<JointType>(), t[2].cast<std::string>()};
+  return Link{to_transform(state_array(t[0], "Link.fixed", {4, 4}), "Link.fixed"), t[1].cast<JointType>(), t[2].cast<std::string>()};
 }
 
 py::tuple inertia_state(const Inertia& I) {
@@ -55,8 +55,9 @@ Inertia inertia_from_state(const py::object& state) {
   py::tuple t = check_tuple(state, 3, "Inertia");
   Inertia I;
   I.mass = t[0].cast<double>();
-  I.com = t[1].cast<Eigen::Vector3d>();
-  I.inertia_com = t[2].cast<Eigen::Matrix3d>();
+  I.com = Eigen::Map<const Vector3>(state_array(t[1], "Inertia.com", {3}).data());
+  I.inertia_com = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(
+      state_array(t[2], "Inertia.inertia_com", {3, 3}).data());
   return I;
 }
 
@@ -115,11 +116,14 @@ void bind_pickle(py::module_& m) {
             inertias->push_back(inertia_from_state(py::reinterpret_borrow<py::object>(I)));
           }
         }
-        auto model = std::make_shared<Robot>(std::move(links), c[1].cast<Eigen::VectorXd>(),
-                                             c[2].cast<Eigen::VectorXd>(),
-                                             to_transform(c[3].cast<DoubleArray>(), "Robot.base"),
-                                             to_transform(c[4].cast<DoubleArray>(), "Robot.tool"),
-                                             c[5].cast<Eigen::Vector3d>(), std::move(inertias),
+        const auto n = static_cast<py::ssize_t>(links.size());
+        const DoubleArray lower = state_array(c[1], "Robot.lower", {n}), upper = state_array(c[2], "Robot.upper", {n});
+        auto model = std::make_shared<Robot>(std::move(links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
+                                             Eigen::Map<const Eigen::VectorXd>(upper.data(), n),
+                                             to_transform(state_array(c[3], "Robot.base", {4, 4}), "Robot.base"),
+                                             to_transform(state_array(c[4], "Robot.tool", {4, 4}), "Robot.tool"),
+                                             to_vector(state_array(c[5], "Robot.gravity", {3}), 3, "Robot.gravity"),
+                                             std::move(inertias),
                                              c[7].cast<std::string>());
         return std::make_pair(std::move(model), t[2].cast<py::dict>());
       }));

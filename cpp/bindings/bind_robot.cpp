@@ -13,8 +13,7 @@ namespace {
 
 Eigen::VectorXd limits_or(const py::object& obj, long n, double fill, const char* what) {
   if (obj.is_none()) return Eigen::VectorXd::Constant(n, fill);
-  DoubleArray a = DoubleArray::ensure(obj);
-  if (!a) throw InvalidArgument(std::string(what) + ": expected a float array of shape (" + std::to_string(n) + ",)");
+  const DoubleArray a = to_double_array(obj, what, ("a (" + std::to_string(n) + ",) array").c_str());
   check_shape(what, a, {static_cast<py::ssize_t>(n)});
   Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(a.data(), n);
   for (long i = 0; i < n; ++i) {
@@ -27,7 +26,7 @@ Eigen::VectorXd limits_or(const py::object& obj, long n, double fill, const char
 
 Transform transform_or_identity(const py::object& obj, const char* what) {
   if (obj.is_none()) return Transform::identity();
-  return to_transform(DoubleArray::ensure(obj), what);
+  return to_transform(to_double_array(obj, what, "a (4, 4) array"), what);
 }
 
 }  // namespace
@@ -110,8 +109,7 @@ void bind_robot(py::module_& m) {
              const long n = static_cast<long>(links.size());
              Vector3 g(0.0, 0.0, -9.81);
              if (!gravity.is_none()) {
-               DoubleArray ga = DoubleArray::ensure(gravity);
-               g = to_vector(ga, 3, "gravity");
+               g = to_vector(to_double_array(gravity, "gravity", "a (3,) array"), 3, "gravity");
              }
              auto model = std::make_shared<Robot>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
                                                   limits_or(upper, n, INFINITY, "upper limits"),

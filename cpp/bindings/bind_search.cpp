@@ -10,6 +10,8 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "gil.hpp"
+#include "pickle.hpp"
 #include "directik/search.hpp"
 
 namespace directik::bindings {
@@ -67,11 +69,13 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
     static void check(void* context) {
       auto* watch = static_cast<Watch*>(context);
       if (watch->interrupted) return;
-      py::gil_scoped_acquire gil;
-      if (PyErr_CheckSignals() != 0) {  // the KeyboardInterrupt stays set for the raise below
-        watch->interrupted = true;
-        watch->stop.store(true);
-      }
+      const bool running = with_gil([watch] {
+        if (PyErr_CheckSignals() != 0) {  // the KeyboardInterrupt stays set for the raise below
+          watch->interrupted = true;
+          watch->stop.store(true);
+        }
+      });
+      if (!running) watch->stop.store(true);  // the interpreter is exiting: end the solve (its thread parks)
     }
   } watch;
   solver.set_stop_flag(&watch.stop);
@@ -84,7 +88,7 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
     }
   } unset{solver};
   {
-    py::gil_scoped_release release;
+    ReleasedGil release;
     solver.solve(task, q0, result);
   }
   if (watch.interrupted) throw py::error_already_set();
@@ -206,12 +210,13 @@ void bind_search(py::module_& m) {
           [](const py::tuple& st) {
             if (st.size() != 5) throw InvalidArgument("Task pickle state: expected 5 items, got " + std::to_string(st.size()));
             const auto kind = st[0].cast<Task::Kind>();
-            const Transform T = to_transform(st[1].cast<DoubleArray>(), "Task.target");
+            const Transform T = to_transform(state_array(st[1], "Task.target", {4, 4}), "Task.target");
             if (kind == Task::Kind::Position) return Task::position(T.p);
             if (kind == Task::Kind::Pointing) {
-              return Task::pointing(T.p, st[3].cast<Eigen::Vector3d>(), st[4].cast<Eigen::Vector3d>());
+              return Task::pointing(T.p, to_vector(state_array(st[3], "Task.direction", {3}), 3, "Task.direction"),
+                                    to_vector(state_array(st[4], "Task.axis", {3}), 3, "Task.axis"));
             }
-            return Task::pose(T, st[2].cast<Eigen::VectorXd>());
+            return Task::pose(T, Eigen::Map<const Vector6>(state_array(st[2], "Task.bounds", {6}).data()));
           }))
       .def("__repr__", [](const Task& t) {
         const char* k = t.kind() == Task::Kind::Pose ? "pose" : t.kind() == Task::Kind::Position ? "position" : "pointing";

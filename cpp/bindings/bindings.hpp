@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include "initialised.hpp"
+
 namespace directik {
 class Robot;
 class Task;

@@ -64,6 +64,22 @@ bool DoubleArg::load(py::handle src, bool convert) {
   return true;
 }
 
+DoubleArray to_double_array(py::handle obj, const char* what, const char* expected) {
+  // py::array::ensure and DoubleArray::ensure return an empty handle (and clear the Python error)
+  // when numpy cannot convert obj.
+  py::array any = py::array::ensure(obj);
+  if (any) {
+    const char kind = any.dtype().kind();
+    if (kind == 'f' || kind == 'i' || kind == 'u') {
+      DoubleArray a = DoubleArray::ensure(any);
+      if (a) return a;
+    }
+  }
+  std::string got = py::str(py::type::handle_of(obj).attr("__name__"));
+  if (any) got += " (numpy dtype " + std::string(py::str(any.dtype())) + ")";
+  throw InvalidArgument(std::string(what) + ": expected " + expected + " of real numbers, got " + got);
+}
+
 py::array_t<double> new_array(std::initializer_list<py::ssize_t> dims, bool fortran) {
   auto& api = py::detail::npy_api::get();
   Py_intptr_t shape[3] = {0, 0, 0};

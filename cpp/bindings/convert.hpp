@@ -50,6 +50,12 @@ class DoubleArg {
   py::ssize_t ndim_ = 0;
 };
 
+/// obj as a C-contiguous float64 array, for arguments taken as py::object (optional ones, pickle
+/// states): real numbers only, as DoubleArg takes them (int, unsigned or float arrays, and lists of
+/// such numbers). Throws InvalidArgument "<what>: expected <expected>, got <type>" for anything
+/// else (strings, objects, bool, complex, ragged lists); never returns an empty handle.
+DoubleArray to_double_array(py::handle obj, const char* what, const char* expected);
+
 /// "(4, 4)" style shape string for messages.
 std::string shape_string(py::ssize_t ndim, const py::ssize_t* dims);
 inline std::string shape_string(const py::array& a) { return shape_string(a.ndim(), a.shape()); }

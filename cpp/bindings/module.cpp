@@ -5,6 +5,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "gil.hpp"
 #include "directik/error.hpp"
 
 namespace py = pybind11;
@@ -38,6 +39,7 @@ PYBIND11_MODULE(_core, m) {
   directik::bindings::bind_rates(m);
   directik::bindings::bind_batch(m);
   directik::bindings::bind_pickle(m);
+  directik::bindings::register_exit_gate(m);
   for (const char* name : {"JointType", "DHConvention", "Pattern", "Decision", "ErrorFunction", "SearchStep", "Strategy",
                            "Objective", "JointScaling", "Status"}) {
     list_members_in_doc(m.attr(name));

@@ -13,11 +13,20 @@
 #include <utility>
 #include <vector>
 
+#include "convert.hpp"
 #include "directik/error.hpp"
 
 namespace directik::bindings {
 
 namespace py = pybind11;
+
+/// An array entry of a pickle state: real numbers of exactly the given shape (-1: any extent);
+/// InvalidArgument naming `what` otherwise (a tampered state must not reach a fixed-size read).
+inline DoubleArray state_array(py::handle value, const char* what, std::initializer_list<py::ssize_t> shape) {
+  DoubleArray a = to_double_array(value, what, "an array");
+  check_shape(what, a, shape);
+  return a;
+}
 
 /// {old name: new name} of the deprecated property aliases a class declares in its
 /// `__deprecated_aliases__` dict (see bind_search.cpp); empty when it has none.

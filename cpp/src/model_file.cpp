@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "directik/error.hpp"
+#include "read_file.hpp"
 #include "utf8.hpp"
 
 namespace directik {
@@ -60,20 +61,19 @@ const json& optional_key(const json& obj, const char* key) {
 
 bool is_number(const json& v) { return v.is_number(); }  // JSON booleans are not numbers
 
-// Shape of a regular nested list of numbers; nullopt when ragged or not numbers.
+// Shape of a regular nested list of numbers; nullopt when ragged or not numbers. Each element is
+// visited once (time linear in the number of values times the depth, which parse() bounds).
 std::optional<std::vector<std::size_t>> shape_of(const json& v) {
   if (is_number(v)) return std::vector<std::size_t>{};
-  if (!v.is_array() || v.empty()) {
-    if (v.is_array()) return std::vector<std::size_t>{0};
-    return std::nullopt;
-  }
-  const auto inner = shape_of(v.front());
-  if (!inner) return std::nullopt;
+  if (!v.is_array()) return std::nullopt;
+  std::optional<std::vector<std::size_t>> inner;
   for (const json& e : v) {
-    if (shape_of(e) != inner) return std::nullopt;
+    auto s = shape_of(e);
+    if (!s || (inner && *s != *inner)) return std::nullopt;
+    if (!inner) inner = std::move(s);
   }
   std::vector<std::size_t> out{v.size()};
-  out.insert(out.end(), inner->begin(), inner->end());
+  if (inner) out.insert(out.end(), inner->begin(), inner->end());
   return out;
 }
 
@@ -125,10 +125,20 @@ JointType joint_type(const json& v, const std::string& where) {
 namespace {
 
 ModelFile parse(const std::string& json_text, const std::string& source) {
+  // The depth is bounded while parsing, so that no recursive walk (the checks here, dump() in
+  // messages) can exhaust the stack.
+  const json::parser_callback_t bounded = [&source](int depth, json::parse_event_t event, json&) {
+    const bool opens = event == json::parse_event_t::object_start || event == json::parse_event_t::array_start;
+    if (opens && depth >= max_model_file_depth) {  // depth counts the enclosing objects and arrays
+      throw InvalidArgument(source + ": expected a nesting depth of at most " + std::to_string(max_model_file_depth) +
+                            " objects and arrays, got more");
+    }
+    return true;
+  };
   json data;
   try {
-    data = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+    data = json::parse(json_text, bounded);
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number that overflows (1e999)
     throw InvalidArgument(source + ": expected valid JSON, got " + e.what());
   }
   if (!data.is_object()) {
@@ -223,14 +233,13 @@ ModelFile parse_model_file(const std::string& json_text, const std::string& sour
 }
 
 ModelFile read_model_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw InvalidArgument(
-        detail::valid_utf8("model file: expected a readable file, got '" + path + "' (" + std::strerror(errno) + ")"));
+  std::string text;
+  try {
+    text = detail::read_bounded_file(path, "model file");
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(detail::valid_utf8(e.what()));
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_model_file(text.str(), "model file '" + path + "'");
+  return parse_model_file(text, "model file '" + path + "'");
 }
 
 Robot ModelFile::robot() const {

@@ -178,7 +178,8 @@ Eigen::VectorXd Robot::mid_configuration() const {
   Eigen::VectorXd q(dof());
   for (int i = 0; i < dof(); ++i) {
     const bool lo = std::isfinite(lower_[i]), hi = std::isfinite(upper_[i]);
-    q[i] = (lo && hi) ? 0.5 * (lower_[i] + upper_[i]) : lo ? lower_[i] : hi ? upper_[i] : 0.0;
+    // 0.5 lower + 0.5 upper: the sum overflows for limits beyond +-9e307.
+    q[i] = (lo && hi) ? 0.5 * lower_[i] + 0.5 * upper_[i] : lo ? lower_[i] : hi ? upper_[i] : 0.0;
   }
   return q;
 }

@@ -99,6 +99,9 @@ Solver::Solver(std::shared_ptr<const Robot> model, const SolverOptions& options)
   require(o.resolution < o.initial_step, "resolution: expected a value below initial_step, got " + number(o.resolution));
   require(o.max_scale_adaptations >= 0, "max_scale_adaptations: expected >= 0, got " + std::to_string(o.max_scale_adaptations));
   require(o.stall_iterations >= 1, "stall_iterations: expected >= 1, got " + std::to_string(o.stall_iterations));
+  require(o.stall_iterations <= max_stall_iterations, "stall_iterations: expected <= " +
+                                                          std::to_string(max_stall_iterations) + ", got " +
+                                                          std::to_string(o.stall_iterations));
   require(o.stall_factor > 0 && o.stall_factor <= 1, "stall_factor: expected a value in (0, 1], got " + number(o.stall_factor));
   require(o.max_evaluations >= 1, "max_evaluations: expected >= 1, got " + std::to_string(o.max_evaluations));
   require(o.max_iterations >= 1, "max_iterations: expected >= 1, got " + std::to_string(o.max_iterations));
@@ -297,12 +300,15 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
       temperature *= options_.annealing_cooling;
       for (int i = 0; i < n; ++i) {
         const auto [lo, hi] = model.sample_interval(i);
-        q_[i] = detail::trial_coordinate(model, ws_, i, current_q_[i] + size * (hi - lo) * (2.0 * uniform01(rng_) - 1.0));
+        // (0.5 hi - 0.5 lo) * 2: hi - lo overflows for limits beyond +-9e307.
+        q_[i] = detail::trial_coordinate(model, ws_, i,
+                                         current_q_[i] + size * (0.5 * hi - 0.5 * lo) * (4.0 * uniform01(rng_) - 2.0));
       }
     } else {
       for (int i = 0; i < n; ++i) {
         const auto [lo, hi] = model.sample_interval(i);
-        q_[i] = lo + (hi - lo) * uniform01(rng_);
+        const double u = uniform01(rng_);
+        q_[i] = std::min(hi, (1.0 - u) * lo + u * hi);  // lo + (hi - lo) u without overflowing hi - lo
       }
     }
   }

@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "directik/error.hpp"
+#include "read_file.hpp"
 #include "utf8.hpp"
 
 namespace directik {
@@ -161,14 +162,12 @@ struct Source {
 Source read_source(const std::string& path_or_xml) {
   const std::size_t first = path_or_xml.find_first_not_of(" \t\r\n");
   if (first != std::string::npos && path_or_xml[first] == '<') return {path_or_xml, "URDF text", false};
-  std::ifstream in(path_or_xml, std::ios::binary);
-  if (!in) {
+  struct stat info {};
+  if (::stat(path_or_xml.c_str(), &info) != 0) {
     throw InvalidArgument("URDF: expected a readable file or XML text, got " + quoted(path_or_xml) + " (" +
                           std::strerror(errno) + ")");
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return {text.str(), "URDF " + quoted(path_or_xml), true};
+  return {detail::read_bounded_file(path_or_xml, "URDF"), "URDF " + quoted(path_or_xml), true};
 }
 
 // Refuses DTD declarations before parsing: entity declarations (expansion bombs, external

@@ -38,9 +38,10 @@ depends on the machine's speed and load.
 
 from __future__ import annotations
 
+import itertools
 import math
 import time
-from typing import Any, Optional
+from typing import Any, Iterator, Optional
 
 import numpy as np
 
@@ -53,6 +54,7 @@ __all__ = ["solve_all"]
 
 _TWO_PI = 2.0 * math.pi
 _MAX_SOLUTIONS = 100_000  # guard against an unbounded set (a target on a continuum of solutions)
+_MAX_TWINS = 4096  # 2π twins added per solution found, the nearest ones (see _Joints.twins)
 
 
 def _positive(name: str, value: Any, integer: bool = False) -> float:
@@ -133,20 +135,44 @@ class _Joints:
             d[..., c] = (d[..., c] + math.pi) % _TWO_PI - math.pi
         return d
 
-    def twins(self, q: np.ndarray) -> list[np.ndarray]:
-        """q and every q + 2πk (per twin joint, all combinations) within the limits."""
-        out = [np.array(q, dtype=float)]
-        for j in np.flatnonzero(self.twin):
+    def twins(self, q: np.ndarray) -> Iterator[np.ndarray]:
+        """q and its twins q + 2πk within the limits (k an integer per twin joint), at most
+        _MAX_TWINS in all, lazily: when all combinations would number more, each joint keeps
+        its turns nearest to q (k = 0, -1, 1, -2, 2, ...), as many per joint as the bound allows
+        shared evenly (64 each for two joints of ±2000 rad, whose full product is 4e5)."""
+        joints = np.flatnonzero(self.twin)
+        ranges = []
+        for j in joints:
+            # Floats: for limits near 1e308 the turn counts exceed any int range numpy has.
             k_lo = math.ceil((self.lower[j] - q[j]) / _TWO_PI - 1e-12)
             k_hi = math.floor((self.upper[j] - q[j]) / _TWO_PI + 1e-12)
-            grown = []
-            for base in out:
-                for k in range(k_lo, k_hi + 1):
-                    t = base.copy()
-                    t[j] = min(max(q[j] + _TWO_PI * k, self.lower[j]), self.upper[j])
-                    grown.append(t)
-            out = grown
-        return out
+            ranges.append((min(k_lo, 0), max(k_hi, 0)))
+        # The count per joint: the smallest ranges first, each taking its even share of what is left.
+        counts = [hi - lo + 1 for lo, hi in ranges]
+        keep = [0] * len(ranges)
+        budget = _MAX_TWINS
+        for rank, i in enumerate(sorted(range(len(ranges)), key=lambda i: counts[i])):
+            share = max(1, int(budget ** (1.0 / (len(ranges) - rank)) + 1e-9))
+            keep[i] = min(counts[i], share)
+            budget //= keep[i]
+        turns = [_nearest_turns(lo, hi, m) for (lo, hi), m in zip(ranges, keep)]
+        for ks in itertools.product(*turns):
+            t = np.array(q, dtype=float)
+            for j, k in zip(joints, ks):
+                t[j] = min(max(q[j] + _TWO_PI * k, self.lower[j]), self.upper[j])
+            yield t
+
+
+def _nearest_turns(lo: int, hi: int, count: int) -> list[int]:
+    """The `count` integers of [lo, hi] (which holds 0) nearest 0: 0, -1, 1, -2, 2, ..."""
+    out = [0]
+    step = 1
+    while len(out) < count:
+        for k in (-step, step):
+            if lo <= k <= hi and len(out) < count:
+                out.append(k)
+        step += 1
+    return out
 
 
 class _StartGenerator:
@@ -162,7 +188,8 @@ class _StartGenerator:
         n, m = self.j.n, self.round_size
         strata = np.argsort(self.rng.random((m, n)), axis=0)  # (m, n): a permutation per joint
         u = (strata + self.rng.random((m, n))) / m
-        self.queue = list((self.j.lo + (self.j.hi - self.j.lo) * u)[::-1])  # popped from the end
+        # lo + (hi - lo) u, without overflowing hi - lo for limits beyond ±9e307.
+        self.queue = list(np.minimum((1.0 - u) * self.j.lo + u * self.j.hi, self.j.hi)[::-1])  # popped from the end
 
     def next(self) -> np.ndarray:
         if not self.queue:
@@ -297,7 +324,9 @@ def solve_all(
         elif not verified(q):
             return
         added = False
-        for t in joints.twins(q):
+        for i, t in enumerate(joints.twins(q)):
+            if i > 0 and time.perf_counter() >= deadline:
+                break  # max_time bounds the twins too; q itself (the first) is always considered
             if verified(t) and not known(t):
                 found.append(t)
                 found_rows = np.vstack([found_rows, t])

@@ -44,13 +44,20 @@ struct ModelFile {
   [[deprecated("use ModelFile::robot()")]] Robot model() const { return robot(); }
 };
 
+/// Deepest nesting of objects and arrays a model file may hold (the top-level object is one
+/// level); the schema needs 4, and the bound keeps every check of the parsed value off deep
+/// recursion.
+constexpr int max_model_file_depth = 64;
+
 /// Parses and validates model-file JSON text. `source` names it in messages ("model file 'x.json'").
 /// @throws InvalidArgument on malformed JSON or a schema violation (the message names the key,
 ///         the expected and the actual value)
 ModelFile parse_model_file(const std::string& json_text, const std::string& source = "model file");
 
 /// Reads and validates a model file.
-/// @throws InvalidArgument on an unreadable file, malformed JSON or a schema violation
+/// @throws InvalidArgument on an unreadable file, one that is not a regular file or holds more
+///         than 64 MiB, malformed JSON (nested deeper than max_model_file_depth, a number that
+///         overflows a double) or a schema violation
 ModelFile read_model_file(const std::string& path);
 
 /// Loads a model file into a Robot: read_model_file(path).robot() (also Robot::from_file).

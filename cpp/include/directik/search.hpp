@@ -84,6 +84,10 @@ enum class Status {
 #pragma warning(push)
 #pragma warning(disable : 4996)
 #endif
+/// Largest SolverOptions::stall_iterations: the Solver keeps that many past errors, so the bound
+/// is a bound on what one option value can allocate (800 kB).
+constexpr int max_stall_iterations = 100000;
+
 /// Solver options. Defaults were chosen on the peer protocol (see README / benchmarks).
 struct SolverOptions {
   Pattern pattern = Pattern::ExactCoordinate;   ///< exploration pattern
@@ -112,7 +116,7 @@ struct SolverOptions {
   /// tolerance would take more evaluations than are left (of max_evaluations, and of max_time at
   /// Solver::nominal_evaluation_rate) or more iterations than are left. A start converging, even
   /// slowly, within the budget is never restarted. Counts, not clocks: the same on any machine.
-  int stall_iterations = 8;
+  int stall_iterations = 8;         ///< 1 to max_stall_iterations (the Solver keeps a window of this many errors)
   double stall_factor = 0.999;
   long max_evaluations = 100000000;  ///< evaluation budget over all starts
   long max_iterations = 100000000;   ///< iteration budget over all starts
