@@ -28,6 +28,12 @@ than ``separation``, and loose copies of one solution would pass as distinct; a 
 stops short of its tolerance leaves the row a verified solution, only less precise in joint
 space.
 
+The twins of one solution are enumerated lazily, nearest first, and at most 4096 of them are
+added: when the combinations over the wide joints number more (two joints of ±2000 rad give
+4 x 10^5), each joint keeps its turns nearest the solution (k = 0, -1, 1, -2, 2, ...), the
+4096 shared evenly among the joints (64 turns each for two). ``max_time`` is checked before each
+twin after the first as well.
+
 Stopping: at ``max_time`` (wall clock, checked before each start, so a call may overrun it
 by one start and its polish: at most 2 x max_iterations iterations, typically well under a
 millisecond), after ``max_starts`` starts, or when ``patience`` consecutive starts found
@@ -116,7 +122,7 @@ class _Joints:
         hi = np.where(hi_f, self.upper, np.where(lo_f, self.lower + span, 0.5 * span))
         self.lo, self.hi = lo, hi
         # Twins q_j ± 2πk: limited (both sides) revolute joints whose range exceeds one turn.
-        self.twin = revolute & lo_f & hi_f & (self.upper - self.lower > _TWO_PI)
+        self.twin = revolute & lo_f & hi_f & (0.5 * self.upper - 0.5 * self.lower > math.pi)  # no overflow at ±1e308
         self.n = n
 
     def wrap(self, q: np.ndarray) -> np.ndarray:
@@ -213,7 +219,7 @@ def solve_all(
     Many short direct-search solves from deterministic, diverse starts (the seed, then
     Latin-hypercube rounds over the joint ranges from a generator seeded with ``rng_seed``);
     each result verified here, polished and de-duplicated; the 2π twins of joints whose limit
-    range exceeds one turn added.
+    range exceeds one turn added (at most 4096 per solution, the nearest; module docstring).
 
     Parameters
     ----------
@@ -226,7 +232,7 @@ def solve_all(
         The configuration the solutions are sorted by distance to, and the first start;
         default the mid-point of the limits.
     max_time : float, keyword-only
-        Wall-clock budget of the whole call (s), > 0; checked before each start.
+        Wall-clock budget of the whole call (s), > 0; checked before each start and each 2π twin.
     separation : float, keyword-only
         Two solutions are distinct when some joint differs by more than this (rad or m;
         continuous joints wrapped), > 0.

@@ -233,3 +233,18 @@ TEST_CASE("model files: the C++ reader validates the schema, naming key and valu
   msg = message_of([] { read_model_file("/nonexistent.json"); });
   CHECK(contains(msg, "expected a readable file, got '/nonexistent.json'"));
 }
+
+TEST_CASE("model files: nesting depth, number overflow and non-regular files are refused") {
+  const std::string head = R"({"dh": [{"a": 0, "alpha": 0, "d": 0.3, "theta_offset": 0}], "gravity": )";
+  auto nested = [&head](int depth) { return head + std::string(depth, '[') + "0" + std::string(depth, ']') + "}"; };
+  // The top-level object is one level: 63 arrays reach the limit and fail only the shape check.
+  CHECK(contains(message_of([&] { parse_model_file(nested(max_model_file_depth - 1), "m.json"); }),
+                 "m.json gravity: expected"));
+  for (int depth : {max_model_file_depth, 60000}) {
+    CHECK(contains(message_of([&] { parse_model_file(nested(depth), "m.json"); }),
+                   "m.json: expected a nesting depth of at most 64"));
+  }
+  CHECK(contains(message_of([&] { parse_model_file(head + "[0, 0, 1e999]}", "m.json"); }), "m.json: expected valid JSON"));
+  CHECK(contains(message_of([] { read_model_file("/dev/zero"); }), "expected a regular file, got '/dev/zero'"));
+  CHECK(contains(message_of([] { load_urdf("/dev/zero", "a", "b"); }), "expected a regular file, got '/dev/zero'"));
+}

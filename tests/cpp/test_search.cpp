@@ -125,6 +125,37 @@ TEST_CASE("invalid options and seeds throw InvalidArgument") {
   Solver solver(model);
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Constant(6, 5.0)), InvalidArgument);
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Zero(5)), InvalidArgument);
+  o = SolverOptions();
+  o.stall_iterations = max_stall_iterations + 1;  // the window it sizes would be unbounded
+  CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
+  o.stall_iterations = max_stall_iterations;
+  CHECK_NOTHROW(Solver(model, o));
+}
+
+TEST_CASE("limits near the largest double: finite default seed and restart samples") {
+  // lower + upper and upper - lower overflow to inf here; the mid-point and samples must not.
+  std::vector<Link> links{Link{Transform::identity(), JointType::Prismatic, "x"}};
+  Eigen::VectorXd lo(1), hi(1);
+  lo << 0.5e308;
+  hi << 1.5e308;
+  const Robot shifted(links, lo, hi);
+  CHECK(shifted.mid_configuration()[0] == doctest::Approx(1e308));
+  lo << -1e308;
+  hi << 1e308;
+  auto model = std::make_shared<const Robot>(links, lo, hi);
+  SolverOptions o;
+  o.max_restarts = 50;
+  Solver solver(model, o);
+  Eigen::VectorXd q(1);
+  q << 0.25;
+  const SolveResult r = solver.solve(model->fk(q));  // the default seed: 0, the mid-point
+  CHECK(r.success);
+  CHECK(std::abs(r.q[0] - 0.25) < 1e-6);
+  Transform far = Transform::identity();
+  far.p = Vector3(1.0, 0.0, 0.0);  // unreachable along x: every restart samples the limits
+  const SolveResult f = solver.solve(far);
+  CHECK(std::isfinite(f.q[0]));
+  CHECK(f.restarts > 0);
 }
 
 TEST_CASE("Solvers live in a std::vector, one per thread, and moved ones still solve") {

@@ -381,7 +381,7 @@ def test_solve_all_twins_stop_at_max_time(monkeypatch):
                                             tool=np.array([[1, 0, 0, 0.4], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]]),
                                             lower=[-40, -40], upper=[40, 40])
     q = np.array([0.3, 0.7])
-    all_twins = directik.solve_all(robot, robot.fk(q), seed=q, max_starts=1)  # control: the real clock
+    all_twins = directik.solve_all(robot, robot.fk(q), seed=q, max_starts=1, max_time=1e9)  # control: no deadline
     assert len(all_twins) == 13 * 13
 
     clock = iter(range(10**6))
@@ -390,20 +390,19 @@ def test_solve_all_twins_stop_at_max_time(monkeypatch):
     assert 1 <= len(sols) <= 3
 
 
-def test_prismatic_huge_limits_default_seed():
-    """The default seed (the mid-point of the limits) and the restart samples stay finite for
-    limits of ±1e308 (their difference overflows)."""
-    robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "P"), (0, -math.pi / 2, 0, 0, "P"), (0, math.pi / 2, 0, 0, "R")],
-                                            lower=[-1e308, 1e308 / 2, -1], upper=[1e308, 1e308, 1])
-    mid = robot.mid_configuration()
-    assert np.all(np.isfinite(mid))
-    np.testing.assert_allclose(mid, [0.0, 0.75e308, 0.0])
-    target = robot.fk(np.array([0.2, 0.9e308, 0.1]))
-    result = directik.solve(robot, target, max_time=0.2)
-    assert np.all(np.isfinite(result.q))
-    huge = directik.Robot.from_modified_dh([(0, 0, 0, 0, "P")], lower=[-1e308], upper=[1e308])
-    result = directik.solve(huge, huge.fk(np.array([0.25])))
-    assert result.success, result
+def test_huge_limits_default_seed():
+    """The default seed (the mid-point of the limits) and the start samples stay finite for
+    limits near the largest double, where upper + lower or upper - lower overflow. solve_all
+    failed with 'seed: expected finite values, got inf' (its starts) though no seed was given."""
+    shifted = directik.Robot.from_modified_dh([(0, 0, 0, 0, "P")], lower=[0.5e308], upper=[1.5e308])
+    np.testing.assert_allclose(shifted.mid_configuration(), [1e308])
+    for joint in ("P", "R"):
+        robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, joint)], lower=[-1e308], upper=[1e308])
+        q = np.array([0.25])
+        sols = directik.solve_all(robot, robot.fk(q), max_starts=4)  # overflow warnings are errors here
+        assert len(sols) >= 1
+        assert np.all(np.isfinite(sols))
+        assert np.any(np.all(np.abs(sols - q) < 1e-6, axis=1))
 
 
 # --- Exit while a solve runs -------------------------------------------------------------------
