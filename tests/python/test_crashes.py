@@ -293,12 +293,16 @@ def test_nesting_at_the_depth_limit(tmp_path):
     one level more is refused by the depth check."""
     # The top-level object is level 1, so the gravity value may hold 63 array levels.
     ok = _model_file(tmp_path, gravity=nested(63))
-    with pytest.raises(directik.InvalidArgumentError, match="gravity: expected"):
-        directik.Robot.from_file(ok)
     (tmp_path / "deep").mkdir()
     deep = _model_file(tmp_path / "deep", gravity=nested(64))
-    with pytest.raises(directik.InvalidArgumentError, match="nesting depth"):
-        directik.Robot.from_file(deep)
+    code = """
+        import sys, directik
+        call = lambda: directik.Robot.from_file(sys.argv[1])
+        """
+    r = raised(code, ok)  # in a child: before linear shape checks, 63 levels took 2^63 steps
+    assert r["type"] == "InvalidArgumentError" and "gravity: expected" in r["message"], r
+    r = raised(code, deep)
+    assert r["type"] == "InvalidArgumentError" and "nesting depth" in r["message"], r
 
 
 @pytest.mark.parametrize("number", ["1e999", "-1e999", "1" + "0" * 400])
