@@ -4,6 +4,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "gil.hpp"
 #include "directik/batch.hpp"
 #include "directik/path.hpp"
 #include "directik/task.hpp"
@@ -69,15 +70,20 @@ class PythonWatch {
 
  private:
   bool check() {
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) return !(failed_ = true);
-    try {
-      report();
-    } catch (py::error_already_set& e) {
-      e.restore();
-      return !(failed_ = true);
-    }
-    return true;
+    bool go_on = true;
+    const bool running = with_gil([this, &go_on] {
+      if (PyErr_CheckSignals() != 0) {
+        go_on = !(failed_ = true);
+        return;
+      }
+      try {
+        report();
+      } catch (py::error_already_set& e) {
+        e.restore();
+        go_on = !(failed_ = true);
+      }
+    });
+    return running && go_on;  // not running: the interpreter is exiting, stop (the thread then parks)
   }
   void report() {
     if (progress_.is_none()) return;
@@ -110,7 +116,7 @@ void bind_batch(py::module_& m) {
         BatchResult r;
         PythonWatch watch(std::move(progress));
         try {
-          py::gil_scoped_release release;
+          ReleasedGil release;
           r = solve_batch(robot, options, T, S, threads, watch.control());
         } catch (const Interrupted&) {
           watch.rethrow_or_report();
@@ -137,7 +143,7 @@ void bind_batch(py::module_& m) {
         PathResult r;
         PythonWatch watch(std::move(progress));
         try {
-          py::gil_scoped_release release;
+          ReleasedGil release;
           r = solve_path(robot, options, T, q0, max_joint_step, watch.control());
         } catch (const Interrupted&) {
           watch.rethrow_or_report();

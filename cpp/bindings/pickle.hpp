@@ -13,11 +13,20 @@
 #include <utility>
 #include <vector>
 
+#include "convert.hpp"
 #include "directik/error.hpp"
 
 namespace directik::bindings {
 
 namespace py = pybind11;
+
+/// An array entry of a pickle state: real numbers of exactly the given shape (-1: any extent);
+/// InvalidArgument naming `what` otherwise (a tampered state must not reach a fixed-size read).
+inline DoubleArray state_array(py::handle value, const char* what, std::initializer_list<py::ssize_t> shape) {
+  DoubleArray a = to_double_array(value, what, "an array");
+  check_shape(what, a, shape);
+  return a;
+}
 
 /// Names of the instance properties (def_readwrite, def_readonly, def_property...) that the
 /// Python class `type` defines itself, in the class dictionary's order; writable_only keeps
