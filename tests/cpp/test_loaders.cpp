@@ -311,5 +311,5 @@ TEST_CASE("model files: nesting depth, number overflow and non-regular files are
   }
   CHECK(contains(message_of([&] { parse_model_file(head + "[0, 0, 1e999]}", "m.json"); }), "m.json: expected valid JSON"));
   CHECK(contains(message_of([] { read_model_file("/dev/zero"); }), "expected a regular file, got '/dev/zero'"));
-  CHECK(contains(message_of([] { load_urdf("/dev/zero", "a", "b"); }), "expected a regular file, got '/dev/zero'"));
+  CHECK(contains(message_of([] { Robot::from_urdf("/dev/zero", "a", "b"); }), "expected a regular file, got '/dev/zero'"));
 }

@@ -126,9 +126,9 @@ TEST_CASE("invalid options and seeds throw InvalidArgument") {
   CHECK_THROWS_AS(solver.solve(Transform::identity(), Eigen::VectorXd::Zero(5)), InvalidArgument);
   o = SolverOptions();
   o.stall_iterations = max_stall_iterations + 1;  // the window it sizes would be unbounded
-  CHECK_THROWS_AS(Solver(model, o), InvalidArgument);
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);
   o.stall_iterations = max_stall_iterations;
-  CHECK_NOTHROW(Solver(model, o));
+  CHECK_NOTHROW(Solver(robot, o));
 }
 
 TEST_CASE("limits near the largest double: finite default seed and restart samples") {
@@ -141,13 +141,13 @@ TEST_CASE("limits near the largest double: finite default seed and restart sampl
   CHECK(shifted.mid_configuration()[0] == doctest::Approx(1e308));
   lo << -1e308;
   hi << 1e308;
-  auto model = std::make_shared<const Robot>(links, lo, hi);
+  auto robot = std::make_shared<const Robot>(links, lo, hi);
   SolverOptions o;
   o.max_restarts = 50;
-  Solver solver(model, o);
+  Solver solver(robot, o);
   Eigen::VectorXd q(1);
   q << 0.25;
-  const SolveResult r = solver.solve(model->fk(q));  // the default seed: 0, the mid-point
+  const SolveResult r = solver.solve(robot->fk(q));  // the default seed: 0, the mid-point
   CHECK(r.success);
   CHECK(std::abs(r.q[0] - 0.25) < 1e-6);
   Transform far = Transform::identity();
