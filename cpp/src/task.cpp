@@ -5,6 +5,7 @@
 #include <limits>
 #include <string>
 
+#include "directik/detail/error_target.hpp"
 #include "directik/error.hpp"
 
 namespace directik {
@@ -98,14 +99,14 @@ Task Task::pointing(const Vector3& p, const Vector3& direction, const Vector3& a
   return t;
 }
 
-detail::ErrorTarget Task::error_target(ErrorFunction function, double c) const {
-  detail::ErrorTarget o{target_, function, c};
-  if (kind_ == Kind::Position || orientation_free_) {
+detail::ErrorTarget detail::error_target(const Task& task, ErrorFunction function, double c) {
+  detail::ErrorTarget o{task.target(), function, c};
+  if (task.kind() == Task::Kind::Position || task.orientation_free()) {
     o.goal = detail::Goal::Position;
-  } else if (kind_ == Kind::Pointing || free_axis_ >= 0) {
+  } else if (task.kind() == Task::Kind::Pointing || task.free_axis() >= 0) {
     o.goal = detail::Goal::Pointing;
-    o.axis = axis_;
-    o.direction = direction_;
+    o.axis = task.axis();
+    o.direction = task.direction();
   }
   return o;
 }

@@ -1,120 +1,19 @@
 #pragma once
 /// @file search.hpp
 /// The direct-search IK solver (source §3.2): an exploration pattern (patterns.hpp), a
-/// decision rule, step control, termination and seeded random restarts. Decides only from
-/// error values of trial points: no Jacobian, no finite differences, no matrix inversion.
+/// decision rule, step control, termination and seeded random restarts, configured by
+/// SolverOptions (solver_options.hpp). Decides only from error values of trial points: no
+/// Jacobian, no finite differences, no matrix inversion.
 
 #include <Eigen/Core>
 #include <atomic>
-#include <cstdint>
 #include <memory>
-#include <random>
 
-#include "directik/detail/search_workspace.hpp"
-#include "directik/kinematics.hpp"
-#include "directik/error_function.hpp"
 #include "directik/robot.hpp"
-#include "directik/patterns.hpp"
+#include "directik/solver_options.hpp"
 #include "directik/task.hpp"
 
 namespace directik {
-
-/// Decision rule choosing the next base point from the trials (source §3.2.3).
-enum class Decision {
-  SteepestDescent,  ///< evaluate every trial, move to the best
-  Opportunistic,    ///< move to the first trial that lowers the error
-  PatternMove,      ///< Hooke & Jeeves (1961): repeat a successful move while it pays
-};
-
-/// The SEARCH step of the exact-coordinate search (Torczon's search/poll framework): a trial
-/// point proposed by a quadratic model of the squared error, accepted only if its error is
-/// lower; when it fails the POLL step (the coordinate sweeps of the pattern) runs. The models
-/// are built from the per-joint closed forms (values, slopes, curvatures along single joints;
-/// detail/error_model.hpp), never from a Jacobian.
-enum class SearchStep {
-  Off,        ///< poll only: exact coordinate sweeps and the decision's move
-  Curvature,  ///< damped Newton step on the model whose Hessian is exact from the closed forms (2n + 1 passes)
-  Secant,     ///< quasi-Newton step: model Hessian from the exact curvatures, BFGS-updated from the slopes (1 pass)
-};
-
-/// What the freedom the task leaves (redundant arms, partial tasks, several solutions) is used for.
-/// With an objective other than First the search goes on from the first configuration within
-/// tolerance: coordinate moves on the set of task-satisfying configurations (each move projected
-/// back onto the task by a short solve from it), kept when the objective improves, the move
-/// halved when none does, until the move falls below 1e-3 or max_time ends.
-enum class Objective {
-  First,           ///< the first configuration within tolerance (default)
-  Distance,        ///< closest to the seed: sqrt(sum_i w_i (q_i - seed_i)^2), continuous joints wrapped
-  Manipulability,  ///< largest sqrt(det(J J^T)) (J computed from the robot to score, never to step)
-  JointCentering,  ///< farthest from the limits: smallest mean ((q_i - mid_i) / half range_i)^2
-};
-
-/// What happens when a start ends at a local minimum or stalls.
-enum class Strategy {
-  Restarts,   ///< a new start drawn uniformly within the limits (default)
-  Annealing,  ///< simulated annealing over the starts' end points: Metropolis acceptance of worse
-              ///< end points at a cooling temperature, next start a shrinking random step away
-};
-
-/// Per-joint scale factors of the step (pattern search).
-enum class JointScaling {
-  Uniform,   ///< the same step on every joint
-  LeverArm,  ///< revolute step ~ 1 / (distance from the joint axis to the flange), so every
-             ///< trial moves the flange about equally; prismatic steps in metres per radian of the mean lever
-};
-
-/// How a solve ended.
-enum class Status {
-  Converged,      ///< position and orientation error within the tolerance
-  LocalMinimum,   ///< impasse: no trial better at the step resolution, on every start tried
-  Stalled,        ///< on every start tried, the error fell too slowly to reach the tolerance within the budget
-  MaxEvaluations, ///< evaluation budget spent
-  MaxIterations,  ///< iteration budget spent
-  TimeLimit,      ///< wall-clock budget spent
-  Interrupted,    ///< stopped through the stop flag (set_stop_flag), e.g. on Ctrl-C
-};
-
-/// Solver options. Defaults were chosen on the peer protocol (see README / benchmarks).
-struct SolverOptions {
-  Pattern pattern = Pattern::ExactCoordinate;   ///< exploration pattern
-  Decision decision = Decision::PatternMove;    ///< decision rule
-  ErrorFunction error_function = ErrorFunction::Squared; ///< error function (ExactCoordinate needs Squared)
-  /// SEARCH step of the exact-coordinate search (the tree patterns are the source's pure polls).
-  SearchStep search_step = SearchStep::Curvature;
-  /// Each start begins with sweeps alone (cheap while they cut the error fast); the SEARCH step
-  /// joins from the first iteration that lowers the error by less than this factor
-  /// (0: from the second iteration on; 1: only once an iteration makes no progress at all).
-  double search_switch = 0.3;
-  /// c of eq. 3.47 (m per rad); <= 0 picks the automatic value auto_c_factor * characteristic
-  /// length (sum of link offsets and the tool offset).
-  double orientation_scale = 0.0;
-  /// Success: every component of p - p_target (m, base frame) and of the rotation vector of
-  /// R_target^T R (rad) strictly below tolerance (within_tolerance in error_function.hpp).
-  double tolerance = 1e-6;
-  double initial_step = 0.25;      ///< first step h (rad; multiplied by the joint scale factor)
-  double contraction = 0.5;        ///< h <- contraction * h after an exploration without improvement (0 < . < 1)
-  double expansion = 1.0;          ///< h <- min(expansion * h, initial_step) after an improvement (>= 1; 1 = off)
-  JointScaling scaling = JointScaling::LeverArm;  ///< per-joint scale factors of the step
-  int max_scale_adaptations = 2;   ///< times the scale factors are recomputed at an impasse before giving up
-  double resolution = 1e-10;       ///< stop (LocalMinimum) when h falls below it (rad / m)
-  /// Exact-coordinate progress test, over the last stall_iterations iterations: restart (Stalled)
-  /// when the error fell by less than stall_factor, or when at the rate observed reaching the
-  /// tolerance would take more evaluations than are left (of max_evaluations, and of max_time at
-  /// Solver::nominal_evaluation_rate) or more iterations than are left. A start converging, even
-  /// slowly, within the budget is never restarted. Counts, not clocks: the same on any machine.
-  int stall_iterations = 8;
-  double stall_factor = 0.999;
-  long max_evaluations = 100000000;  ///< evaluation budget over all starts
-  long max_iterations = 100000000;   ///< iteration budget over all starts
-  double max_time = 0.02;          ///< wall-clock budget (s)
-  int max_restarts = 1000;         ///< new starts allowed after the first (random restarts or annealing moves)
-  Strategy strategy = Strategy::Restarts;  ///< how a new start is chosen
-  double annealing_step = 0.3;     ///< Annealing: largest move, as a fraction of each joint's range
-  double annealing_cooling = 0.8;  ///< Annealing: temperature factor per new start
-  Objective objective = Objective::First;  ///< what the remaining freedom is used for
-  Eigen::VectorXd objective_weights;       ///< Distance: per-joint weights w_i >= 0 (empty: all 1)
-  std::uint64_t rng_seed = 0;      ///< seed of the restart generator (same seed -> same result)
-};
 
 /// Outcome of one solve.
 struct SolveResult {
@@ -145,6 +44,13 @@ class Solver {
   ///         expansion < 1, a tree pattern above its joint count limit, ExactCoordinate without the
   ///         squared error, negative budgets, ...).
   Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options = SolverOptions());
+  /// A copy has its own workspace (allocated here) and starts idle; a moved-from Solver may only
+  /// be assigned to or destroyed.
+  Solver(const Solver& other);
+  Solver(Solver&& other) noexcept;
+  Solver& operator=(const Solver& other);
+  Solver& operator=(Solver&& other) noexcept;
+  ~Solver();
 
   /// Solves for the flange pose target (world frame) from seed (size n, within limits).
   /// @throws InvalidArgument on a wrong-size, non-finite or out-of-limits seed.
@@ -161,15 +67,11 @@ class Solver {
 
   /// A flag another thread may set to end the solve in progress (and later ones) at the next
   /// iteration with Status::Interrupted; nullptr (the default) for none. Not owned.
-  void set_stop_flag(const std::atomic<bool>* flag) { stop_ = flag; }
+  void set_stop_flag(const std::atomic<bool>* flag);
   /// A function the solving thread itself calls every `interval` seconds of a solve (at an
   /// iteration boundary, before the stop flag is read), e.g. to check for Ctrl-C and set the stop
   /// flag; a solve shorter than `interval` never calls it. nullptr (the default) for none.
-  void set_poll(void (*poll)(void* context), void* context, double interval = 0.01) {
-    poll_ = poll;
-    poll_context_ = context;
-    poll_interval_ = interval;
-  }
+  void set_poll(void (*poll)(void* context), void* context, double interval = 0.01);
 
   const SolverOptions& options() const { return options_; }
   const Robot& robot() const { return *robot_; }
@@ -186,30 +88,11 @@ class Solver {
   static constexpr double nominal_evaluation_rate = 1e7;
 
  private:
-  struct Start;
-  Status run_start(Start& st);  ///< search_exact or search_pattern, by the pattern
-  Status search_pattern(Start& st);
-  Status search_exact(Start& st);
-  bool model_step(Start& st);
-  void refine(Start& st, const Eigen::Ref<const Eigen::VectorXd>& seed);
-  double objective_cost(const Eigen::VectorXd& q, const Eigen::Ref<const Eigen::VectorXd>& seed);
-  bool converged(const detail::PointError& e, const Eigen::VectorXd& q, const Start& st) const;
-  void compute_scale(const Eigen::VectorXd& q);
-  Status budget_status(const Start& st) const;
-
+  struct Impl;  ///< the workspace and the search's parts (search.cpp), allocated once here
   std::shared_ptr<const Robot> robot_;
   SolverOptions options_;
   double c_ = 0.2;
-  double length_ = 1.0;
-  detail::SearchWorkspace ws_;
-  Eigen::VectorXd q_, best_q_, best_step_, mid_, weights_, current_q_;
-  Matrix6Xd jacobian_;  ///< Manipulability scoring only
-  std::vector<double> history_;
-  std::mt19937_64 rng_;
-  const std::atomic<bool>* stop_ = nullptr;
-  void (*poll_)(void*) = nullptr;
-  void* poll_context_ = nullptr;
-  double poll_interval_ = 0.01;
+  std::unique_ptr<Impl> impl_;
   /// Set while a solve runs: a second thread gets an error, not a data race. Copies and moves
   /// of a Solver start idle, so Solver stays copyable and movable (std::vector<Solver>).
   struct BusyFlag {

@@ -4,7 +4,7 @@
 /// bounds), a position only, or a position and one pointing axis. Every solver entry point that
 /// takes a target pose also takes a Task; a pose T means Task::pose(T).
 
-#include "directik/detail/error_target.hpp"
+#include "directik/error_function.hpp"
 #include "directik/transform.hpp"
 
 #include <vector>
@@ -40,8 +40,11 @@ class Task {
   const Vector3& axis() const { return axis_; }
   const Vector3& direction() const { return direction_; }
 
-  /// The scalar-error goal the search minimises for this task (error_function.hpp).
-  detail::ErrorTarget error_target(ErrorFunction function, double c) const;
+  /// Pose with exactly one free rotation axis: its index in the target frame (0 x, 1 y, 2 z);
+  /// -1 otherwise.
+  int free_axis() const { return free_axis_; }
+  /// Pose whose three rotation bounds are +inf: the orientation is free.
+  bool orientation_free() const { return orientation_free_; }
   /// Every constrained component of the error of flange pose T strictly below tolerance plus
   /// its bound. Pose without bounds: p - p_target (base frame) and the rotation vector of
   /// R_target^T R (within_tolerance); with bounds: both in the target frame, and with a free

@@ -7,6 +7,7 @@
 
 #include "directik/error_function.hpp"
 #include "directik/robot.hpp"
+#include "directik/task.hpp"
 
 namespace directik {
 
@@ -71,6 +72,9 @@ struct JointErrorTerms {
   /// minimises the squared error E_p^2 + weight * rotation_sq exactly (weight = c^2 / 2).
   double best_value(double weight, double current, double lower, double upper, bool continuous) const;
 };
+
+/// The scalar-error goal the search minimises for task, with the error function and its scale c.
+ErrorTarget error_target(const Task& task, ErrorFunction function, double c);
 
 /// Wraps an angle to (-pi, pi].
 double wrap_angle(double a);
