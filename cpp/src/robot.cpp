@@ -6,6 +6,8 @@
 #include <limits>
 #include <sstream>
 
+#include "directik/detail/dynamics_kernels.hpp"
+#include "directik/detail/link_form.hpp"
 #include "directik/error.hpp"
 
 namespace directik {
@@ -96,6 +98,12 @@ void throw_missing_inertias(const Robot& robot) {
 }
 
 }  // namespace detail
+
+Robot::Robot(const Robot& other) = default;
+Robot::Robot(Robot&& other) noexcept = default;
+Robot& Robot::operator=(const Robot& other) = default;
+Robot& Robot::operator=(Robot&& other) noexcept = default;
+Robot::~Robot() = default;
 
 Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
              Transform tool, Vector3 gravity, std::optional<std::vector<Inertia>> inertias, std::string name)

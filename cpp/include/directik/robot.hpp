@@ -11,7 +11,6 @@
 #include <utility>
 #include <vector>
 
-#include "directik/detail/link_form.hpp"
 #include "directik/transform.hpp"
 
 namespace directik {
@@ -53,6 +52,10 @@ std::string inertia_problem(const Inertia& inertia);
 }  // namespace detail
 
 struct DynamicsWorkspace;
+namespace detail {
+struct LinkForm;     // the cached DH form of a link (internal)
+struct RobotAccess;  // the kernels' access to it (internal)
+}  // namespace detail
 struct DHRow;
 
 /// A serial robot: immutable, shareable across threads (the one robot representation; Python
@@ -80,6 +83,11 @@ class Robot {
         Transform base = Transform::identity(), Transform tool = Transform::identity(),
         Vector3 gravity = Vector3(0.0, 0.0, -9.81),
         std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+  Robot(const Robot& other);
+  Robot(Robot&& other) noexcept;
+  Robot& operator=(const Robot& other);
+  Robot& operator=(Robot&& other) noexcept;
+  ~Robot();
 
   // Loaders: the names of Python's Robot.from_* (dh.cpp, urdf.cpp, model_file.cpp). Each
   // throws InvalidArgument with the reason (malformed table or file, missing link, ...).
@@ -222,10 +230,5 @@ class Robot {
   bool base_identity_ = false, tool_identity_ = false;
 };
 
-namespace detail {
-/// Throws MissingData for a robot without usable inertias: "robot 'x' has no link inertias ..."
-/// or, when they were unusable, "robot 'x' has no usable link inertias ...: <inertia_problem()>".
-[[noreturn]] void throw_missing_inertias(const Robot& robot);
-}  // namespace detail
 
 }  // namespace directik

@@ -10,6 +10,9 @@
 namespace directik {
 
 namespace detail {
+/// Throws MissingData for a robot without usable inertias: "robot 'x' has no link inertias ..."
+/// or, when they were unusable, "robot 'x' has no usable link inertias ...: <inertia_problem()>".
+[[noreturn]] void throw_missing_inertias(const Robot& robot);
 /// Throws MissingData unless the robot has inertias, InvalidArgument unless ws fits the robot.
 void check_dynamics(const Robot& robot, const DynamicsWorkspace& ws);
 /// RNEA core without validation. qd / qdd may be null (= zero); gravity on or off.

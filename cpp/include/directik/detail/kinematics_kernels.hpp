@@ -8,6 +8,7 @@
 #include <cmath>
 #include <vector>
 
+#include "directik/detail/link_form.hpp"
 #include "directik/robot.hpp"
 
 namespace directik {
