@@ -3,6 +3,7 @@ over uniform random targets per robot, with no clock in the loop (max_time = inf
 builds can be compared exactly on a noisy machine.
 
     PYTHONPATH=build/<dir>/site python3 benchmarks/search_counts.py [--count 300] [--eps 1e-5,1e-12]
+    PYTHONPATH=build/<dir>/site python3 benchmarks/search_counts.py --search-steps   # iterations per SEARCH step
 
 Same targets for every build (seeded); differences in the counts are differences in the search.
 """
@@ -22,7 +23,12 @@ def main() -> None:
     p.add_argument("--count", type=int, default=300)
     p.add_argument("--eps", default="1e-5,1e-12")
     p.add_argument("--robots", default=",".join(ROBOTS))
+    p.add_argument("--search-steps", action="store_true",
+                   help="instead: median iterations and evaluations per SEARCH step (curvature, secant, off)")
     args = p.parse_args()
+    if args.search_steps:
+        search_steps(args)
+        return
     print("| robot | eps | success | evaluations | restarts |\n|---|---|---|---|---|")
     for name in args.robots.split(","):
         robot = directik.robots.load(name)
@@ -35,6 +41,24 @@ def main() -> None:
                                      max_evaluations=2_000_000)
             print(f"| {name} | {eps:g} | {100 * b.success.mean():.1f}% | {int(b.evaluations.sum())} | "
                   f"{int(b.restarts.sum())} |")
+
+
+def search_steps(args: argparse.Namespace) -> None:
+    """What the SEARCH step buys: median iterations and evaluations per step kind, same targets."""
+    print("| robot | eps | search_step | success | median iterations | median evaluations |\n|---|---|---|---|---|---|")
+    for name in args.robots.split(","):
+        robot = directik.robots.load(name)
+        rng = np.random.default_rng(5)
+        lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
+        hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
+        targets = robot.fk(rng.uniform(lo, hi, size=(args.count, robot.dof)))
+        for eps in (float(e) for e in args.eps.split(",")):
+            for step in ("curvature", "secant", "off"):
+                solver = directik.Solver(robot, tolerance=eps, max_time=float("inf"), max_evaluations=2_000_000,
+                                         search_step=step)
+                res = [solver.solve(T) for T in targets]
+                print(f"| {name} | {eps:g} | {step} | {100 * np.mean([r.success for r in res]):.1f}% | "
+                      f"{np.median([r.iterations for r in res]):g} | {np.median([r.evaluations for r in res]):g} |")
 
 
 if __name__ == "__main__":
