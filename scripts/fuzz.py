@@ -250,6 +250,14 @@ def _pickle_seeds():
 
 def generate(kind: str, n: int, seed: int) -> list[dict]:
     """The cases of one kind: ``n`` dicts, each from ``seed`` and its index alone."""
+    import warnings
+
+    with warnings.catch_warnings():  # making garbage (complex -> float casts, overflows) is the point here
+        warnings.simplefilter("ignore")
+        return _generate(kind, n, seed)
+
+
+def _generate(kind: str, n: int, seed: int) -> list[dict]:
     cases = []
     if kind == "urdf":
         sources = [(DATA / "urdf" / "panda.urdf", ("panda_link0", "panda_link8")),

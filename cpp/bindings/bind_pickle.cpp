@@ -27,18 +27,6 @@ py::class_<T, Options...> registered_class() {
   return py::reinterpret_borrow<py::class_<T, Options...>>(py::type::of<T>());
 }
 
-py::tuple check_tuple(const py::object& state, std::size_t size, const char* what) {
-  if (!py::isinstance<py::tuple>(state)) {
-    throw py::type_error(std::string(what) + " pickle state: expected a tuple, got " +
-                         std::string(py::str(py::type::handle_of(state).attr("__name__"))));
-  }
-  auto t = py::reinterpret_borrow<py::tuple>(state);
-  if (t.size() != size) {
-    throw InvalidArgument(std::string(what) + " pickle state: expected " + std::to_string(size) + " entries, got " +
-                          std::to_string(t.size()));
-  }
-  return t;
-}
 
 py::tuple link_state(const Link& l) { return py::make_tuple(to_array(l.fixed), l.type, l.joint_name); }
 
@@ -66,16 +54,16 @@ Inertia inertia_from_state(const py::object& state) {
 void bind_pickle(py::module_& m) {
   (void)m;
   registered_class<Link>().def(py::pickle([](const Link& l) { return link_state(l); },
-                                          [](const py::object& t) { return link_from_state(t); }));
+                                          typed_state("Link", [](const py::object& t) { return link_from_state(t); })));
   registered_class<Inertia>().def(py::pickle([](const Inertia& I) { return inertia_state(I); },
-                                             [](const py::object& t) { return inertia_from_state(t); }));
+                                             typed_state("Inertia", [](const py::object& t) { return inertia_from_state(t); })));
   registered_class<DHRow>().def(py::pickle(
       [](const DHRow& r) { return py::make_tuple(r.a, r.alpha, r.d, r.theta_offset, r.type); },
-      [](const py::object& state) {
+      typed_state("DHRow", [](const py::object& state) {
         py::tuple t = check_tuple(state, 5, "DHRow");
         return DHRow{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<double>(), t[3].cast<double>(),
                      t[4].cast<JointType>()};
-      }));
+      })));
 
   // State: (version, (links, lower, upper, base, tool, gravity, inertias or None, name), __dict__).
   // The instance dict carries attributes of Python subclasses (directik.Robot and users' own).
@@ -99,7 +87,7 @@ void bind_pickle(py::module_& m) {
         if (py::hasattr(self, "__dict__")) extra = self.attr("__dict__");
         return py::make_tuple(kModelStateVersion, core, extra);
       },
-      [](const py::object& state) {
+      typed_state("Robot", [](const py::object& state) {
         py::tuple t = check_tuple(state, 3, "Robot");
         const int version = t[0].cast<int>();
         if (version != kModelStateVersion) {
@@ -126,7 +114,7 @@ void bind_pickle(py::module_& m) {
                                              std::move(inertias),
                                              c[7].cast<std::string>());
         return std::make_pair(std::move(robot), t[2].cast<py::dict>());
-      }));
+      })));
 
   // Every def_readwrite field, whatever bind_search.cpp binds now or later.
   registered_class<SolverOptions>().def(readwrite_pickle<SolverOptions>("SolverOptions"));

@@ -211,8 +211,8 @@ void bind_search(py::module_& m) {
             return py::make_tuple(t.kind(), to_array(t.target()), Eigen::VectorXd(t.bounds()),
                                   Eigen::Vector3d(t.direction()), Eigen::Vector3d(t.axis()));
           },
-          [](const py::tuple& st) {
-            if (st.size() != 5) throw InvalidArgument("Task pickle state: expected 5 items, got " + std::to_string(st.size()));
+          typed_state("Task", [](const py::object& state) {
+            const py::tuple st = check_tuple(state, 5, "Task");
             const auto kind = st[0].cast<Task::Kind>();
             const Transform T = to_transform(state_array(st[1], "Task.target", {4, 4}), "Task.target");
             if (kind == Task::Kind::Position) return Task::position(T.p);
@@ -221,7 +221,7 @@ void bind_search(py::module_& m) {
                                     to_vector(state_array(st[4], "Task.axis", {3}), 3, "Task.axis"));
             }
             return Task::pose(T, Eigen::Map<const Vector6>(state_array(st[2], "Task.bounds", {6}).data()));
-          }))
+          })))
       .def("__repr__", [](const Task& t) {
         const char* k = t.kind() == Task::Kind::Pose ? "pose" : t.kind() == Task::Kind::Position ? "position" : "pointing";
         char buf[200];

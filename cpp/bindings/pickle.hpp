@@ -60,6 +60,34 @@ inline py::dict state_dict(const py::object& state, const char* what) {
   return py::reinterpret_borrow<py::dict>(state);
 }
 
+/// The tuple a __setstate__ received, of exactly `size` entries (TypeError / InvalidArgument otherwise).
+inline py::tuple check_tuple(const py::object& state, std::size_t size, const char* what) {
+  if (!py::isinstance<py::tuple>(state)) {
+    throw py::type_error(std::string(what) + " pickle state: expected a tuple, got " +
+                         std::string(py::str(py::type::handle_of(state).attr("__name__"))));
+  }
+  auto t = py::reinterpret_borrow<py::tuple>(state);
+  if (t.size() != size) {
+    throw InvalidArgument(std::string(what) + " pickle state: expected " + std::to_string(size) + " entries, got " +
+                          std::to_string(t.size()));
+  }
+  return t;
+}
+
+/// A __setstate__ body whose state entries of the wrong type (pybind11's cast_error: a bare
+/// RuntimeError naming neither the class nor the entry) raise InvalidArgument naming the class.
+template <typename F>
+auto typed_state(const char* what, F body) {
+  return [what, body](const py::object& state) {
+    try {
+      return body(state);
+    } catch (const py::cast_error& e) {
+      throw InvalidArgument(std::string(what) + " pickle state: expected the state directik wrote, got an entry of " +
+                            "the wrong type (" + e.what() + ")");
+    }
+  };
+}
+
 /// py::pickle for a default-constructible struct whose fields are all bound with
 /// def_readwrite: the state is {name: value} over the writable properties; unpickling starts
 /// from a default-constructed T and sets each name (a name the class does not bind raises
@@ -68,7 +96,7 @@ template <typename T>
 auto readwrite_pickle(const char* what) {
   return py::pickle(
       [](const py::object& self) { return py::object(property_state(self, py::type::of<T>(), true)); },
-      [what](const py::object& state_obj) {
+      typed_state(what, [what](const py::object& state_obj) {
         py::dict state = state_dict(state_obj, what);
         py::object type = py::type::of<T>();
         const std::vector<std::string> known = bound_properties(type, true);
@@ -84,7 +112,7 @@ auto readwrite_pickle(const char* what) {
           out.attr(name.c_str()) = item.second;
         }
         return out.cast<T>();
-      });
+      }));
 }
 
 /// Setters of a record bound read-only: name -> function storing a Python value in the field.
@@ -103,7 +131,7 @@ std::pair<const std::string, std::function<void(C&, py::handle)>> field_setter(c
 template <typename C>
 auto readonly_pickle(const char* what, const FieldSetters<C>& setters) {
   return py::pickle([](const py::object& self) { return py::object(property_state(self, py::type::of<C>(), false)); },
-                    [what, setters](const py::object& state_obj) {
+                    typed_state(what, [what, setters](const py::object& state_obj) {
                       py::dict state = state_dict(state_obj, what);
                       C out;
                       for (auto item : state) {
@@ -116,7 +144,7 @@ auto readonly_pickle(const char* what, const FieldSetters<C>& setters) {
                         it->second(out, item.second);
                       }
                       return out;
-                    });
+                    }));
 }
 
 }  // namespace directik::bindings
