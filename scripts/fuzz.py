@@ -222,11 +222,15 @@ def _mutate_state(state, rng: random.Random, np):
             target = state
             for k in path:
                 target = target[k]
+            value = _interesting_state(rng, np)
             if isinstance(target, np.ndarray) and target.size and rng.random() < 0.5:
-                value = rng.choice([target.ravel()[: rng.randrange(target.size)], target.astype(np.float32),
-                                    target.astype(complex), np.repeat(target, 2), target.T.copy(), target * 1e308])
-            else:
-                value = _interesting_state(rng, np)
+                variants = [lambda: target.ravel()[: rng.randrange(target.size)], lambda: target.astype(np.float32),
+                            lambda: target.astype(complex), lambda: np.repeat(target, 2), lambda: target.T.copy(),
+                            lambda: target * 1e308]
+                try:
+                    value = rng.choice(variants)()
+                except (TypeError, ValueError):  # a variant this dtype has no meaning for (strings)
+                    pass
             state = _replace(state, path, value)
     return state
 
