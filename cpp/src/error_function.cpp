@@ -2,6 +2,7 @@
 #include "directik/detail/error_target.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "directik/kinematics.hpp"
 
@@ -184,6 +185,25 @@ void detail::JointErrorTerms::slope_curvature(double theta, double weight, doubl
   }
 }
 
+namespace {
+
+/// Of the representatives best + 2 pi k of an angle inside [lower, upper], the one nearest
+/// `current` (a range wider than one turn must not send the joint a turn away); nullopt when no
+/// representative lies within the limits.
+std::optional<double> representative_within(double best, double current, double lower, double upper) {
+  constexpr double two_pi = 2.0 * M_PI;
+  const double near = best + two_pi * std::round((current - best) / two_pi);
+  const auto inside = [&](double t) { return t >= lower && t <= upper; };
+  if (inside(near)) return near;
+  const double lo_rep = near - two_pi, hi_rep = near + two_pi;
+  if (inside(lo_rep) && inside(hi_rep)) return (current - lo_rep) <= (hi_rep - current) ? lo_rep : hi_rep;
+  if (inside(lo_rep)) return lo_rep;
+  if (inside(hi_rep)) return hi_rep;
+  return std::nullopt;
+}
+
+}  // namespace
+
 double detail::JointErrorTerms::best_value(double weight, double current, double lower, double upper, bool continuous) const {
   if (type == JointType::Prismatic) {
     double d = -0.5 * pc;  // minimiser of |w|^2 + pc d + d^2
@@ -193,21 +213,7 @@ double detail::JointErrorTerms::best_value(double weight, double current, double
   if (kc == 0.0 && ks == 0.0) return current;
   const double best = std::atan2(-ks, -kc);
   if (continuous) return detail::wrap_angle(best);  // atan2(-0.0, x < 0) is -pi, outside (-pi, pi]
-  constexpr double two_pi = 2.0 * M_PI;
-  // Of the minimiser's representatives best + 2 pi k inside the limits, take the one nearest
-  // the current value: a range wider than one turn must not send the joint a turn away.
-  const double near = best + two_pi * std::round((current - best) / two_pi);
-  double t = near;
-  if (t < lower || t > upper) {
-    const double lo_rep = near - two_pi, hi_rep = near + two_pi;
-    const bool lo_ok = lo_rep >= lower && lo_rep <= upper, hi_ok = hi_rep >= lower && hi_rep <= upper;
-    if (lo_ok && hi_ok) {
-      t = (current - lo_rep) <= (hi_rep - current) ? lo_rep : hi_rep;
-    } else {
-      t = lo_ok ? lo_rep : hi_rep;
-    }
-  }
-  if (t >= lower && t <= upper) return t;
+  if (const std::optional<double> t = representative_within(best, current, lower, upper)) return *t;
   // The sinusoid has one minimum per turn, so on an arc without it the minimum is an end.
   const double fl = kc * std::cos(lower) + ks * std::sin(lower);
   const double fu = kc * std::cos(upper) + ks * std::sin(upper);
