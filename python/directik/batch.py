@@ -149,7 +149,7 @@ def solve_batch(
     threads : int, optional
         Worker threads; default all cores (at most 4 per core and one per target are started).
     progress : bool
-        Show a tqdm progress bar (only if tqdm is installed: ``pip install directik[progress]``),
+        Show a tqdm progress bar (needs tqdm: ``pip install tqdm``, or the ``progress`` extra),
         advanced as targets finish, solving in chunks of `chunk_size`.
     **options
         Solver options, as for `directik.Solver`.
@@ -168,31 +168,43 @@ def solve_batch(
     require_robot(robot, "solve_batch")
     T = _targets(targets)
     opts = make_options(**options)
-    nthreads = 0 if threads is None else int(threads)
-    if threads is not None and nthreads < 1:
-        raise InvalidArgumentError(f"threads: expected >= 1 or None, got {threads!r}")
+    nthreads = _thread_count(threads)
     if chunk_size < 1:
         raise InvalidArgumentError(f"chunk_size: expected >= 1, got {chunk_size!r}")
     S = None if seeds is None else _floats(seeds, "seeds")
     bar = progress_bar(len(T), "target") if progress else None
-    parts = []
-    step = chunk_size if progress else len(T)
+    update = None if bar is None else bar.update
     try:
-        for start in range(0, max(len(T), 1), max(step, 1)):
-            stop = min(start + step, len(T))
-            if S is not None and S.ndim == 2 and S.shape[0] == len(T):
-                seed_part = S[start:stop]
-            else:
-                seed_part = S  # wrong shapes are reported by the core with the full shape
-            update = None if bar is None else bar.update
-            parts.append(_core.solve_batch(robot, opts, T[start:stop], seed_part, nthreads, update))
-            if stop >= len(T):
-                break
+        parts = [_core.solve_batch(robot, opts, T[start:stop], _seed_rows(S, len(T), start, stop), nthreads, update)
+                 for start, stop in _chunks(len(T), chunk_size if progress else len(T))]
     finally:
         if bar is not None:
             bar.close()
     merged = {k: np.concatenate([p[k] for p in parts]) for k in parts[0] if k != "threads"}
     return BatchResult(threads=max(p["threads"] for p in parts), **merged)
+
+
+def _thread_count(threads: Optional[int]) -> int:
+    """0 (the core's default: all cores) for None, else a count >= 1."""
+    if threads is None:
+        return 0
+    if int(threads) < 1:
+        raise InvalidArgumentError(f"threads: expected >= 1 or None, got {threads!r}")
+    return int(threads)
+
+
+def _chunks(count: int, step: int):
+    """(start, stop) of consecutive chunks of at most `step` items; one empty chunk for none."""
+    step = max(step, 1)
+    return [(start, min(start + step, count)) for start in range(0, max(count, 1), step)]
+
+
+def _seed_rows(S: Optional[np.ndarray], count: int, start: int, stop: int) -> Optional[np.ndarray]:
+    """The seeds of targets start..stop; seeds of a wrong shape go whole to the core, which
+    reports them with their full shape."""
+    if S is not None and S.ndim == 2 and S.shape[0] == count:
+        return S[start:stop]
+    return S
 
 
 def solve_path(

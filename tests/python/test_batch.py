@@ -258,8 +258,9 @@ def test_results_have_short_reprs(puma):
 
 def test_solve_path_seed_defaults_to_the_mid_point(puma):
     T = puma.fk(np.tile(puma.mid_configuration() + 0.05, (3, 1)))
-    default = directik.solve_path(puma, T, max_restarts=0)
-    explicit = directik.solve_path(puma, T, puma.mid_configuration(), max_restarts=0)
+    bounded = dict(max_restarts=0, max_time=float("inf"), max_evaluations=200_000)  # no clock: same on a loaded machine
+    default = directik.solve_path(puma, T, **bounded)
+    explicit = directik.solve_path(puma, T, puma.mid_configuration(), **bounded)
     np.testing.assert_array_equal(default.q, explicit.q)
     # the first point's step is measured from the mid-point: the seed really was used
     assert default.joint_step[0] == pytest.approx(np.max(np.abs(default.q[0] - puma.mid_configuration())), abs=1e-12)
