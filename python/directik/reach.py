@@ -416,16 +416,7 @@ def reachability_map(
         On Ctrl-C (local: within one solve per thread; cluster: pending tasks are cancelled).
     """
     require_robot(robot, "reachability_map")
-    try:
-        res = float(resolution)
-    except (TypeError, ValueError) as exc:
-        raise InvalidArgumentError(f"resolution: expected a number, got {resolution!r}") from exc
-    if not (res > 0.0 and math.isfinite(res)):
-        raise InvalidArgumentError(f"resolution: expected a finite value > 0 m, got {resolution!r}")
-    if int(chunk_size) != chunk_size or chunk_size < 1:
-        raise InvalidArgumentError(f"chunk_size: expected an integer >= 1, got {chunk_size!r}")
-    if threads is not None and (int(threads) != threads or threads < 1):
-        raise InvalidArgumentError(f"threads: expected an integer >= 1 or None, got {threads!r}")
+    res = _check_map_arguments(resolution, chunk_size, threads)
     rotations = orientation_frames(orientations)
     K = len(rotations)
     options_used = dict(MAP_SOLVE_OPTIONS, **solve_options)
@@ -439,12 +430,11 @@ def reachability_map(
     per_chunk = max(1, int(chunk_size) // K)
     chunks = [todo[i:i + per_chunk] for i in range(0, len(todo), per_chunk)]
     bar = progress_bar(len(todo) * K, "pose") if progress else None
-    bits = [None] * len(chunks)
     try:
         if client is None:
             update = None if bar is None else bar.update
-            for c, idx in enumerate(chunks):
-                bits[c] = _solve_chunk(robot, centers[idx], rotations, opts, 0 if threads is None else threads, update)
+            bits = [_solve_chunk(robot, centers[idx], rotations, opts, 0 if threads is None else threads, update)
+                    for idx in chunks]
         else:
             bits = _map_on_cluster(client, robot, centers, rotations, opts, chunks, bar)
     finally:
@@ -458,6 +448,21 @@ def reachability_map(
     json_options = {k: _json_value(getattr(opts, k)) for k in options_used}
     return ReachabilityMap(reachable.reshape(tuple(shape) + (K,)), solved.reshape(shape), np.asarray(origin, float), res,
                            rotations, robot.name, json_options)
+
+
+def _check_map_arguments(resolution: Any, chunk_size: Any, threads: Any) -> float:
+    """The voxel edge as a float, after checking the arguments that are not solver options."""
+    try:
+        res = float(resolution)
+    except (TypeError, ValueError) as exc:
+        raise InvalidArgumentError(f"resolution: expected a number, got {resolution!r}") from exc
+    if not (res > 0.0 and math.isfinite(res)):
+        raise InvalidArgumentError(f"resolution: expected a finite value > 0 m, got {resolution!r}")
+    if int(chunk_size) != chunk_size or chunk_size < 1:
+        raise InvalidArgumentError(f"chunk_size: expected an integer >= 1, got {chunk_size!r}")
+    if threads is not None and (int(threads) != threads or threads < 1):
+        raise InvalidArgumentError(f"threads: expected an integer >= 1 or None, got {threads!r}")
+    return res
 
 
 def _map_on_cluster(client, robot, centers, rotations, opts, chunks, bar):
