@@ -124,9 +124,9 @@ JointType joint_type(const json& v, const std::string& where) {
 
 namespace {
 
-ModelFile parse(const std::string& json_text, const std::string& source) {
-  // The depth is bounded while parsing, so that no recursive walk (the checks here, dump() in
-  // messages) can exhaust the stack.
+// Step 1: the JSON document, its nesting depth bounded while parsing so that no recursive walk
+// (the checks here, dump() in messages) can exhaust the stack; a JSON object at top level.
+json parse_json(const std::string& json_text, const std::string& source) {
   const json::parser_callback_t bounded = [&source](int depth, json::parse_event_t event, json&) {
     const bool opens = event == json::parse_event_t::object_start || event == json::parse_event_t::array_start;
     if (opens && depth >= max_model_file_depth) {  // depth counts the enclosing objects and arrays
@@ -144,81 +144,121 @@ ModelFile parse(const std::string& json_text, const std::string& source) {
   if (!data.is_object()) {
     throw InvalidArgument(source + ": expected a JSON object at top level, got " + data.type_name());
   }
-  ModelFile out;
+  return data;
+}
+
+// "convention": absent keeps the ModelFile default.
+void parse_convention(const json& data, const std::string& source, ModelFile& out) {
   const json& convention = optional_key(data, "convention");
-  if (!convention.is_null()) {
-    const std::string c = convention.is_string() ? convention.get<std::string>() : std::string();
-    if (c == "craig_modified_dh" || c == "modified") {
-      out.convention = DHConvention::Modified;
-    } else if (c == "standard_dh" || c == "standard") {
-      out.convention = DHConvention::Standard;
-    } else {
-      throw InvalidArgument(source +
-                            " 'convention': expected one of ['craig_modified_dh', 'modified', 'standard', "
-                            "'standard_dh'], got " + dump(convention));
-    }
+  if (convention.is_null()) return;
+  const std::string c = convention.is_string() ? convention.get<std::string>() : std::string();
+  if (c == "craig_modified_dh" || c == "modified") {
+    out.convention = DHConvention::Modified;
+  } else if (c == "standard_dh" || c == "standard") {
+    out.convention = DHConvention::Standard;
+  } else {
+    throw InvalidArgument(source +
+                          " 'convention': expected one of ['craig_modified_dh', 'modified', 'standard', "
+                          "'standard_dh'], got " + dump(convention));
   }
+}
+
+// One "dh" row: a, alpha, d, theta_offset (finite numbers) and an optional joint type.
+DHRow parse_dh_row(const json& entry, const std::string& where) {
+  DHRow row;
+  double* fields[] = {&row.a, &row.alpha, &row.d, &row.theta_offset};
+  const char* keys[] = {"a", "alpha", "d", "theta_offset"};
+  json values = json::array();
+  for (const char* key : keys) values.push_back(require(entry, key, where));
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!is_number(values[k]) || !std::isfinite(values[k].get<double>())) {
+      throw InvalidArgument(where + ": expected finite numbers for a, alpha, d, theta_offset, got " + dump(values));
+    }
+    *fields[k] = values[k].get<double>();
+  }
+  const json& type = optional_key(entry, "type");
+  row.type = type.is_null() ? JointType::Revolute : joint_type(type, where + " 'type'");
+  return row;
+}
+
+// "dh": a non-empty list of rows (required).
+void parse_dh(const json& data, const std::string& source, ModelFile& out) {
   const json& dh = require(data, "dh", source);
   if (!dh.is_array() || dh.empty()) {
     throw InvalidArgument(source + " 'dh': expected a non-empty list of rows, got " + dump(dh));
   }
   for (std::size_t i = 0; i < dh.size(); ++i) {
-    const std::string where = source + " dh[" + std::to_string(i) + "]";
-    DHRow row;
-    double* fields[] = {&row.a, &row.alpha, &row.d, &row.theta_offset};
-    const char* keys[] = {"a", "alpha", "d", "theta_offset"};
-    json values = json::array();
-    for (int k = 0; k < 4; ++k) values.push_back(require(dh[i], keys[k], where));
-    for (int k = 0; k < 4; ++k) {
-      if (!is_number(values[static_cast<std::size_t>(k)]) ||
-          !std::isfinite(values[static_cast<std::size_t>(k)].get<double>())) {
-        throw InvalidArgument(where + ": expected finite numbers for a, alpha, d, theta_offset, got " + dump(values));
-      }
-      *fields[k] = values[static_cast<std::size_t>(k)].get<double>();
-    }
-    const json& type = optional_key(dh[i], "type");
-    row.type = type.is_null() ? JointType::Revolute : joint_type(type, where + " 'type'");
-    out.rows.push_back(row);
+    out.rows.push_back(parse_dh_row(dh[i], source + " dh[" + std::to_string(i) + "]"));
   }
-  const std::size_t n = out.rows.size();
+}
+
+// "joint_limits": {"lower": [n], "upper": [n]}, optional.
+void parse_limits(const json& data, const std::string& source, ModelFile& out) {
   const json& limits = optional_key(data, "joint_limits");
-  if (!limits.is_null()) {
-    const std::string where = source + " 'joint_limits'";
-    const auto lo = numbers(require(limits, "lower", where), {n}, source + " joint_limits.lower");
-    const auto hi = numbers(require(limits, "upper", where), {n}, source + " joint_limits.upper");
-    out.lower = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<long>(n));
-    out.upper = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<long>(n));
-  }
+  if (limits.is_null()) return;
+  const std::size_t n = out.rows.size();
+  const std::string where = source + " 'joint_limits'";
+  const auto lo = numbers(require(limits, "lower", where), {n}, source + " joint_limits.lower");
+  const auto hi = numbers(require(limits, "upper", where), {n}, source + " joint_limits.upper");
+  out.lower = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<long>(n));
+  out.upper = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<long>(n));
+}
+
+// "base_transform", "tool_transform" (4x4) and "gravity" (3), each optional.
+void parse_frames(const json& data, const std::string& source, ModelFile& out) {
   if (data.contains("base_transform")) out.base = matrix4(data["base_transform"], source + " base_transform");
   if (data.contains("tool_transform")) out.tool = matrix4(data["tool_transform"], source + " tool_transform");
   if (data.contains("gravity")) out.gravity = vector3(data["gravity"], source + " gravity");
+}
+
+// One "inertial" entry: mass, com (3) and inertia_com (3x3).
+Inertia parse_inertia(const json& entry, const std::string& where) {
+  Inertia I;
+  I.mass = numbers(require(entry, "mass", where), {}, where + ".mass")[0];
+  I.com = vector3(require(entry, "com", where), where + ".com");
+  const auto m = numbers(require(entry, "inertia_com", where), {3, 3}, where + ".inertia_com");
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) I.inertia_com(r, c) = m[static_cast<std::size_t>(3 * r + c)];
+  return I;
+}
+
+// "inertial": one entry per row, optional.
+void parse_inertias(const json& data, const std::string& source, ModelFile& out) {
   const json& inertial = optional_key(data, "inertial");
-  if (!inertial.is_null()) {
-    if (!inertial.is_array() || inertial.size() != n) {
-      throw InvalidArgument(source + " 'inertial': expected a list of " + std::to_string(n) + " entries, got " +
-                            (inertial.is_array() ? std::to_string(inertial.size()) : inertial.type_name()));
-    }
-    out.inertias.emplace();
-    for (std::size_t i = 0; i < n; ++i) {
-      const std::string where = source + " inertial[" + std::to_string(i) + "]";
-      Inertia I;
-      I.mass = numbers(require(inertial[i], "mass", where), {}, where + ".mass")[0];
-      I.com = vector3(require(inertial[i], "com", where), where + ".com");
-      const auto m = numbers(require(inertial[i], "inertia_com", where), {3, 3}, where + ".inertia_com");
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) I.inertia_com(r, c) = m[static_cast<std::size_t>(3 * r + c)];
-      out.inertias->push_back(I);
-    }
+  if (inertial.is_null()) return;
+  const std::size_t n = out.rows.size();
+  if (!inertial.is_array() || inertial.size() != n) {
+    throw InvalidArgument(source + " 'inertial': expected a list of " + std::to_string(n) + " entries, got " +
+                          (inertial.is_array() ? std::to_string(inertial.size()) : inertial.type_name()));
   }
+  out.inertias.emplace();
+  for (std::size_t i = 0; i < n; ++i) {
+    out.inertias->push_back(parse_inertia(inertial[i], source + " inertial[" + std::to_string(i) + "]"));
+  }
+}
+
+// The display name: "key", else "name" (the first non-empty string of the two), optional.
+void parse_name(const json& data, const std::string& source, ModelFile& out) {
   for (const char* key : {"key", "name"}) {
     const json& v = optional_key(data, key);
     if (v.is_null()) continue;
     if (!v.is_string()) throw InvalidArgument(source + " '" + key + "': expected a string, got " + dump(v));
     if (!v.get<std::string>().empty()) {
       out.name = v.get<std::string>();
-      break;
+      return;
     }
   }
+}
+
+ModelFile parse(const std::string& json_text, const std::string& source) {
+  const json data = parse_json(json_text, source);
+  ModelFile out;
+  parse_convention(data, source, out);
+  parse_dh(data, source, out);
+  parse_limits(data, source, out);
+  parse_frames(data, source, out);
+  parse_inertias(data, source, out);
+  parse_name(data, source, out);
   return out;
 }
 

@@ -250,11 +250,10 @@ std::string list_names(const std::map<std::string, const XMLElement*>& links) {
   return out + "]";
 }
 
-Robot load_chain(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                 std::vector<std::string>* warnings) {
-  const Source src = read_source(path_or_xml);
+// Step 1: the document, parsed and checked: no DTD, well-formed XML, no xacro, a <robot> root,
+// UTF-8 names. Returns the <robot> element (owned by doc).
+const XMLElement* parse_document(const Source& src, tinyxml2::XMLDocument& doc) {
   refuse_dtd(src);
-  tinyxml2::XMLDocument doc;
   if (doc.Parse(src.text.data(), src.text.size()) != tinyxml2::XML_SUCCESS) {
     throw InvalidArgument(src.where + ": expected well-formed XML, got a parse error: " + doc.ErrorStr());
   }
@@ -265,9 +264,15 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
   if (std::strcmp(root->Name(), "robot") != 0) {
     throw InvalidArgument(src.where + ": expected root element <robot>, got <" + root->Name() + ">");
   }
-
   check_utf8_names(src, root);
-  std::map<std::string, const XMLElement*> links;
+  return root;
+}
+
+using LinkMap = std::map<std::string, const XMLElement*>;
+
+// Step 2: every <link> by name (names present and unique).
+LinkMap collect_links(const Source& src, const XMLElement* root) {
+  LinkMap links;
   for (const XMLElement* e = root->FirstChildElement("link"); e; e = e->NextSiblingElement("link")) {
     const char* name = e->Attribute("name");
     if (!name) throw InvalidArgument(src.where + ": expected every <link> to have a name, got one without");
@@ -275,32 +280,47 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
       throw InvalidArgument(src.where + ": expected unique link names, got " + quoted(name) + " twice");
     }
   }
-  for (const std::string& name : {base_link, tip_link}) {
-    if (!links.count(name)) {
-      throw InvalidArgument(src.where + ": expected a link named " + quoted(name) + ", got links " +
-                            list_names(links));
+  return links;
+}
+
+void require_link(const Source& src, const LinkMap& links, const std::string& name) {
+  if (!links.count(name)) {
+    throw InvalidArgument(src.where + ": expected a link named " + quoted(name) + ", got links " + list_names(links));
+  }
+}
+
+// The joint's <parent> and <child> both present and naming links.
+void check_joint_ends(const Source& src, const LinkMap& links, const XMLElement* j) {
+  const std::string where = src.where + " joint " + quoted(attr(j, "name"));
+  const XMLElement* parent = j->FirstChildElement("parent");
+  const XMLElement* child = j->FirstChildElement("child");
+  if (!parent || !child) throw InvalidArgument(where + ": expected <parent> and <child>, got neither or one");
+  for (const auto& [role, e] : {std::pair<const char*, const XMLElement*>{"parent", parent}, {"child", child}}) {
+    const char* link = e->Attribute("link");
+    if (!link || !links.count(link)) {
+      throw InvalidArgument(where + ": expected its " + role + " to name a <link>, got " +
+                            (link ? quoted(link) : std::string("none")));
     }
   }
-  std::map<std::string, const XMLElement*> joint_to_child;
+}
+
+// Step 3: the joint above each link (child link name -> joint), refusing a link with two parents.
+LinkMap collect_parent_joints(const Source& src, const XMLElement* root, const LinkMap& links) {
+  LinkMap joint_to_child;
   for (const XMLElement* j = root->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
-    const std::string where = src.where + " joint " + quoted(attr(j, "name"));
-    const XMLElement* parent = j->FirstChildElement("parent");
-    const XMLElement* child = j->FirstChildElement("child");
-    if (!parent || !child) throw InvalidArgument(where + ": expected <parent> and <child>, got neither or one");
-    for (const auto& [role, e] : {std::pair<const char*, const XMLElement*>{"parent", parent}, {"child", child}}) {
-      const char* link = e->Attribute("link");
-      if (!link || !links.count(link)) {
-        throw InvalidArgument(where + ": expected its " + role + " to name a <link>, got " +
-                              (link ? quoted(link) : std::string("none")));
-      }
-    }
-    const std::string child_name = child->Attribute("link");
+    check_joint_ends(src, links, j);
+    const std::string child_name = j->FirstChildElement("child")->Attribute("link");
     if (!joint_to_child.emplace(child_name, j).second) {
       throw InvalidArgument(src.where + ": link " + quoted(child_name) +
                             " expected one parent joint, got two (not a tree)");
     }
   }
+  return joint_to_child;
+}
 
+// Step 4: the joints from base_link down to tip_link, in chain order (base to tip).
+std::vector<const XMLElement*> chain_joints(const Source& src, const LinkMap& joint_to_child,
+                                            const std::string& base_link, const std::string& tip_link) {
   std::vector<const XMLElement*> path;
   for (std::string link = tip_link; link != base_link;) {
     if (path.size() > joint_to_child.size()) {
@@ -315,103 +335,167 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
     link = it->second->FirstChildElement("parent")->Attribute("link");
   }
   std::reverse(path.begin(), path.end());
+  return path;
+}
 
-  std::vector<Link> out_links;
-  std::vector<double> lower, upper;
-  std::vector<Body> bodies;
-  std::vector<std::string> body_links;  // URDF links merged into each body, for messages
-  Transform T_acc;                      // current moving frame (or base) _T_ current URDF link frame
-  bool any_inertial = false;
-  for (const XMLElement* j : path) {
-    const std::string name = attr(j, "name"), kind = attr(j, "type");
-    const std::string where = src.where + " joint " + quoted(name);
+void refuse_mimic(const XMLElement* j, const std::string& where) {
+  const XMLElement* mimic = j->FirstChildElement("mimic");
+  if (!mimic) return;
+  std::ostringstream msg;
+  msg << where << ": expected independent joints, got a <mimic> joint (it follows joint "
+      << quoted(attr(mimic, "joint")) << " with multiplier " << attr(mimic, "multiplier", "1") << ", offset "
+      << attr(mimic, "offset", "0")
+      << "); coupled joints are not supported: choose a chain without it, or remove <mimic> to make the joint "
+         "independent";
+  throw InvalidArgument(msg.str());
+}
+
+// The joint axis, unit length (URDF default x).
+Vector3 joint_axis(const XMLElement* j, const std::string& where) {
+  const auto axis_v = numbers(j->FirstChildElement("axis"), "xyz", 3, where + " axis", {1, 0, 0});
+  const Vector3 axis(axis_v[0], axis_v[1], axis_v[2]);
+  const double norm = axis.norm();
+  if (norm < 1e-12) {
+    std::ostringstream msg;
+    msg << where << " axis: expected a non-zero vector, got [" << axis.transpose() << "]";
+    throw InvalidArgument(msg.str());
+  }
+  return axis / norm;
+}
+
+// The warning for a moving joint that its limits hold still (lower == upper).
+std::string frozen_joint_warning(const XMLElement* limit, double value, const std::string& where) {
+  std::ostringstream msg;
+  if (!limit->Attribute("lower") && !limit->Attribute("upper")) {
+    msg << where << ": <limit> gives neither lower nor upper, so both are 0 (the URDF default): lower == upper "
+        << "== 0 and the joint cannot move; it stays a joint of the robot, held at 0 by its limits (a joint "
+           "meant to turn freely is type=\"continuous\")";
+  } else {
+    msg << where << ": lower == upper == " << value
+        << ", so the joint cannot move; it stays a joint of the robot, held at that value by its limits";
+  }
+  return msg.str();
+}
+
+bool is_moving(const std::string& kind) {
+  return kind == "revolute" || kind == "continuous" || kind == "prismatic";
+}
+
+// Steps 5 and 6: the chain's joints folded into Links (fixed joints into the neighbouring
+// transforms), their limits, and the bodies they move (link inertials merged), with warnings.
+class ChainBuilder {
+ public:
+  ChainBuilder(const Source& src, const LinkMap& links, std::vector<std::string>* warnings)
+      : src_(src), links_(links), warnings_(warnings) {}
+
+  void add_joint(const XMLElement* j) {
+    const std::string kind = attr(j, "type");
+    const std::string where = src_.where + " joint " + quoted(attr(j, "name"));
     const Transform T_origin = origin(j->FirstChildElement("origin"), where);
-    const XMLElement* child = links.at(j->FirstChildElement("child")->Attribute("link"));
     if (kind == "fixed") {
-      T_acc = T_acc * T_origin;
-    } else if (kind == "revolute" || kind == "continuous" || kind == "prismatic") {
-      if (const XMLElement* mimic = j->FirstChildElement("mimic")) {
-        std::ostringstream msg;
-        msg << where << ": expected independent joints, got a <mimic> joint (it follows joint "
-            << quoted(attr(mimic, "joint")) << " with multiplier " << attr(mimic, "multiplier", "1") << ", offset "
-            << attr(mimic, "offset", "0")
-            << "); coupled joints are not supported: choose a chain without it, or remove <mimic> to make the joint "
-               "independent";
-        throw InvalidArgument(msg.str());
-      }
-      const auto axis_v = numbers(j->FirstChildElement("axis"), "xyz", 3, where + " axis", {1, 0, 0});
-      Vector3 axis(axis_v[0], axis_v[1], axis_v[2]);
-      const double norm = axis.norm();
-      if (norm < 1e-12) {
-        std::ostringstream msg;
-        msg << where << " axis: expected a non-zero vector, got [" << axis.transpose() << "]";
-        throw InvalidArgument(msg.str());
-      }
-      const Transform R_axis = z_to_axis(axis / norm);
-      out_links.push_back(Link{T_acc * T_origin * R_axis,
-                               kind == "prismatic" ? JointType::Prismatic : JointType::Revolute, name});
-      const XMLElement* limit = j->FirstChildElement("limit");
-      if (kind == "continuous" || !limit) {
-        lower.push_back(-std::numeric_limits<double>::infinity());
-        upper.push_back(std::numeric_limits<double>::infinity());
-      } else {
-        lower.push_back(numbers(limit, "lower", 1, where + " limit lower", {0.0})[0]);
-        upper.push_back(numbers(limit, "upper", 1, where + " limit upper", {0.0})[0]);
-        if (lower.back() == upper.back() && warnings) {
-          std::ostringstream msg;
-          if (!limit->Attribute("lower") && !limit->Attribute("upper")) {
-            msg << where << ": <limit> gives neither lower nor upper, so both are 0 (the URDF default): lower == upper "
-                << "== 0 and the joint cannot move; it stays a joint of the robot, held at 0 by its limits (a joint "
-                   "meant to turn freely is type=\"continuous\")";
-          } else {
-            msg << where << ": lower == upper == " << lower.back()
-                << ", so the joint cannot move; it stays a joint of the robot, held at that value by its limits";
-          }
-          warnings->push_back(msg.str());
-        }
-      }
-      T_acc = R_axis.inverse();
-      bodies.emplace_back();
-      body_links.emplace_back();
+      T_acc_ = T_acc_ * T_origin;
+    } else if (is_moving(kind)) {
+      add_moving(j, kind, where, T_origin);
     } else {
       throw InvalidArgument(where + ": expected joint type revolute, continuous, prismatic or fixed, got " +
                             quoted(kind));
     }
-    const std::string child_name = child->Attribute("name");
-    const auto inertial = link_inertial(child, src.where + " link " + quoted(child_name));
-    if (inertial && !bodies.empty()) {
-      any_inertial = true;
-      bodies.back() = merged(bodies.back(), moved(*inertial, T_acc));
-      body_links.back() += (body_links.back().empty() ? "" : ", ") + quoted(child_name);
-    }
-  }
-  if (out_links.empty()) {
-    throw InvalidArgument(src.where + ": expected at least 1 moving joint between " + quoted(base_link) + " and " +
-                          quoted(tip_link) + ", got 0");
+    add_inertial(links_.at(j->FirstChildElement("child")->Attribute("link")));
   }
 
-  std::optional<std::vector<Inertia>> inertias;
-  if (any_inertial) {
-    inertias.emplace();
-    for (std::size_t i = 0; i < bodies.size(); ++i) {
-      const Body& b = bodies[i];
-      Inertia I;
-      I.mass = b.mass;
-      I.com = b.com;
-      I.inertia_com = b.inertia;
-      const std::string problem = detail::inertia_problem(I);
-      if (!problem.empty() && warnings) {
-        warnings->push_back(src.where + ": the inertia of the body that joint " + quoted(out_links[i].joint_name) +
-                            " moves (URDF links " + body_links[i] + ") is unusable for dynamics: " + problem +
-                            "; the robot loads for kinematics and IK, and its dynamics raise MissingData");
-      }
-      inertias->push_back(I);
+  Robot robot(const std::string& base_link, const std::string& tip_link, const std::string& name) {
+    if (links_out_.empty()) {
+      throw InvalidArgument(src_.where + ": expected at least 1 moving joint between " + quoted(base_link) + " and " +
+                            quoted(tip_link) + ", got 0");
+    }
+    auto inertias = body_inertias();
+    const long n = static_cast<long>(links_out_.size());
+    return Robot(std::move(links_out_), Eigen::Map<const Eigen::VectorXd>(lower_.data(), n),
+                 Eigen::Map<const Eigen::VectorXd>(upper_.data(), n), Transform::identity(), T_acc_,
+                 Vector3(0.0, 0.0, -9.81), std::move(inertias), name);
+  }
+
+ private:
+  void add_moving(const XMLElement* j, const std::string& kind, const std::string& where, const Transform& T_origin) {
+    refuse_mimic(j, where);
+    const Transform R_axis = z_to_axis(joint_axis(j, where));
+    links_out_.push_back(Link{T_acc_ * T_origin * R_axis,
+                              kind == "prismatic" ? JointType::Prismatic : JointType::Revolute, attr(j, "name")});
+    add_limits(j->FirstChildElement("limit"), kind == "continuous", where);
+    T_acc_ = R_axis.inverse();
+    bodies_.emplace_back();
+    body_links_.emplace_back();
+  }
+
+  // Continuous joints and joints without <limit> are unlimited; a missing attribute is 0.
+  void add_limits(const XMLElement* limit, bool continuous, const std::string& where) {
+    if (continuous || !limit) {
+      lower_.push_back(-std::numeric_limits<double>::infinity());
+      upper_.push_back(std::numeric_limits<double>::infinity());
+      return;
+    }
+    lower_.push_back(numbers(limit, "lower", 1, where + " limit lower", {0.0})[0]);
+    upper_.push_back(numbers(limit, "upper", 1, where + " limit upper", {0.0})[0]);
+    if (lower_.back() == upper_.back() && warnings_) {
+      warnings_->push_back(frozen_joint_warning(limit, lower_.back(), where));
     }
   }
-  const long n = static_cast<long>(out_links.size());
-  return Robot(std::move(out_links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
-               Eigen::Map<const Eigen::VectorXd>(upper.data(), n), Transform::identity(), T_acc,
-               Vector3(0.0, 0.0, -9.81), std::move(inertias), attr(root, "name", "robot"));
+
+  // The link's inertial merges into the body of the last moving joint (none before the first).
+  void add_inertial(const XMLElement* link) {
+    const std::string link_name = link->Attribute("name");
+    const auto inertial = link_inertial(link, src_.where + " link " + quoted(link_name));
+    if (!inertial || bodies_.empty()) return;
+    any_inertial_ = true;
+    bodies_.back() = merged(bodies_.back(), moved(*inertial, T_acc_));
+    body_links_.back() += (body_links_.back().empty() ? "" : ", ") + quoted(link_name);
+  }
+
+  // The bodies as link inertias (nullopt when no link on the chain has an inertial), warning
+  // about each that is unusable for dynamics.
+  std::optional<std::vector<Inertia>> body_inertias() {
+    if (!any_inertial_) return std::nullopt;
+    std::vector<Inertia> inertias;
+    for (std::size_t i = 0; i < bodies_.size(); ++i) {
+      Inertia I;
+      I.mass = bodies_[i].mass;
+      I.com = bodies_[i].com;
+      I.inertia_com = bodies_[i].inertia;
+      const std::string problem = detail::inertia_problem(I);
+      if (!problem.empty() && warnings_) {
+        warnings_->push_back(src_.where + ": the inertia of the body that joint " +
+                             quoted(links_out_[i].joint_name) + " moves (URDF links " + body_links_[i] +
+                             ") is unusable for dynamics: " + problem +
+                             "; the robot loads for kinematics and IK, and its dynamics raise MissingData");
+      }
+      inertias.push_back(I);
+    }
+    return inertias;
+  }
+
+  const Source& src_;
+  const LinkMap& links_;
+  std::vector<std::string>* warnings_;
+  std::vector<Link> links_out_;
+  std::vector<double> lower_, upper_;
+  std::vector<Body> bodies_;
+  std::vector<std::string> body_links_;  // URDF links merged into each body, for messages
+  Transform T_acc_;                      // current moving frame (or base) _T_ current URDF link frame
+  bool any_inertial_ = false;
+};
+
+Robot load_chain(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
+                 std::vector<std::string>* warnings) {
+  const Source src = read_source(path_or_xml);
+  tinyxml2::XMLDocument doc;
+  const XMLElement* root = parse_document(src, doc);
+  const LinkMap links = collect_links(src, root);
+  require_link(src, links, base_link);
+  require_link(src, links, tip_link);
+  const LinkMap joint_to_child = collect_parent_joints(src, root, links);
+  ChainBuilder chain(src, links, warnings);
+  for (const XMLElement* j : chain_joints(src, joint_to_child, base_link, tip_link)) chain.add_joint(j);
+  return chain.robot(base_link, tip_link, attr(root, "name", "robot"));
 }
 
 }  // namespace
