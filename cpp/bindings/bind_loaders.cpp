@@ -3,6 +3,8 @@
 
 #include <pybind11/stl.h>
 
+#include <optional>
+
 #include "bindings.hpp"
 #include "convert.hpp"
 #include "directik/model_file.hpp"
@@ -41,14 +43,18 @@ void bind_loaders(py::module_& m) {
   auto robot_class = py::reinterpret_borrow<py::class_<Robot, std::shared_ptr<Robot>>>(m.attr("Robot"));
   robot_class.def_static(
       "from_urdf",
-      [](const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link) {
+      [](const std::string& path_or_xml, const std::optional<std::string>& base_link,
+         const std::optional<std::string>& tip_link) {
         std::vector<std::string> warnings;
-        auto robot = std::make_shared<Robot>(Robot::from_urdf(path_or_xml, base_link, tip_link, &warnings));
+        auto robot = std::make_shared<Robot>(
+            Robot::from_urdf(path_or_xml, base_link.value_or(""), tip_link.value_or(""), &warnings));
         for (const std::string& w : warnings) warn_model(w);
         return robot;
       },
-      py::arg("path_or_xml"), py::arg("base_link"), py::arg("tip_link"),
-      "The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself).\n\n"
+      py::arg("path_or_xml"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
+      "The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself). base_link "
+      "defaults to the root link, tip_link to the one leaf below the base (an error lists the roots and "
+      "leaves when that is ambiguous).\n\n"
       "Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.\n\n"
       "Raises\n------\nInvalidArgumentError\n    Malformed or unsafe XML (entity declarations, external DTD), "
       "xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.");

@@ -22,6 +22,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "directik/error.hpp"
@@ -241,13 +242,16 @@ std::string find_xacro(const XMLElement* e) {
   return {};
 }
 
-std::string list_names(const std::map<std::string, const XMLElement*>& links) {
+std::string list_names(const std::vector<std::string>& names) {
   std::string out = "[";
-  for (const auto& [name, e] : links) {
-    (void)e;
-    out += (out.size() > 1 ? ", " : "") + quoted(name);
-  }
+  for (const std::string& name : names) out += (out.size() > 1 ? ", " : "") + quoted(name);
   return out + "]";
+}
+
+std::string list_names(const std::map<std::string, const XMLElement*>& links) {
+  std::vector<std::string> names;
+  for (const auto& entry : links) names.push_back(entry.first);
+  return list_names(names);
 }
 
 // Step 1: the document, parsed and checked: no DTD, well-formed XML, no xacro, a <robot> root,
@@ -336,6 +340,67 @@ std::vector<const XMLElement*> chain_joints(const Source& src, const LinkMap& jo
   }
   std::reverse(path.begin(), path.end());
   return path;
+}
+
+// The links that are no joint's child.
+std::vector<std::string> root_links(const LinkMap& links, const LinkMap& joint_to_child) {
+  std::vector<std::string> roots;
+  for (const auto& [name, e] : links) {
+    (void)e;
+    if (!joint_to_child.count(name)) roots.push_back(name);
+  }
+  return roots;
+}
+
+// True when link lies below ancestor (walking up at most one step per joint, so a cycle ends).
+bool is_below(const LinkMap& joint_to_child, std::string link, const std::string& ancestor) {
+  for (std::size_t steps = 0; steps <= joint_to_child.size(); ++steps) {
+    const auto it = joint_to_child.find(link);
+    if (it == joint_to_child.end()) return false;
+    link = it->second->FirstChildElement("parent")->Attribute("link");
+    if (link == ancestor) return true;
+  }
+  return false;
+}
+
+// The links below base that are no joint's parent.
+std::vector<std::string> leaves_below(const LinkMap& links, const LinkMap& joint_to_child, const std::string& base) {
+  std::set<std::string> parents;
+  for (const auto& [child, j] : joint_to_child) {
+    (void)child;
+    parents.insert(j->FirstChildElement("parent")->Attribute("link"));
+  }
+  std::vector<std::string> leaves;
+  for (const auto& [name, e] : links) {
+    (void)e;
+    if (!parents.count(name) && is_below(joint_to_child, name, base)) leaves.push_back(name);
+  }
+  return leaves;
+}
+
+
+// The chain's ends: base_link, or the root link when it is empty; tip_link, or the one leaf
+// below the base when it is empty. An ambiguous default is refused, listing the candidates.
+std::pair<std::string, std::string> chain_ends(const Source& src, const LinkMap& links, const LinkMap& joint_to_child,
+                                               std::string base_link, std::string tip_link) {
+  const std::vector<std::string> roots = root_links(links, joint_to_child);
+  if (base_link.empty()) {
+    if (roots.size() != 1) {
+      throw InvalidArgument(src.where + ": expected one root link to default base_link to, got roots " +
+                            list_names(roots) + "; pass base_link");
+    }
+    base_link = roots.front();
+  }
+  if (tip_link.empty()) {
+    const std::vector<std::string> leaves = leaves_below(links, joint_to_child, base_link);
+    if (leaves.size() != 1) {
+      throw InvalidArgument(src.where + ": expected one leaf link below base " + quoted(base_link) +
+                            " to default tip_link to, got leaves " + list_names(leaves) + " (root links " +
+                            list_names(roots) + "); pass tip_link");
+    }
+    tip_link = leaves.front();
+  }
+  return {base_link, tip_link};
 }
 
 void refuse_mimic(const XMLElement* j, const std::string& where) {
@@ -490,12 +555,14 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
   tinyxml2::XMLDocument doc;
   const XMLElement* root = parse_document(src, doc);
   const LinkMap links = collect_links(src, root);
-  require_link(src, links, base_link);
-  require_link(src, links, tip_link);
+  for (const std::string& name : {base_link, tip_link}) {
+    if (!name.empty()) require_link(src, links, name);
+  }
   const LinkMap joint_to_child = collect_parent_joints(src, root, links);
+  const auto [base, tip] = chain_ends(src, links, joint_to_child, base_link, tip_link);
   ChainBuilder chain(src, links, warnings);
-  for (const XMLElement* j : chain_joints(src, joint_to_child, base_link, tip_link)) chain.add_joint(j);
-  return chain.robot(base_link, tip_link, attr(root, "name", "robot"));
+  for (const XMLElement* j : chain_joints(src, joint_to_child, base, tip)) chain.add_joint(j);
+  return chain.robot(base, tip, attr(root, "name", "robot"));
 }
 
 }  // namespace

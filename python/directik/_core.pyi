@@ -150,9 +150,9 @@ class Robot:
             Unreadable file, malformed JSON, a schema violation or an invalid robot.
         """
     @staticmethod
-    def from_urdf(path_or_xml: str, base_link: str, tip_link: str) -> Robot:
+    def from_urdf(path_or_xml: str, base_link: str | None = None, tip_link: str | None = None) -> Robot:
         """
-        The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself).
+        The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself). base_link defaults to the root link, tip_link to the one leaf below the base (an error lists the roots and leaves when that is ambiguous).
         
         Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.
         
@@ -705,7 +705,7 @@ class Task:
         ...
     def __repr__(self) -> str:
         ...
-    def __setstate__(self, arg0: tuple) -> None:
+    def __setstate__(self, arg0: typing.Any) -> None:
         ...
     def satisfied(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tolerance: typing.SupportsFloat | typing.SupportsIndex) -> bool:
         """

@@ -155,7 +155,8 @@ class Robot(_CoreRobot):
         return cls._from_dh(rows, DHConvention.Standard, lower, upper, base, tool, name, gravity, inertias)
 
     @classmethod
-    def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: str, tip_link: str) -> "Robot":
+    def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: Optional[str] = None,
+                  tip_link: Optional[str] = None) -> "Robot":
         """Robot from the serial chain of a URDF between two links (the C++ loader
         `directik::Robot::from_urdf`, shared by C++ and Python).
 
@@ -167,14 +168,17 @@ class Robot(_CoreRobot):
         ----------
         path_or_xml : str or PathLike
             A file path, or the URDF XML text itself.
-        base_link, tip_link : str
-            The chain runs from base_link (world frame) to tip_link (flange).
+        base_link, tip_link : str, optional
+            The chain runs from base_link (world frame) to tip_link (flange). base_link
+            defaults to the root link (the one link that is no joint's child), tip_link to
+            the leaf link below base_link when there is exactly one.
 
         Raises
         ------
         InvalidArgumentError
             Malformed XML, entity declarations or an external DTD, xacro input (expand it
-            first: ``xacro robot.urdf.xacro > robot.urdf``), a missing link, no chain between
+            first: ``xacro robot.urdf.xacro > robot.urdf``), a missing link, a default that is
+            ambiguous (several roots; no or several leaves: the message lists them), no chain between
             the links, a ``<mimic>`` joint in the chain (coupled joints are not supported), or
             an unsupported joint type (floating, planar).
 
@@ -190,8 +194,8 @@ class Robot(_CoreRobot):
         if not isinstance(path_or_xml, str):
             raise TypeError(f"URDF: expected a path or XML text (str or os.PathLike), got {type(path_or_xml).__name__}")
         for role, name in (("base_link", base_link), ("tip_link", tip_link)):
-            if not isinstance(name, str):
-                raise TypeError(f"URDF {role}: expected a link name (str), got {type(name).__name__}")
+            if name is not None and not isinstance(name, str):
+                raise TypeError(f"URDF {role}: expected a link name (str) or None, got {type(name).__name__}")
         return cls(_CoreRobot.from_urdf(path_or_xml, base_link, tip_link))
 
     @classmethod

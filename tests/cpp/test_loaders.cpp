@@ -89,6 +89,49 @@ TEST_CASE("URDF: the same text loads from a file path and from XML") {
   CHECK(a.name() == "panda");
 }
 
+TEST_CASE("URDF: an empty base_link is the root link, an empty tip_link the one leaf below the base") {
+  // w -> a -> b and a -> c: one root, two leaves; the chain w -> a -> b alone has one leaf.
+  const std::string joint = R"(<joint name="J" type="revolute"><parent link="P"/><child link="C"/>
+      <origin xyz="0.1 0.2 0.3" rpy="0.1 0 0.2"/><axis xyz="0 1 0"/></joint>)";
+  auto j = [&](const std::string& name, const std::string& parent, const std::string& child) {
+    std::string s = joint;
+    s.replace(s.find("\"J\""), 3, "\"" + name + "\"");
+    s.replace(s.find("\"P\""), 3, "\"" + parent + "\"");
+    s.replace(s.find("\"C\""), 3, "\"" + child + "\"");
+    return s;
+  };
+  const std::string links = R"(<link name="w"/><link name="a"/><link name="b"/>)";
+  const std::string chain = "<robot name='t'>" + links + j("j1", "w", "a") + j("j2", "a", "b") + "</robot>";
+  const std::string tree = "<robot name='t'>" + links + "<link name='c'/>" + j("j1", "w", "a") + j("j2", "a", "b") +
+                           j("j3", "a", "c") + "</robot>";
+  const std::string forest = "<robot name='t'>" + links + "<link name='z'/>" + j("j1", "w", "a") +
+                             j("j2", "a", "b") + "</robot>";
+
+  const Robot defaulted = Robot::from_urdf(chain);
+  const Robot named = Robot::from_urdf(chain, "w", "b");
+  REQUIRE(defaulted.dof() == 2);
+  const Eigen::Vector2d q(0.4, -1.1);
+  CHECK((defaulted.fk(q).matrix() - named.fk(q).matrix()).cwiseAbs().maxCoeff() == 0.0);
+  CHECK(Robot::from_urdf(tree, "", "c").links()[1].joint_name == "j3");  // base defaulted, tip given
+  CHECK(Robot::from_urdf(forest, "w").dof() == 2);                        // tip defaulted below a given base
+
+  auto message = [](const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const InvalidArgument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no exception");
+  };
+  const std::string two_leaves = message([&] { Robot::from_urdf(tree); });
+  CHECK(contains(two_leaves, "expected one leaf link below base 'w' to default tip_link to, got leaves ['b', 'c'] "
+                             "(root links ['w']); pass tip_link"));
+  CHECK(contains(message([&] { Robot::from_urdf(tree, "a"); }), "got leaves ['b', 'c']"));
+  CHECK(contains(message([&] { Robot::from_urdf(chain, "b"); }), "below base 'b' to default tip_link to, got leaves []"));
+  CHECK(contains(message([&] { Robot::from_urdf(forest); }),
+                 "expected one root link to default base_link to, got roots ['w', 'z']; pass base_link"));
+}
+
 TEST_CASE("URDF: refusals name the file, the joint and what was expected") {
   const std::string path = kData + "/urdf/ur5_robot.urdf";
   std::string msg = message_of([&] { Robot::from_urdf(path, "base_link", "no_such_link"); });

@@ -62,6 +62,22 @@ def test_messages_name_the_file_and_list_the_links(tmp_path):
         directik.Robot.from_urdf(3, "a", "b")
 
 
+def test_base_defaults_to_the_root_and_tip_to_the_only_leaf():
+    path = DATA / "urdf" / "ur5_robot.urdf"  # root 'world', leaves 'base', 'ee_link', 'tool0'
+    with pytest.raises(directik.InvalidArgumentError) as info:
+        directik.Robot.from_urdf(path)
+    assert ("expected one leaf link below base 'world' to default tip_link to, got leaves "
+            "['base', 'ee_link', 'tool0'] (root links ['world']); pass tip_link") in str(info.value)
+    defaulted = directik.Robot.from_urdf(path, tip_link="tool0")
+    named = directik.Robot.from_urdf(path, "world", "tool0")
+    q = np.linspace(-1.0, 1.0, 6)
+    np.testing.assert_array_equal(defaulted.fk(q), named.fk(q))
+    # the one-joint chain a -> b has a single leaf: both ends default
+    assert directik.Robot.from_urdf(one_joint()).joint_names == ["j1"]
+    with pytest.raises(TypeError, match="expected a link name"):
+        directik.Robot.from_urdf(one_joint(), 3)
+
+
 def test_xacro_input_says_to_expand_it_first(tmp_path):
     p = tmp_path / "arm.urdf.xacro"
     p.write_text('<robot name="arm" xmlns:xacro="http://www.ros.org/wiki/xacro">'

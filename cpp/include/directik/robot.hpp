@@ -106,8 +106,10 @@ class Robot {
   /// Robot from the serial chain base_link -> tip_link of a URDF (urdf.cpp).
   /// @param path_or_xml  a file path, or the URDF XML text itself (a string whose first non-blank
   ///                     character is '<')
-  /// @param base_link    the chain's first link: its frame is the robot's base (world) frame
-  /// @param tip_link     the chain's last link: its frame is the flange
+  /// @param base_link    the chain's first link: its frame is the robot's base (world) frame;
+  ///                     empty: the root link (the one link that is no joint's child)
+  /// @param tip_link     the chain's last link: its frame is the flange; empty: the leaf link
+  ///                     below base_link when there is exactly one
   /// @param warnings     when not null, receives one message per warning (see below)
   ///
   /// Each moving joint (revolute, continuous, prismatic) becomes one Link whose fixed transform is
@@ -123,7 +125,9 @@ class Robot {
   /// expected and actual value: malformed XML; a document that declares entities (<!ENTITY>: no
   /// entity expansion, no external entities) or an external DTD; xacro input (<xacro:...> elements or
   /// ${...} / $(...) substitutions; expand it first:
-  /// `xacro robot.urdf.xacro > robot.urdf`); a missing link (the message lists the links); two
+  /// `xacro robot.urdf.xacro > robot.urdf`); a missing link (the message lists the links); an empty
+  /// base_link with several root links, or an empty tip_link with no or several leaves below the
+  /// base (the message lists the roots and the leaves); two
   /// parents for one link or a cycle; no serial chain from base_link down to tip_link; floating or
   /// planar joints; <mimic> joints in the chain (coupled joints are not part of a Robot: one
   /// independent coordinate per joint); malformed numbers or a zero axis; a <robot>, <link> or
@@ -135,8 +139,8 @@ class Robot {
   /// kinematics and IK; its dynamics throw MissingData naming the link). A URDF link with a
   /// negative mass makes the body it merges into unusable (its Inertia keeps that mass), whatever
   /// positive masses it is merged with.
-  static Robot from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                         std::vector<std::string>* warnings = nullptr);
+  static Robot from_urdf(const std::string& path_or_xml, const std::string& base_link = "",
+                         const std::string& tip_link = "", std::vector<std::string>* warnings = nullptr);
   /// Robot from a directik model file (JSON): read_model_file(path).robot() (model_file.hpp).
   /// @throws InvalidArgument as read_model_file and ModelFile::robot
   static Robot from_file(const std::string& path);
