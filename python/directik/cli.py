@@ -67,8 +67,8 @@ def load_robot(spec: str, base: Optional[str] = None, tip: Optional[str] = None)
     if is_urdf:
         if not os.path.isfile(spec):
             raise InvalidArgumentError(f"ROBOT: expected an existing URDF file, got {spec!r} (no such file)")
-        if base is None or tip is None:
-            raise InvalidArgumentError(f"{spec}: a URDF needs --base LINK and --tip LINK (the chain between them)")
+        # Without --base / --tip the loader takes the root link and the one leaf below it, or says
+        # which roots and leaves there are to choose from.
         return Robot.from_urdf(spec, base, tip)
     if spec.lower().endswith(".json"):
         if not os.path.isfile(spec):
@@ -232,8 +232,8 @@ def _cmd_reach(args: argparse.Namespace) -> int:
 def _add_robot_argument(s: argparse.ArgumentParser) -> None:
     s.add_argument("robot", metavar="ROBOT",
                    help="bundled robot name (see `directik robots`), a URDF file or a .json model file")
-    s.add_argument("--base", help="URDF only: the chain's base link (world frame)")
-    s.add_argument("--tip", help="URDF only: the chain's tip link (flange)")
+    s.add_argument("--base", help="URDF only: the chain's base link (world frame; default: the root link)")
+    s.add_argument("--tip", help="URDF only: the chain's tip link (flange; default: the one leaf below the base)")
 
 
 def _version() -> str:

@@ -109,7 +109,7 @@ def test_fk_from_a_model_file():
 
 
 @pytest.mark.parametrize("args,message", [
-    (["fk", str(URDF), "0"], "a URDF needs --base LINK and --tip LINK"),
+    (["fk", str(URDF), "0"], "got leaves ['base', 'ee_link', 'tool0']"),
     (["fk", str(URDF), "--base", "base_link", "--tip", "nowhere", "0"], "nowhere"),
     (["fk", "missing.urdf", "--base", "a", "--tip", "b", "0"], "expected an existing URDF file, got 'missing.urdf'"),
     (["fk", "puma560", "--base", "a", "0"], "--base/--tip: only for a URDF file"),
