@@ -23,7 +23,9 @@ endif()
 find_package(tinyxml2 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 
-file(GLOB DIRECTIK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cpp/src/*.cpp)
+# cpp/src/<module>/: each module's sources beside its private headers (robot, loaders, dynamics,
+# search, batch; scripts/check_layers.py checks that a module includes only those below it).
+file(GLOB DIRECTIK_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cpp/src/*/*.cpp)
 add_library(directik ${DIRECTIK_SOURCES})
 add_library(directik::directik ALIAS directik)
 target_compile_features(directik PUBLIC cxx_std_17)
@@ -31,7 +33,7 @@ target_include_directories(directik PUBLIC
   $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/cpp/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(directik PUBLIC Eigen3::Eigen PRIVATE tinyxml2::tinyxml2)
-target_include_directories(directik PRIVATE
+target_include_directories(directik PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src
   $<TARGET_PROPERTY:nlohmann_json::nlohmann_json,INTERFACE_INCLUDE_DIRECTORIES>)
 set_target_properties(directik PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
@@ -53,6 +55,7 @@ if(DIRECTIK_BUILD_PYTHON)
   file(GLOB DIRECTIK_BINDINGS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/cpp/bindings/*.cpp)
   pybind11_add_module(_core ${DIRECTIK_BINDINGS})
   target_link_libraries(_core PRIVATE directik::directik)
+  target_include_directories(_core PRIVATE ${PROJECT_SOURCE_DIR}/cpp/src)  # bind_pickle reads link forms
   if(SKBUILD)
     install(TARGETS _core LIBRARY DESTINATION directik COMPONENT python)
   else()

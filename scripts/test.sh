@@ -43,6 +43,10 @@ PIP_PACKAGES="scikit-build-core>=0.10 pybind11==3.1.0 pybind11-stubgen==3.0.0 nu
 # shellcheck disable=SC2086
 "$PY" -m pip install -q --disable-pip-version-check $PIP_PACKAGES
 
+step "C++ layering (cpp/src/<module> includes only modules below it; negative control first)"
+"$PY" scripts/check_layers.py --self-test
+"$PY" scripts/check_layers.py
+
 step "C++ library and unit tests (ctest)"
 PYBIND11_DIR="$("$PY" -c 'import pybind11; print(pybind11.get_cmake_dir())')"
 cmake -S . -B build/test -G Ninja -DDIRECTIK_BUILD_TESTS=ON -Dpybind11_DIR="$PYBIND11_DIR" >/dev/null

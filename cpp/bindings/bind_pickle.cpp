@@ -12,7 +12,7 @@
 #include "directik/robot.hpp"
 #include "directik/search.hpp"
 #include "pickle.hpp"
-#include "directik/detail/kinematics_kernels.hpp"
+#include "robot/kinematics_kernels.hpp"
 
 namespace directik::bindings {
 

@@ -1,4 +1,4 @@
-// The curvature model of the squared error (detail/error_model.hpp) against finite differences
+// The curvature model of the squared error (search/error_model.hpp) against finite differences
 // of error values computed by full forward kinematics (an independent route: no closed forms).
 
 #include <doctest/doctest.h>
@@ -8,8 +8,8 @@
 #include <memory>
 #include <random>
 
-#include "directik/detail/error_model.hpp"
-#include "directik/detail/exploration.hpp"
+#include "search/error_model.hpp"
+#include "search/exploration.hpp"
 #include "directik/dh.hpp"
 #include "directik/kinematics.hpp"
 #include "directik/patterns.hpp"

@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "directik/dh.hpp"
-#include "directik/detail/kinematics_kernels.hpp"
+#include "robot/kinematics_kernels.hpp"
 #include "directik/error.hpp"
 #include "directik/kinematics.hpp"
 

@@ -10,7 +10,7 @@
 #include <memory>
 
 #include "directik/dh.hpp"
-#include "directik/detail/exploration.hpp"
+#include "search/exploration.hpp"
 #include "test_models.hpp"
 #include "directik/error.hpp"
 #include "directik/kinematics.hpp"

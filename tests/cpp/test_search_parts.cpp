@@ -7,12 +7,12 @@
 #include <random>
 #include <vector>
 
-#include "directik/detail/exploration.hpp"
-#include "directik/detail/local_search.hpp"
-#include "directik/detail/objective_refinement.hpp"
-#include "directik/detail/search_run.hpp"
-#include "directik/detail/search_step.hpp"
-#include "directik/detail/start_strategy.hpp"
+#include "search/exploration.hpp"
+#include "search/local_search.hpp"
+#include "search/objective_refinement.hpp"
+#include "search/search_run.hpp"
+#include "search/search_step.hpp"
+#include "search/start_strategy.hpp"
 #include "directik/search.hpp"
 #include "test_models.hpp"
 

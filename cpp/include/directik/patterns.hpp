@@ -5,7 +5,7 @@
 /// 3^n - 1) — and the exact-coordinate pattern (each joint moved to the exact best value
 /// along it, from the closed form of the error along one joint). Trials never leave the joint
 /// limits (clamped); continuous joints wrap to (-pi, pi]. The explorations themselves are
-/// internal (detail/exploration.hpp).
+/// internal (cpp/src/search/exploration.hpp).
 
 namespace directik {
 

@@ -25,7 +25,7 @@ enum class Decision {
 /// Secant evaluate the error's derivatives: its slopes dE/dq_i (the residual dotted with the
 /// derivative of the flange pose along joint i, i.e. with Jacobian column i, computed one joint
 /// at a time and never assembled into a matrix) and curvatures, from the per-joint closed forms
-/// (detail/error_model.hpp); the step solves (H + lambda diag|H|) s = -g, n x n, by Cholesky.
+/// (cpp/src/search/error_model.hpp); the step solves (H + lambda diag|H|) s = -g, n x n, by Cholesky.
 enum class SearchStep {
   Off,        ///< poll only: exact coordinate sweeps and the decision's move; no derivative evaluated
   Curvature,  ///< damped Newton step: gradient and exact Hessian of E from the closed forms (2n + 1 passes)

@@ -1,0 +1,297 @@
+#include "directik/model_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "directik/error.hpp"
+#include "loaders/read_file.hpp"
+#include "loaders/utf8.hpp"
+
+namespace directik {
+
+namespace {
+
+using nlohmann::json;
+
+std::string dump(const json& v) {
+  std::string s = v.dump();
+  if (s.size() > 200) {
+    std::size_t cut = 200;
+    while (cut > 0 && (static_cast<unsigned char>(s[cut]) & 0xC0) == 0x80) --cut;  // keep UTF-8 whole
+    s = s.substr(0, cut) + "...";
+  }
+  return s;
+}
+
+std::string shape_string(const std::vector<std::size_t>& shape) {
+  std::string s = "(";
+  for (std::size_t i = 0; i < shape.size(); ++i) s += (i ? ", " : "") + std::to_string(shape[i]);
+  return s + (shape.size() == 1 ? ",)" : ")");
+}
+
+const json& require(const json& obj, const char* key, const std::string& where) {
+  if (!obj.is_object()) {
+    throw InvalidArgument(where + ": expected an object with key '" + key + "', got " + obj.type_name());
+  }
+  const auto it = obj.find(key);
+  if (it == obj.end()) {
+    std::string keys = "[";
+    for (const auto& [k, v] : obj.items()) {
+      (void)v;
+      keys += (keys.size() > 1 ? ", '" : "'") + k + "'";
+    }
+    throw InvalidArgument(where + ": expected key '" + key + "', got " + keys + "]");
+  }
+  return *it;
+}
+
+// The value of key, or null when absent.
+const json& optional_key(const json& obj, const char* key) {
+  static const json null;
+  const auto it = obj.find(key);
+  return it == obj.end() ? null : *it;
+}
+
+bool is_number(const json& v) { return v.is_number(); }  // JSON booleans are not numbers
+
+// Shape of a regular nested list of numbers; nullopt when ragged or not numbers. Each element is
+// visited once (time linear in the number of values times the depth, which parse() bounds).
+std::optional<std::vector<std::size_t>> shape_of(const json& v) {
+  if (is_number(v)) return std::vector<std::size_t>{};
+  if (!v.is_array()) return std::nullopt;
+  std::optional<std::vector<std::size_t>> inner;
+  for (const json& e : v) {
+    auto s = shape_of(e);
+    if (!s || (inner && *s != *inner)) return std::nullopt;
+    if (!inner) inner = std::move(s);
+  }
+  std::vector<std::size_t> out{v.size()};
+  if (inner) out.insert(out.end(), inner->begin(), inner->end());
+  return out;
+}
+
+// Numbers of the given shape, flattened row-major.
+std::vector<double> numbers(const json& v, const std::vector<std::size_t>& shape, const std::string& where) {
+  const auto got = shape_of(v);
+  if (!got) throw InvalidArgument(where + ": expected numbers of shape " + shape_string(shape) + ", got " + dump(v));
+  if (*got != shape) {
+    throw InvalidArgument(where + ": expected shape " + shape_string(shape) + ", got " + shape_string(*got));
+  }
+  std::vector<double> out;
+  // Depth-first, in order: a regular array flattens row-major.
+  std::function<void(const json&)> walk = [&](const json& e) {
+    if (e.is_array()) {
+      for (const json& c : e) walk(c);
+    } else {
+      out.push_back(e.get<double>());
+    }
+  };
+  walk(v);
+  return out;
+}
+
+Matrix4 matrix4(const json& v, const std::string& where) {
+  const auto a = numbers(v, {4, 4}, where);
+  Matrix4 M;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) M(r, c) = a[static_cast<std::size_t>(4 * r + c)];
+  return M;
+}
+
+Vector3 vector3(const json& v, const std::string& where) {
+  const auto a = numbers(v, {3}, where);
+  return Vector3(a[0], a[1], a[2]);
+}
+
+JointType joint_type(const json& v, const std::string& where) {
+  if (v.is_string()) {
+    std::string s = v.get<std::string>();
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+    if (s == "R" || s == "REVOLUTE") return JointType::Revolute;
+    if (s == "P" || s == "PRISMATIC") return JointType::Prismatic;
+  }
+  throw InvalidArgument(where + ": expected joint type 'R' or 'P', got " + dump(v));
+}
+
+}  // namespace
+
+namespace {
+
+// Step 1: the JSON document, its nesting depth bounded while parsing so that no recursive walk
+// (the checks here, dump() in messages) can exhaust the stack; a JSON object at top level.
+json parse_json(const std::string& json_text, const std::string& source) {
+  const json::parser_callback_t bounded = [&source](int depth, json::parse_event_t event, json&) {
+    const bool opens = event == json::parse_event_t::object_start || event == json::parse_event_t::array_start;
+    if (opens && depth >= max_model_file_depth) {  // depth counts the enclosing objects and arrays
+      throw InvalidArgument(source + ": expected a nesting depth of at most " + std::to_string(max_model_file_depth) +
+                            " objects and arrays, got more");
+    }
+    return true;
+  };
+  json data;
+  try {
+    data = json::parse(json_text, bounded);
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number that overflows (1e999)
+    throw InvalidArgument(source + ": expected valid JSON, got " + e.what());
+  }
+  if (!data.is_object()) {
+    throw InvalidArgument(source + ": expected a JSON object at top level, got " + data.type_name());
+  }
+  return data;
+}
+
+// "convention": absent keeps the ModelFile default.
+void parse_convention(const json& data, const std::string& source, ModelFile& out) {
+  const json& convention = optional_key(data, "convention");
+  if (convention.is_null()) return;
+  const std::string c = convention.is_string() ? convention.get<std::string>() : std::string();
+  if (c == "craig_modified_dh" || c == "modified") {
+    out.convention = DHConvention::Modified;
+  } else if (c == "standard_dh" || c == "standard") {
+    out.convention = DHConvention::Standard;
+  } else {
+    throw InvalidArgument(source +
+                          " 'convention': expected one of ['craig_modified_dh', 'modified', 'standard', "
+                          "'standard_dh'], got " + dump(convention));
+  }
+}
+
+// One "dh" row: a, alpha, d, theta_offset (finite numbers) and an optional joint type.
+DHRow parse_dh_row(const json& entry, const std::string& where) {
+  DHRow row;
+  double* fields[] = {&row.a, &row.alpha, &row.d, &row.theta_offset};
+  const char* keys[] = {"a", "alpha", "d", "theta_offset"};
+  json values = json::array();
+  for (const char* key : keys) values.push_back(require(entry, key, where));
+  for (std::size_t k = 0; k < 4; ++k) {
+    if (!is_number(values[k]) || !std::isfinite(values[k].get<double>())) {
+      throw InvalidArgument(where + ": expected finite numbers for a, alpha, d, theta_offset, got " + dump(values));
+    }
+    *fields[k] = values[k].get<double>();
+  }
+  const json& type = optional_key(entry, "type");
+  row.type = type.is_null() ? JointType::Revolute : joint_type(type, where + " 'type'");
+  return row;
+}
+
+// "dh": a non-empty list of rows (required).
+void parse_dh(const json& data, const std::string& source, ModelFile& out) {
+  const json& dh = require(data, "dh", source);
+  if (!dh.is_array() || dh.empty()) {
+    throw InvalidArgument(source + " 'dh': expected a non-empty list of rows, got " + dump(dh));
+  }
+  for (std::size_t i = 0; i < dh.size(); ++i) {
+    out.rows.push_back(parse_dh_row(dh[i], source + " dh[" + std::to_string(i) + "]"));
+  }
+}
+
+// "joint_limits": {"lower": [n], "upper": [n]}, optional.
+void parse_limits(const json& data, const std::string& source, ModelFile& out) {
+  const json& limits = optional_key(data, "joint_limits");
+  if (limits.is_null()) return;
+  const std::size_t n = out.rows.size();
+  const std::string where = source + " 'joint_limits'";
+  const auto lo = numbers(require(limits, "lower", where), {n}, source + " joint_limits.lower");
+  const auto hi = numbers(require(limits, "upper", where), {n}, source + " joint_limits.upper");
+  out.lower = Eigen::Map<const Eigen::VectorXd>(lo.data(), static_cast<long>(n));
+  out.upper = Eigen::Map<const Eigen::VectorXd>(hi.data(), static_cast<long>(n));
+}
+
+// "base_transform", "tool_transform" (4x4) and "gravity" (3), each optional.
+void parse_frames(const json& data, const std::string& source, ModelFile& out) {
+  if (data.contains("base_transform")) out.base = matrix4(data["base_transform"], source + " base_transform");
+  if (data.contains("tool_transform")) out.tool = matrix4(data["tool_transform"], source + " tool_transform");
+  if (data.contains("gravity")) out.gravity = vector3(data["gravity"], source + " gravity");
+}
+
+// One "inertial" entry: mass, com (3) and inertia_com (3x3).
+Inertia parse_inertia(const json& entry, const std::string& where) {
+  Inertia I;
+  I.mass = numbers(require(entry, "mass", where), {}, where + ".mass")[0];
+  I.com = vector3(require(entry, "com", where), where + ".com");
+  const auto m = numbers(require(entry, "inertia_com", where), {3, 3}, where + ".inertia_com");
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) I.inertia_com(r, c) = m[static_cast<std::size_t>(3 * r + c)];
+  return I;
+}
+
+// "inertial": one entry per row, optional.
+void parse_inertias(const json& data, const std::string& source, ModelFile& out) {
+  const json& inertial = optional_key(data, "inertial");
+  if (inertial.is_null()) return;
+  const std::size_t n = out.rows.size();
+  if (!inertial.is_array() || inertial.size() != n) {
+    throw InvalidArgument(source + " 'inertial': expected a list of " + std::to_string(n) + " entries, got " +
+                          (inertial.is_array() ? std::to_string(inertial.size()) : inertial.type_name()));
+  }
+  out.inertias.emplace();
+  for (std::size_t i = 0; i < n; ++i) {
+    out.inertias->push_back(parse_inertia(inertial[i], source + " inertial[" + std::to_string(i) + "]"));
+  }
+}
+
+// The display name: "key", else "name" (the first non-empty string of the two), optional.
+void parse_name(const json& data, const std::string& source, ModelFile& out) {
+  for (const char* key : {"key", "name"}) {
+    const json& v = optional_key(data, key);
+    if (v.is_null()) continue;
+    if (!v.is_string()) throw InvalidArgument(source + " '" + key + "': expected a string, got " + dump(v));
+    if (!v.get<std::string>().empty()) {
+      out.name = v.get<std::string>();
+      return;
+    }
+  }
+}
+
+ModelFile parse(const std::string& json_text, const std::string& source) {
+  const json data = parse_json(json_text, source);
+  ModelFile out;
+  parse_convention(data, source, out);
+  parse_dh(data, source, out);
+  parse_limits(data, source, out);
+  parse_frames(data, source, out);
+  parse_inertias(data, source, out);
+  parse_name(data, source, out);
+  return out;
+}
+
+}  // namespace
+
+ModelFile parse_model_file(const std::string& json_text, const std::string& source) {
+  try {
+    return parse(json_text, source);
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(detail::valid_utf8(e.what()));
+  }
+}
+
+ModelFile read_model_file(const std::string& path) {
+  std::string text;
+  try {
+    text = detail::read_bounded_file(path, "model file");
+  } catch (const InvalidArgument& e) {
+    throw InvalidArgument(detail::valid_utf8(e.what()));
+  }
+  return parse_model_file(text, "model file '" + path + "'");
+}
+
+Robot ModelFile::robot() const {
+  const long n = static_cast<long>(rows.size());
+  auto rigid = [](const std::optional<Matrix4>& M, const char* what) {
+    return M ? Transform::from_matrix(*M, what) : Transform::identity();
+  };
+  return detail::robot_from_dh(rows, convention, lower ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
+                       upper ? *upper : Eigen::VectorXd::Constant(n, INFINITY), rigid(base, "base transform"),
+                       rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name);
+}
+
+Robot Robot::from_file(const std::string& path) { return read_model_file(path).robot(); }
+
+}  // namespace directik

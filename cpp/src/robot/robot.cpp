@@ -1,0 +1,212 @@
+#include "directik/robot.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "robot/checks.hpp"
+#include "robot/link_form.hpp"
+#include "directik/error.hpp"
+
+namespace directik {
+
+namespace {
+
+// Far beyond any robot, and far enough from overflow that chains of them stay finite.
+constexpr double kMaxTranslation = 1e6;  // m
+
+/// T under the pose rule every transform entering the library follows (Transform::from_matrix:
+/// round-off-level rotations kept bit for bit, float32-level ones projected onto SO(3), anything
+/// else refused), with its translation bounded.
+Transform rigid(const Transform& T, const char* what) {
+  const Transform out = Transform::from_matrix(T.matrix(), what);
+  const double t = T.p.cwiseAbs().maxCoeff();
+  if (t > kMaxTranslation) {
+    std::ostringstream msg;
+    msg << what << ": expected translations within " << kMaxTranslation << " m, got " << t << " m";
+    throw InvalidArgument(msg.str());
+  }
+  return out;
+}
+
+// The DH form of a fixed transform when it has one: R = RotX(alpha) RotZ(theta0) and
+// p = (a, -sin(alpha) d, cos(alpha) d), reconstructed to within 1e-15 (relative for p).
+detail::LinkForm link_form(const Transform& T) {
+  detail::LinkForm f;
+  f.cos_alpha = T.R(2, 2);
+  f.sin_alpha = -T.R(1, 2);
+  f.cos_theta0 = T.R(0, 0);
+  f.sin_theta0 = -T.R(0, 1);
+  f.a = T.p.x();
+  f.d = f.cos_alpha * T.p.z() - f.sin_alpha * T.p.y();
+  Matrix3 R;
+  R << f.cos_theta0, -f.sin_theta0, 0.0,                                              //
+      f.cos_alpha * f.sin_theta0, f.cos_alpha * f.cos_theta0, -f.sin_alpha,           //
+      f.sin_alpha * f.sin_theta0, f.sin_alpha * f.cos_theta0, f.cos_alpha;
+  const Vector3 p(f.a, -f.sin_alpha * f.d, f.cos_alpha * f.d);
+  constexpr double tol = 1e-15;
+  f.dh = (R - T.R).cwiseAbs().maxCoeff() <= tol &&
+         (p - T.p).cwiseAbs().maxCoeff() <= tol * std::max(1.0, T.p.cwiseAbs().maxCoeff());
+  return f;
+}
+
+}  // namespace
+
+namespace detail {
+
+std::string inertia_problem(const Inertia& I) {
+  std::ostringstream msg;
+  const bool finite = std::isfinite(I.mass) && I.com.allFinite() && I.inertia_com.allFinite();
+  if (!finite) {
+    msg << "expected finite mass, com and inertia, got mass " << I.mass << ", com [" << I.com.transpose()
+        << "], inertia [" << I.inertia_com.row(0) << "; " << I.inertia_com.row(1) << "; " << I.inertia_com.row(2)
+        << "]";
+    return msg.str();
+  }
+  if (I.mass < 0.0) {
+    msg << "expected mass >= 0, got " << I.mass << " kg";
+    return msg.str();
+  }
+  const Matrix3 sym = 0.5 * (I.inertia_com + I.inertia_com.transpose());
+  const Eigen::Vector3d m = Eigen::SelfAdjointEigenSolver<Matrix3>(sym, Eigen::EigenvaluesOnly).eigenvalues();
+  constexpr double kMinRadius = 1e-3;  // m: the mass spread over at least a millimetre
+  const double scale =
+      std::max({m.cwiseAbs().maxCoeff(), I.mass * I.com.squaredNorm(), I.mass * kMinRadius * kMinRadius});
+  if (!std::isfinite(scale)) {  // every entry finite, but m |com|^2 overflows: so would the dynamics
+    msg << "expected an inertia scale max(|principal moment|, m |com|^2) that is finite, got an overflow (mass "
+        << I.mass << " kg, largest |com| entry " << I.com.cwiseAbs().maxCoeff() << " m)";
+    return msg.str();
+  }
+  const double tol = kInertiaTolerance * scale;
+  const double asym = (I.inertia_com - I.inertia_com.transpose()).cwiseAbs().maxCoeff();
+  if (asym > tol) {
+    msg << "expected a symmetric 3x3 inertia (to " << kInertiaTolerance << " of its scale " << scale
+        << " kg m^2), got asymmetry " << asym;
+    return msg.str();
+  }
+  if (m.minCoeff() < -tol) {
+    msg << "expected non-negative principal moments (to " << kInertiaTolerance << " of the inertia scale " << scale
+        << " kg m^2), got " << m.transpose();
+    return msg.str();
+  }
+  return {};
+}
+
+void throw_missing_inertias(const Robot& robot) {
+  if (!robot.inertia_problem().empty()) {
+    throw MissingData("robot '" + robot.name() + "' has no usable link inertias (dynamics needs them; kinematics and IK "
+                      "do not): " + robot.inertia_problem());
+  }
+  throw MissingData("robot '" + robot.name() + "' has no link inertias; dynamics needs mass, com and inertia per link");
+}
+
+}  // namespace detail
+
+Robot::Robot(const Robot& other) = default;
+Robot::Robot(Robot&& other) noexcept = default;
+Robot& Robot::operator=(const Robot& other) = default;
+Robot& Robot::operator=(Robot&& other) noexcept = default;
+Robot::~Robot() = default;
+
+Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
+             Transform tool, Vector3 gravity, std::optional<std::vector<Inertia>> inertias, std::string name)
+    : links_(std::move(links)),
+      lower_(std::move(lower)),
+      upper_(std::move(upper)),
+      base_(base),
+      tool_(tool),
+      gravity_(gravity),
+      inertias_(std::move(inertias)),
+      name_(std::move(name)) {
+  const long n = static_cast<long>(links_.size());
+  if (n == 0) {
+    throw InvalidArgument("chain: expected at least 1 joint, got 0");
+  }
+  detail::check_size("lower limits", n, lower_.size());
+  detail::check_size("upper limits", n, upper_.size());
+  for (long i = 0; i < n; ++i) {
+    if (std::isnan(lower_[i]) || std::isnan(upper_[i]) || lower_[i] == std::numeric_limits<double>::infinity() ||
+        upper_[i] == -std::numeric_limits<double>::infinity()) {
+      std::ostringstream msg;
+      msg << "joint " << i + 1 << " limits: expected lower in [-inf, finite] and upper in [finite, +inf], got ["
+          << lower_[i] << ", " << upper_[i] << "]";
+      throw InvalidArgument(msg.str());
+    }
+    if (lower_[i] > upper_[i]) {
+      std::ostringstream msg;
+      msg << "joint " << i + 1 << " limits: expected lower <= upper, got lower = " << lower_[i]
+          << " > upper = " << upper_[i];
+      throw InvalidArgument(msg.str());
+    }
+    links_[i].fixed = rigid(links_[i].fixed, ("fixed transform of link " + std::to_string(i + 1)).c_str());
+    if (links_[i].joint_name.empty()) {
+      links_[i].joint_name = "q" + std::to_string(i + 1);
+    }
+  }
+  base_ = rigid(base_, "base transform");
+  tool_ = rigid(tool_, "tool transform");
+  forms_.reserve(links_.size());
+  for (const Link& link : links_) forms_.push_back(link_form(link.fixed));
+  base_identity_ = base_.R == Matrix3::Identity() && base_.p == Vector3::Zero();
+  tool_identity_ = tool_.R == Matrix3::Identity() && tool_.p == Vector3::Zero();
+  detail::check_finite("gravity", gravity_.data(), 3);
+  if (inertias_) {
+    detail::check_size("inertias", n, static_cast<long>(inertias_->size()));
+    for (long i = 0; i < n; ++i) {
+      const std::string problem = detail::inertia_problem((*inertias_)[static_cast<std::size_t>(i)]);
+      if (!problem.empty()) {
+        inertia_problem_ = "inertia of link " + std::to_string(i + 1) + " (joint '" +
+                           links_[static_cast<std::size_t>(i)].joint_name + "'): " + problem;
+        rejected_inertias_ = std::move(inertias_);  // kept so that a copy or pickle says the same
+        inertias_.reset();
+        break;
+      }
+    }
+  }
+}
+
+const std::vector<Inertia>& Robot::inertias() const {
+  if (!inertias_) detail::throw_missing_inertias(*this);
+  return *inertias_;
+}
+
+bool Robot::is_continuous(int i) const {
+  return links_[static_cast<std::size_t>(i)].type == JointType::Revolute && !std::isfinite(lower_[i]) &&
+         !std::isfinite(upper_[i]);
+}
+
+std::pair<double, double> Robot::sample_interval(int i) const {
+  const double lo = lower_[i], hi = upper_[i];
+  if (std::isfinite(lo) && std::isfinite(hi)) return {lo, hi};
+  // Unlimited sides: one turn for a revolute joint, one metre for a prismatic one.
+  const double span = links_[static_cast<std::size_t>(i)].type == JointType::Revolute ? 2.0 * M_PI : 1.0;
+  if (std::isfinite(lo)) return {lo, lo + span};
+  if (std::isfinite(hi)) return {hi - span, hi};
+  return {-0.5 * span, 0.5 * span};
+}
+
+Eigen::VectorXd Robot::mid_configuration() const {
+  Eigen::VectorXd q(dof());
+  for (int i = 0; i < dof(); ++i) {
+    const bool lo = std::isfinite(lower_[i]), hi = std::isfinite(upper_[i]);
+    // 0.5 lower + 0.5 upper: the sum overflows for limits beyond +-9e307.
+    q[i] = (lo && hi) ? 0.5 * lower_[i] + 0.5 * upper_[i] : lo ? lower_[i] : hi ? upper_[i] : 0.0;
+  }
+  return q;
+}
+
+void Robot::check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what) const {
+  detail::check_size(what, dof(), q.size());
+  detail::check_finite(what, q.data(), q.size());
+}
+
+bool Robot::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol) const {
+  for (int i = 0; i < dof(); ++i) {
+    if (q[i] < lower_[i] - tol || q[i] > upper_[i] + tol) return false;
+  }
+  return true;
+}
+
+}  // namespace directik

@@ -1,0 +1,133 @@
+// The objective refinement: what the freedom the task leaves is used for (Objective).
+#include "search/objective_refinement.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "search/exploration.hpp"
+#include "search/local_search.hpp"
+
+namespace directik::detail {
+
+namespace {
+
+double distance_cost(const Eigen::VectorXd& q, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                     const Eigen::VectorXd& weights, const Robot& robot) {
+  double cost = 0.0;
+  for (int i = 0; i < robot.dof(); ++i) {
+    double d = q[i] - seed[i];
+    if (robot.is_continuous(i)) d = wrap_angle(d);
+    cost += weights[i] * d * d;
+  }
+  return cost;
+}
+
+double centering_cost(const Eigen::VectorXd& q, const Robot& robot) {
+  double cost = 0.0;
+  int count = 0;
+  for (int i = 0; i < robot.dof(); ++i) {
+    const double lo = robot.lower()[i], hi = robot.upper()[i];
+    if (robot.is_continuous(i) || !std::isfinite(lo) || !std::isfinite(hi)) continue;
+    const double half = 0.5 * (hi - lo);
+    if (!(half > 0)) continue;
+    const double u = (q[i] - 0.5 * (hi + lo)) / half;
+    cost += u * u;
+    ++count;
+  }
+  return count > 0 ? cost / count : 0.0;
+}
+
+}  // namespace
+
+ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions& options)
+    : objective_(options.objective),
+      weights_(options.objective_weights.size() == robot.dof() ? options.objective_weights
+                                                                : Eigen::VectorXd::Ones(robot.dof())),
+      jacobian_(6, robot.dof()) {}
+
+double ObjectiveRefinement::cost(const Robot& robot, const Eigen::VectorXd& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& seed) {
+  switch (objective_) {
+    case Objective::First:
+      return 0.0;
+    case Objective::Distance:
+      return distance_cost(q, seed, weights_, robot);
+    case Objective::Manipulability: {
+      robot.jacobian(q, jacobian_);
+      if (robot.dof() >= 6) {
+        const Eigen::Matrix<double, 6, 6> JJt = jacobian_ * jacobian_.transpose();
+        return -std::sqrt(std::max(0.0, JJt.determinant()));
+      }
+      using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 6, 6>;  // no heap
+      const Small JtJ = jacobian_.transpose() * jacobian_;
+      return -std::sqrt(std::max(0.0, JtJ.determinant()));
+    }
+    case Objective::JointCentering:
+      return centering_cost(q, robot);
+  }
+  return 0.0;
+}
+
+double ObjectiveRefinement::value(double cost) const {
+  switch (objective_) {
+    case Objective::Distance:
+      return std::sqrt(cost);
+    case Objective::Manipulability:
+      return -cost;
+    default:
+      return cost;
+  }
+}
+
+// Trials of one round, with extra = 4 for Distance (0 otherwise): t < 3 the point a fraction
+// 1/2, 1/4, 1/8 of the way from best_q to the seed; t = 3 the seed moved by up to h per joint
+// (seeded: another branch of the self-motion); then best_q moved by +h and -h along each joint.
+void ObjectiveRefinement::trial_point(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                      const Eigen::VectorXd& best_q, std::mt19937_64& rng) const {
+  const Robot& robot = run.robot;
+  const int n = robot.dof();
+  const int extra = objective_ == Objective::Distance ? 4 : 0;
+  if (t < 3 && extra > 0) {
+    const double f = 0.5 / static_cast<double>(1 << t);
+    for (int i = 0; i < n; ++i) {
+      double d = seed[i] - best_q[i];
+      if (run.ws.continuous[static_cast<std::size_t>(i)]) d = wrap_angle(d);
+      run.q[i] = trial_coordinate(robot, run.ws, i, best_q[i] + f * d);
+    }
+  } else if (t == 3 && extra > 0) {
+    for (int i = 0; i < n; ++i) run.q[i] = trial_coordinate(robot, run.ws, i, seed[i] + h * (2.0 * uniform01(rng) - 1.0));
+  } else {
+    run.q = best_q;
+    const int i = (t - extra) / 2;
+    run.q[i] = trial_coordinate(robot, run.ws, i, best_q[i] + ((t - extra) % 2 == 0 ? h : -h));
+  }
+}
+
+void ObjectiveRefinement::refine(SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                 Eigen::VectorXd& best_q, std::mt19937_64& rng) {
+  // Coordinate moves of length h on the task-satisfying set: from best_q moved along joint i
+  // (or, for Distance, towards the seed), a short solve projects back onto the task; the
+  // configuration is kept only if it meets the task and the objective improved.
+  const int trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
+  double best = cost(run.robot, best_q, seed);
+  for (double h = 0.25; h >= 1e-3;) {
+    bool improved = false;
+    for (int t = 0; t < trials && !improved; ++t) {
+      run.begin_start();  // uncapped while the budget is checked
+      if (run.budget_spent()) return;
+      trial_point(run, t, h, seed, best_q, rng);
+      run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+      run.begin_start(20);  // a short projection back onto the task
+      if (local_search(run) != Status::Converged) continue;
+      const double c = cost(run.robot, run.q, seed);
+      if (c < best - 1e-12 * (1.0 + std::abs(best))) {
+        best = c;
+        best_q = run.q;
+        improved = true;
+      }
+    }
+    if (!improved) h *= 0.5;
+  }
+}
+
+}  // namespace directik::detail

@@ -1,0 +1,238 @@
+// Solver: checks its options, owns the workspace and the search's parts, and runs one solve:
+// the start strategy (start_strategy.cpp) over local searches (exact_search.cpp,
+// pattern_search.cpp), then the objective refinement (objective_refinement.cpp).
+#include "directik/search.hpp"
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "search/exploration.hpp"
+#include "search/objective_refinement.hpp"
+#include "search/search_run.hpp"
+#include "search/search_workspace.hpp"
+#include "robot/checks.hpp"
+#include "search/start_strategy.hpp"
+#include "directik/error.hpp"
+
+namespace directik {
+
+namespace {
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw InvalidArgument(message);
+}
+
+std::string number(double v) { return detail::format_number(v); }
+std::string count(long v) { return std::to_string(v); }
+
+/// The robot, checked before anything dereferences it (the workspace is sized from it).
+const Robot& checked_robot(const std::shared_ptr<const Robot>& robot) {
+  if (!robot) throw InvalidArgument("Solver: expected a robot, got null");
+  return *robot;
+}
+
+void check_tolerance_and_steps(const SolverOptions& o) {
+  require(std::isfinite(o.tolerance) && o.tolerance > 0, "tolerance: expected a finite value > 0, got " + number(o.tolerance));
+  require(std::isfinite(o.orientation_scale), "orientation_scale: expected a finite value, got " + number(o.orientation_scale));
+  require(std::isfinite(o.initial_step) && o.initial_step > 0,
+          "initial_step: expected a finite value > 0, got " + number(o.initial_step));
+  require(o.contraction > 0 && o.contraction < 1, "contraction: expected a value in (0, 1), got " + number(o.contraction));
+  require(std::isfinite(o.expansion) && o.expansion >= 1, "expansion: expected a finite value >= 1, got " + number(o.expansion));
+  require(std::isfinite(o.resolution) && o.resolution > 0, "resolution: expected a finite value > 0, got " + number(o.resolution));
+  require(o.resolution < o.initial_step, "resolution: expected a value below initial_step, got " + number(o.resolution));
+  require(o.max_scale_adaptations >= 0, "max_scale_adaptations: expected >= 0, got " + count(o.max_scale_adaptations));
+}
+
+void check_progress_and_budget(const SolverOptions& o) {
+  require(o.stall_iterations >= 1, "stall_iterations: expected >= 1, got " + count(o.stall_iterations));
+  require(o.stall_iterations <= max_stall_iterations,
+          "stall_iterations: expected <= " + count(max_stall_iterations) + ", got " + count(o.stall_iterations));
+  require(o.stall_factor > 0 && o.stall_factor <= 1, "stall_factor: expected a value in (0, 1], got " + number(o.stall_factor));
+  require(o.max_evaluations >= 1, "max_evaluations: expected >= 1, got " + count(o.max_evaluations));
+  require(o.max_iterations >= 1, "max_iterations: expected >= 1, got " + count(o.max_iterations));
+  require(!std::isnan(o.max_time) && o.max_time > 0, "max_time: expected a value > 0 (s), got " + number(o.max_time));
+  require(o.search_switch >= 0 && o.search_switch <= 1,
+          "search_switch: expected a value in [0, 1], got " + number(o.search_switch));
+}
+
+void check_starts_and_objective(const SolverOptions& o, int n) {
+  if (o.objective_weights.size() != 0) {
+    require(o.objective_weights.size() == n, "objective_weights: expected " + count(n) + " values (or none), got " +
+                                                  count(o.objective_weights.size()));
+    require(o.objective_weights.allFinite() && (o.objective_weights.array() >= 0).all(),
+            "objective_weights: expected finite values >= 0");
+  }
+  require(std::isfinite(o.annealing_step) && o.annealing_step > 0 && o.annealing_step <= 1,
+          "annealing_step: expected a value in (0, 1], got " + number(o.annealing_step));
+  require(o.annealing_cooling > 0 && o.annealing_cooling < 1,
+          "annealing_cooling: expected a value in (0, 1), got " + number(o.annealing_cooling));
+  require(o.max_restarts >= 0, "max_restarts: expected >= 0, got " + count(o.max_restarts));
+}
+
+void check_pattern(const SolverOptions& o, int n) {
+  if (o.pattern == Pattern::Factorial) {
+    require(n <= max_factorial_dof, "pattern Factorial: 2^n trials per exploration; expected n <= " +
+                                        count(max_factorial_dof) + ", got n = " + count(n));
+  }
+  if (o.pattern == Pattern::Exhaustive) {
+    require(n <= max_exhaustive_dof, "pattern Exhaustive: 3^n - 1 trials per exploration; expected n <= " +
+                                         count(max_exhaustive_dof) + ", got n = " + count(n));
+  }
+  if (o.pattern == Pattern::ExactCoordinate) {
+    require(o.error_function == ErrorFunction::Squared,
+            "pattern ExactCoordinate: expected error_function Squared (its closed-form minimiser is that of the squared "
+            "error), got a sum form");
+  }
+}
+
+/// Sum of the link offsets and the tool offset (m); 1 for a robot without any.
+double characteristic_length(const Robot& robot) {
+  double length = robot.tool().p.norm();
+  for (const Link& l : robot.links()) length += l.fixed.p.norm();
+  return length > 1e-6 ? length : 1.0;
+}
+
+}  // namespace
+
+/// The workspace and the parts of the search, allocated once by the Solver's constructor.
+struct Solver::Impl {
+  Impl(const Robot& robot, const SolverOptions& o)
+      : ws(robot),
+        q(robot.dof()),
+        best_q(robot.dof()),
+        best_step(robot.dof()),
+        mid(robot.mid_configuration()),
+        history(static_cast<std::size_t>(o.stall_iterations), 0.0),
+        length(characteristic_length(robot)),
+        starts(o, robot.dof()),
+        refinement(robot, o) {}
+
+  detail::SearchWorkspace ws;
+  Eigen::VectorXd q, best_q, best_step, mid;
+  std::vector<double> history;  ///< the exact-coordinate progress window
+  double length;                ///< characteristic length (m)
+  std::mt19937_64 rng;
+  detail::StopHooks hooks;
+  detail::StartStrategy starts;
+  detail::ObjectiveRefinement refinement;
+};
+
+Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
+    : robot_(std::move(robot)), options_(options) {
+  const int n = checked_robot(robot_).dof();
+  check_tolerance_and_steps(options_);
+  check_progress_and_budget(options_);
+  check_starts_and_objective(options_, n);
+  check_pattern(options_, n);
+  impl_ = std::make_unique<Impl>(*robot_, options_);
+  c_ = options_.orientation_scale > 0 ? options_.orientation_scale : auto_c_factor * impl_->length;
+}
+
+Solver::Solver(const Solver& other)
+    : robot_(other.robot_), options_(other.options_), c_(other.c_), impl_(std::make_unique<Impl>(*other.impl_)) {}
+Solver::Solver(Solver&& other) noexcept = default;
+Solver& Solver::operator=(const Solver& other) {
+  if (this != &other) *this = Solver(other);
+  return *this;
+}
+Solver& Solver::operator=(Solver&& other) noexcept = default;
+Solver::~Solver() = default;
+
+void Solver::set_stop_flag(const std::atomic<bool>* flag) { impl_->hooks.stop = flag; }
+
+void Solver::set_poll(void (*poll)(void* context), void* context, double interval) {
+  impl_->hooks.poll = poll;
+  impl_->hooks.poll_context = context;
+  impl_->hooks.poll_interval = interval;
+}
+
+double Solver::error_at(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  return error_at(Task::pose(target), q);
+}
+
+double Solver::error_at(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  robot_->check_configuration(q);
+  const detail::ErrorTarget error_target = detail::error_target(task, options_.error_function, c_);
+  return detail::point_error(error_target, robot_->fk(q)).error;
+}
+
+SolveResult Solver::solve(const Transform& target) { return solve(Task::pose(target), impl_->mid); }
+SolveResult Solver::solve(const Task& task) { return solve(task, impl_->mid); }
+
+SolveResult Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed) {
+  return solve(Task::pose(target), seed);
+}
+
+SolveResult Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed) {
+  SolveResult result;
+  result.q.resize(robot_->dof());
+  result.step.resize(robot_->dof());
+  solve(task, seed, result);
+  return result;
+}
+
+void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result) {
+  solve(Task::pose(target), seed, result);  // Task::pose checks the target
+}
+
+namespace {
+void check_solve_arguments(const Robot& robot, const SolverOptions& options, double c, const Task& task,
+                           const Eigen::Ref<const Eigen::VectorXd>& seed, const SolveResult& result) {
+  const int n = robot.dof();
+  detail::check_seed(robot, seed, "seed");
+  if (options.error_function == ErrorFunction::SumXYZAngles &&
+      detail::error_target(task, options.error_function, c).goal != detail::Goal::Pose) {
+    throw InvalidArgument("error SumXYZAngles: expected a full-pose task (its XYZ angles need the whole rotation), got a "
+                          "position, pointing or free-axis task; use the squared error");
+  }
+  if (result.q.size() != n || result.step.size() != n) {  // no message built on the allocation-free path
+    throw InvalidArgument("result: expected q and step of size " + std::to_string(n) + ", got " +
+                          std::to_string(result.q.size()) + " and " + std::to_string(result.step.size()));
+  }
+}
+}  // namespace
+
+void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result) {
+  if (busy_.value.exchange(true, std::memory_order_acquire)) {
+    throw InvalidArgument("Solver: expected one thread at a time, got a second concurrent solve; give each thread its own Solver");
+  }
+  struct Release {
+    std::atomic<bool>& flag;
+    ~Release() { flag.store(false, std::memory_order_release); }
+  } release{busy_.value};
+  const Robot& robot = *robot_;
+  Impl& im = *impl_;
+  check_solve_arguments(robot, options_, c_, task, seed, result);
+
+  detail::SearchRun run(robot, options_, c_, im.length, im.hooks, task, im.ws, im.q, im.history);
+  im.ws.reset_counters();
+  im.rng.seed(options_.rng_seed);
+  for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, seed[i]);
+  const detail::StartsOutcome starts = im.starts.run(run, im.rng, im.best_q, im.best_step);
+
+  result.objective_value = std::numeric_limits<double>::quiet_NaN();
+  if (starts.best_status == Status::Converged && options_.objective != Objective::First) {
+    im.refinement.refine(run, seed, im.best_q, im.rng);
+    result.objective_value = im.refinement.value(im.refinement.cost(robot, im.best_q, seed));
+  }
+  // Converged was decided by the same per-component test (SearchRun::converged), on this q.
+  const PoseError pe = task.errors(robot.fk(im.best_q));
+  result.q = im.best_q;
+  result.step = im.best_step;
+  result.status = starts.status;
+  result.success = result.status == Status::Converged;
+  result.position_error = pe.position;
+  result.orientation_error = pe.orientation;
+  result.error = starts.best.error;
+  result.iterations = run.iterations;
+  result.evaluations = im.ws.evaluations;
+  result.link_products = im.ws.link_products;
+  result.restarts = starts.restarts;
+  result.model_steps = run.model_steps;
+  result.elapsed = run.elapsed();
+}
+
+}  // namespace directik

@@ -1,0 +1,82 @@
+#pragma once
+/// @file search/search_workspace.hpp
+/// Buffers of one solver (one per thread), allocated once; the search loop allocates nothing.
+
+#include <Eigen/Cholesky>
+#include <Eigen/Core>
+#include <vector>
+
+#include "search/error_target.hpp"
+#include "directik/robot.hpp"
+
+namespace directik::detail {
+
+/// One evaluated point: the driving error and its two squared parts.
+struct PointError {
+  double error = 0.0;
+  double position_sq = 0.0;  ///< |p - p_D|^2 (m^2)
+  double rotation_sq = 0.0;  ///< sum_ij (r_ij - r_ijD)^2
+};
+
+/// Work buffers for the search on one robot.
+struct SearchWorkspace {
+  explicit SearchWorkspace(const Robot& robot)
+      : n(robot.dof()),
+        before(static_cast<std::size_t>(n)),
+        after(static_cast<std::size_t>(n)),
+        stack(static_cast<std::size_t>(n)),
+        terms(static_cast<std::size_t>(n)),
+        continuous(static_cast<std::size_t>(n)),
+        trial(n),
+        best(n),
+        base(n),
+        previous(n),
+        direction(n),
+        step(n),
+        scale(n),
+        line(n),
+        gradient(n),
+        model_diag(n),
+        slopes_plus(n),
+        slopes_minus(n),
+        model_step(n),
+        previous_gradient(n),
+        secant_point(n),
+        gradient_change(n),
+        cos_q(n),
+        sin_q(n),
+        held(n),
+        hessian(n, n),
+        damped(n, n),
+        cholesky(n) {
+    for (int i = 0; i < n; ++i) continuous[static_cast<std::size_t>(i)] = robot.is_continuous(i) ? 1 : 0;
+    // A computed factorisation: Eigen's LLT leaves its status uninitialised until compute(), and
+    // copying or moving a Solver (std::vector<Solver>) copies it (UBSan).
+    hessian.setIdentity();
+    cholesky.compute(hessian);
+    hessian.setZero();
+  }
+
+  int n;
+  std::vector<Transform> before;         ///< before[i]: world pose just before joint i's motion
+  std::vector<Transform> after;          ///< after[i]: chain after joint i's motion, tool included
+  std::vector<Transform> stack;          ///< tree explorations: before[i] along the current branch
+  std::vector<JointErrorTerms> terms;    ///< per-joint closed-form terms
+  std::vector<char> continuous;          ///< joint i wraps (no finite limits)
+  Eigen::VectorXd trial, best, base, previous, direction, step, scale, line;
+  /// Curvature model (search/error_model.hpp): slopes, curvatures, the step and its system.
+  Eigen::VectorXd gradient, model_diag, slopes_plus, slopes_minus, model_step, previous_gradient, secant_point,
+      gradient_change, cos_q, sin_q;
+  Eigen::VectorXd held;  ///< SEARCH step: 1 for a joint held at a limit by its slope, else 0
+  Eigen::MatrixXd hessian, damped;
+  Eigen::LLT<Eigen::MatrixXd> cholesky;
+  long evaluations = 0;    ///< error values computed (trial points)
+  long link_products = 0;  ///< rigid-transform compositions and closed-form term evaluations
+
+  void reset_counters() {
+    evaluations = 0;
+    link_products = 0;
+  }
+};
+
+}  // namespace directik::detail

@@ -1,0 +1,93 @@
+// The start strategy: random restarts or simulated annealing over the starts' end points.
+#include "search/start_strategy.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "search/exploration.hpp"
+#include "search/local_search.hpp"
+
+namespace directik::detail {
+
+namespace {
+bool ended_at_impasse(Status s) { return s == Status::LocalMinimum || s == Status::Stalled; }
+}  // namespace
+
+Status combined_status(Status best_status, Status last_status) {
+  if (best_status == Status::Converged) return Status::Converged;
+  return ended_at_impasse(best_status) && ended_at_impasse(last_status) ? best_status : last_status;
+}
+
+StartStrategy::StartStrategy(const SolverOptions& options, int n)
+    : strategy_(options.strategy), step_(options.annealing_step), cooling_(options.annealing_cooling), current_q_(n) {}
+
+StartsOutcome StartStrategy::run(SearchRun& run, std::mt19937_64& rng, Eigen::VectorXd& best_q,
+                                 Eigen::VectorXd& best_step) {
+  StartsOutcome out;
+  bool have_best = false;
+  Status status = Status::LocalMinimum;
+  for (;;) {
+    run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+    run.ws.step.setZero();
+    run.begin_start();
+    status = local_search(run);
+    // The first end point, then any lower one or a converged one until one has converged.
+    if (!have_best || (out.best_status != Status::Converged && (run.e.error < out.best.error || status == Status::Converged))) {
+      have_best = true;
+      out.best = run.e;
+      best_q = run.q;
+      best_step = run.ws.step;
+      out.best_status = status;
+    }
+    if (!ended_at_impasse(status) || out.restarts >= run.options.max_restarts) break;
+    if (const std::optional<Status> spent = run.budget_spent()) {
+      status = *spent;
+      break;
+    }
+    ++out.restarts;
+    next_start(run.robot, run.ws, out.restarts, run.e.error, run.q, rng);
+  }
+  out.status = combined_status(out.best_status, status);
+  return out;
+}
+
+void StartStrategy::next_start(const Robot& robot, const SearchWorkspace& ws, int restart, double error,
+                               Eigen::VectorXd& q, std::mt19937_64& rng) {
+  if (strategy_ == Strategy::Annealing) {
+    anneal(robot, ws, restart, error, q, rng);
+    return;
+  }
+  for (int i = 0; i < robot.dof(); ++i) {
+    const auto [lo, hi] = robot.sample_interval(i);
+    const double u = uniform01(rng), range = hi - lo;
+    // lo + (hi - lo) u, unless hi - lo overflows (limits beyond +-9e307): then the same point as
+    // a convex combination, which cannot overflow.
+    q[i] = std::isfinite(range) ? lo + range * u : std::min(hi, (1.0 - u) * lo + u * hi);
+  }
+}
+
+void StartStrategy::anneal(const Robot& robot, const SearchWorkspace& ws, int restart, double error,
+                           Eigen::VectorXd& q, std::mt19937_64& rng) {
+  // Simulated annealing over the starts' end points (the source's chapter 4; as basin hopping):
+  // the end point just reached replaces the current one if lower, or if worse with probability
+  // exp(-(E - E_current) / temperature); the temperature starts at the first end point's error
+  // and cools geometrically; the next start is the current point moved by a random step whose
+  // size shrinks with the temperature.
+  if (restart == 1 || error < current_error_ ||
+      uniform01(rng) < std::exp(-(error - current_error_) / std::max(temperature_, 1e-300))) {
+    current_q_ = q;
+    current_error_ = error;
+  }
+  if (restart == 1) temperature_ = temperature0_ = std::max(error, 1e-300);
+  const double size = step_ * std::max(0.1, std::sqrt(temperature_ / temperature0_));
+  temperature_ *= cooling_;
+  for (int i = 0; i < robot.dof(); ++i) {
+    const auto [lo, hi] = robot.sample_interval(i);
+    const double u = uniform01(rng), range = hi - lo;
+    // (0.5 hi - 0.5 lo) (4u - 2) where hi - lo overflows (limits beyond +-9e307).
+    const double move = std::isfinite(range) ? range * (2.0 * u - 1.0) : (0.5 * hi - 0.5 * lo) * (4.0 * u - 2.0);
+    q[i] = trial_coordinate(robot, ws, i, current_q_[i] + size * move);
+  }
+}
+
+}  // namespace directik::detail

@@ -1,0 +1,55 @@
+#pragma once
+/// @file search/start_strategy.hpp
+/// Internal: the start strategy of the solver (Strategy::Restarts, Strategy::Annealing): runs a
+/// local search from the seed and, while starts end at a local minimum or stall, from new
+/// start points, keeping the best end point. Not part of the API.
+
+#include <Eigen/Core>
+#include <random>
+
+#include "search/search_run.hpp"
+#include "directik/robot.hpp"
+#include "directik/solver_options.hpp"
+
+namespace directik::detail {
+
+/// What the starts of one solve found.
+struct StartsOutcome {
+  PointError best;                       ///< error at the best end point
+  Status best_status = Status::LocalMinimum;  ///< how the start that found it ended
+  Status status = Status::LocalMinimum;  ///< the solve's outcome (combined_status of the two)
+  int restarts = 0;                      ///< new starts after the first
+};
+
+/// The status a solve reports: Converged if the best start converged; otherwise the last start's
+/// (a spent budget), unless both ended at an impasse or a stall, then the best start's.
+Status combined_status(Status best_status, Status last_status);
+
+class StartStrategy {
+ public:
+  /// Buffers for a robot of n joints, allocated here.
+  StartStrategy(const SolverOptions& options, int n);
+
+  /// Local searches from run.q, then from new starts while a start ends at a local minimum or
+  /// stalls, the budget lasts and max_restarts allows. The best end point goes to best_q (and its
+  /// last pattern step to best_step).
+  StartsOutcome run(SearchRun& run, std::mt19937_64& rng, Eigen::VectorXd& best_q, Eigen::VectorXd& best_step);
+
+  /// The next start into q, from the end point q (error `error`) the `restart`-th start (1 for the
+  /// first new start) ended at: uniform within the limits (Restarts), or simulated annealing over
+  /// the end points (Annealing).
+  void next_start(const Robot& robot, const SearchWorkspace& ws, int restart, double error, Eigen::VectorXd& q,
+                  std::mt19937_64& rng);
+
+ private:
+  void anneal(const Robot& robot, const SearchWorkspace& ws, int restart, double error, Eigen::VectorXd& q,
+              std::mt19937_64& rng);
+
+  Strategy strategy_;
+  double step_, cooling_;
+  // Annealing: the current end point, its error, and the temperature.
+  Eigen::VectorXd current_q_;
+  double current_error_ = 0.0, temperature_ = 0.0, temperature0_ = 1.0;
+};
+
+}  // namespace directik::detail
