@@ -37,6 +37,7 @@ PYBIND11_MODULE(_core, m) {
   directik::bindings::bind_dynamics(m);
   directik::bindings::bind_rates(m);
   directik::bindings::bind_batch(m);
+  directik::bindings::bind_collision(m);
   directik::bindings::bind_pickle(m);
   for (const char* name : {"JointType", "DHConvention", "Pattern", "Decision", "ErrorFunction", "SearchStep", "Strategy",
                            "Objective", "JointScaling", "Status"}) {

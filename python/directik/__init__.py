@@ -12,16 +12,23 @@ Thread safety: a Robot is immutable and may be shared by threads.
 from importlib.metadata import PackageNotFoundError, version as _version
 
 from ._core import (
+    Box,
+    Capsule,
+    Cylinder,
     DHConvention,
     DHRow,
     Inertia,
+    HalfSpace,
     InvalidArgumentError,
     JointType,
     Link,
     MissingDataError,
     ModelWarning,
+    Scene,
     SingularJacobianError,
+    Sphere,
     Task,
+    shape_distance,
 )
 from .robot import Robot
 from . import robots
@@ -41,6 +48,13 @@ except PackageNotFoundError:  # running from a source tree
 
 __all__ = [
     "BatchResult",
+    "Box",
+    "Capsule",
+    "Cylinder",
+    "HalfSpace",
+    "Scene",
+    "Sphere",
+    "shape_distance",
     "ReachabilityMap",
     "reachability_map",
     "PathResult",

@@ -1,9 +1,10 @@
 #pragma once
 /// @file directik.hpp
 /// The whole public C++ API in one include: models and loaders, kinematics, the direct-search
-/// solver and its tasks, batches and paths, dynamics and the rate-level solutions.
+/// solver and its tasks, batches and paths, dynamics and the rate-level solutions, collision shapes.
 
 #include "directik/batch.hpp"
+#include "directik/collision.hpp"
 #include "directik/dh.hpp"
 #include "directik/dynamics.hpp"
 #include "directik/error.hpp"
