@@ -315,9 +315,13 @@ bool nearest_on_simplex(Simplex& s, Vector3& v) {
 double gjk(const Core& A, const Core& B, Simplex& s) {
   constexpr int kMaxIterations = 128;
   constexpr double kGap = 1e-13;  // m: |v| - (v . w) / |v| bounds the error of |v|
-  Vector3 v = A.centre() - B.centre();
-  s.n = 0;
-  if (v.squaredNorm() == 0.0) v = support(A, B, Vector3::UnitX());
+  // Start from the support point towards the centres' difference (the simplex must hold v, so
+  // that |v| decreases from one iteration to the next).
+  Vector3 dir = A.centre() - B.centre();
+  if (dir.squaredNorm() == 0.0) dir = Vector3::UnitX();
+  Vector3 v = support(A, B, -dir);
+  s.p[0] = v;
+  s.n = 1;
   for (int iter = 0; iter < kMaxIterations; ++iter) {
     const double vv = v.squaredNorm();
     if (vv < 1e-28) return 0.0;
@@ -388,7 +392,7 @@ bool complete_tetrahedron(const Core& A, const Core& B, Simplex& s) {
 
 /// EPA penetration depth of the cores (>= 0), from a GJK simplex that holds the origin.
 double epa(const Core& A, const Core& B, Simplex s) {
-  constexpr int kMaxVertices = 132, kMaxFaces = 2 * kMaxVertices, kMaxEdges = 3 * kMaxFaces;
+  constexpr int kMaxVertices = 260, kMaxFaces = 2 * kMaxVertices, kMaxEdges = 3 * kMaxFaces;
   constexpr double kTolerance = 1e-10;  // m: support distance minus face distance
   if (!complete_tetrahedron(A, B, s)) return 0.0;
   struct Face {
@@ -423,16 +427,21 @@ double epa(const Core& A, const Core& B, Simplex s) {
     if (!make_face(t[0], t[1], t[2], faces[nf])) return 0.0;
     ++nf;
   }
-  double best = 0.0;
+  // The nearest face's distance is a lower bound on the depth, the support value n . w in its
+  // direction an upper bound (the Minkowski difference reaches no farther than w along n).
+  // Curved sides (a cylinder's) need many vertices before the lower bound closes in, while the
+  // upper bound is accurate at once; the smallest upper bound is returned.
+  double upper = kInf;
   for (int iter = 0; iter < kMaxVertices - 4; ++iter) {
     int fi = 0;
     for (int i = 1; i < nf; ++i) {
       if (faces[i].d < faces[fi].d) fi = i;
     }
-    best = faces[fi].d;
+    const double lower = faces[fi].d;
     const Vector3 n = faces[fi].n;
     const Vector3 w = support(A, B, n);
-    if (n.dot(w) - best <= kTolerance) break;
+    upper = std::min(upper, n.dot(w));
+    if (upper - lower <= kTolerance) break;
     const int wi = nv++;
     verts[wi] = w;
     // Remove the faces w sees; the edges that only one removed face has form the horizon.
@@ -469,7 +478,7 @@ double epa(const Core& A, const Core& B, Simplex s) {
     }
     if (nf == 0) break;
   }
-  return std::max(best, 0.0);
+  return std::max(upper, 0.0);
 }
 
 /// Penetration depth of two boxes (>= 0): the smallest overlap over the 15 separating axes,

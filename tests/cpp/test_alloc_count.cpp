@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <new>
 
+#include "directik/collision.hpp"
 #include "directik/dh.hpp"
 #include "directik/dynamics.hpp"
 #include "directik/kinematics.hpp"
@@ -132,6 +133,24 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
     CHECK(v.size() == 10);
   }
   CHECK(allocations > 0);
+}
+
+TEST_CASE("signed distances of every pair make no heap allocation") {
+  const std::vector<Shape> shapes = {
+      Sphere(Vector3(0.1, 0.2, 0.9), 0.3), Capsule(Vector3(-0.5, 0, 0.2), Vector3(0.4, 0.3, 0.6), 0.15),
+      Cylinder(Transform::rot_x(0.4), 0.25, 0.4), Box(Transform::translation(0.2, 0.6, 0.1), Vector3(0.3, 0.2, 0.4)),
+      HalfSpace(Vector3(0.2, 0.1, 1.0), -0.3)};
+  const Scene scene(shapes);
+  double sum = 0.0;
+  {
+    CountAllocations guard;
+    for (const Shape& a : shapes) {
+      for (const Shape& b : shapes) sum += signed_distance(a, b);
+      sum += scene.distance(transformed(Transform::rot_z(0.3), a));
+    }
+  }
+  CHECK(allocations == 0);
+  CHECK(std::isinf(sum));  // the half-space pair: -inf, by definition
 }
 
 #endif

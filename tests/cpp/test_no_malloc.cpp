@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "directik/collision.hpp"
 #include "directik/dh.hpp"
 #include "directik/kinematics.hpp"
 #include "directik/search.hpp"
@@ -125,6 +126,27 @@ TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate no
     if (scenario.must_succeed) CHECK(result.success);
     CHECK(scenario.ran(result));  // the path ran under the check
   }
+}
+
+TEST_CASE("signed distances (closed forms, GJK, EPA, separating axes) allocate nothing") {
+  // Apart and overlapping placements of every pair, so that each algorithm runs.
+  std::vector<Shape> shapes;
+  for (double x : {0.0, 2.0}) {
+    shapes.push_back(Sphere(Vector3(x, 0.1, 0), 0.3));
+    shapes.push_back(Capsule(Vector3(x - 0.5, 0, 0.2), Vector3(x + 0.4, 0.3, 0.1), 0.15));
+    shapes.push_back(Cylinder(Transform::translation(x, 0, 0) * Transform::rot_x(0.4), 0.25, 0.4));
+    shapes.push_back(Box(Transform::translation(x + 0.1, 0.05, 0) * Transform::rot_z(0.3), Vector3(0.3, 0.2, 0.4)));
+  }
+  shapes.push_back(HalfSpace(Vector3(0.2, 0.1, 1.0), -0.3));
+  const Scene scene(shapes);
+  double sum = 0.0;
+  CHECK(forbidden_allocation_message([&] {
+          for (const Shape& a : shapes) {
+            for (const Shape& b : shapes) sum += signed_distance(a, b);
+            sum += scene.distance(transformed(Transform::rot_z(0.2), a));
+          }
+        }) == "");
+  CHECK(!std::isnan(sum));
 }
 
 #else

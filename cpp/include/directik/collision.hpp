@@ -125,8 +125,10 @@ Shape transformed(const Transform& T, const Shape& shape);
 /// signed distance of a point to a box or cylinder). The other pairs (box-box, box-capsule,
 /// box-cylinder, capsule-cylinder, cylinder-cylinder) run GJK on the shapes' support mappings
 /// (capsules as a segment plus a radius) to a duality gap of 1e-13 m when apart; when they
-/// overlap, the depth comes from the 15 separating axes for box-box (exact) and from EPA
-/// (to 1e-10 m, at most 128 expansions) for the others.
+/// overlap, the depth comes from the 15 separating axes for box-box (exact) and from EPA for the
+/// others (until its lower and upper bounds meet to 1e-10 m, at most 256 expansions; it returns
+/// the upper bound, never short of the true depth: within 1e-8 m on random pairs, but within
+/// 0.5% when every direction about an axis is a minimum, as for two coaxial equal cylinders).
 ///
 /// Two half-spaces with opposite normals: the gap between their boundaries, -(offset_a +
 /// offset_b), which is negative where they overlap. Any two other half-spaces overlap and no

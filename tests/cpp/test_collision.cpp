@@ -1,0 +1,143 @@
+// Signed distances of hand-computed configurations, the validation of every shape, and the
+// properties the solver relies on (symmetry, rigid-motion invariance). The comparison with an
+// independent implementation (coal) is in tests/python/test_collision.py.
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "directik/collision.hpp"
+#include "directik/error.hpp"
+
+using namespace directik;
+
+namespace {
+Transform at(double x, double y, double z) { return Transform::translation(x, y, z); }
+std::string message_of(void (*f)()) {
+  try {
+    f();
+  } catch (const InvalidArgument& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST_CASE("signed distances of hand-computed configurations") {
+  const Box unit(Transform::identity(), Vector3(1, 1, 1));
+  // Sphere against a box face, edge and corner, and inside it.
+  CHECK(signed_distance(Sphere(Vector3(3, 0, 0), 0.5), unit) == doctest::Approx(1.5).epsilon(1e-15));
+  CHECK(signed_distance(Sphere(Vector3(2, 2, 0), 0), unit) == doctest::Approx(std::sqrt(2.0)).epsilon(1e-15));
+  CHECK(signed_distance(Sphere(Vector3(2, 2, 2), 0), unit) == doctest::Approx(std::sqrt(3.0)).epsilon(1e-15));
+  CHECK(signed_distance(Sphere(Vector3(0.5, 0, 0), 0.25), unit) == doctest::Approx(-0.75).epsilon(1e-15));
+  // Parallel capsules 0.3 apart (the parallel case of segment-segment), and crossing ones.
+  CHECK(signed_distance(Capsule(Vector3(0, 0, 0), Vector3(1, 0, 0), 0.1),
+                        Capsule(Vector3(0.5, 0.5, 0), Vector3(2, 0.5, 0), 0.1)) == doctest::Approx(0.3).epsilon(1e-15));
+  CHECK(signed_distance(Capsule(Vector3(-1, 0, 0), Vector3(1, 0, 0), 0.1),
+                        Capsule(Vector3(0, -1, 0), Vector3(0, 1, 0), 0.2)) == doctest::Approx(-0.3).epsilon(1e-15));
+  // Boxes: face to face apart (GJK) and overlapping by 0.25 along x (separating axes).
+  CHECK(signed_distance(unit, Box(at(2.5, 0.3, 0), Vector3(0.5, 0.5, 0.5))) == doctest::Approx(1.0).epsilon(1e-14));
+  CHECK(signed_distance(unit, Box(at(1.25, 0.1, 0), Vector3(0.5, 0.5, 0.5))) == doctest::Approx(-0.25).epsilon(1e-14));
+  // Cylinders end to end along z, 0.5 apart, and one rotated 90 degrees beside a box.
+  const Cylinder c(Transform::identity(), 0.5, 1.0);
+  CHECK(signed_distance(c, Cylinder(at(0, 0, 2.5), 0.3, 1.0)) == doctest::Approx(0.5).epsilon(1e-12));
+  const Cylinder lying(at(0, 0, 3) * Transform::rot_x(M_PI / 2), 0.5, 2.0);  // axis along y, lowest z = 2.5
+  CHECK(signed_distance(lying, unit) == doctest::Approx(1.5).epsilon(1e-12));
+  // Overlapping cylinders coaxial, 0.5 overlap along z (EPA).
+  CHECK(signed_distance(c, Cylinder(at(0, 0, 1.5), 0.5, 1.0)) == doctest::Approx(-0.5).epsilon(1e-9));
+  // A capsule whose segment pierces a box: depth through the nearest face plus the radius (EPA).
+  CHECK(signed_distance(Capsule(Vector3(0.8, -2, 0), Vector3(0.8, 2, 0), 0.1), unit) ==
+        doctest::Approx(-0.3).epsilon(1e-9));
+  // Half-space: the lowest point of each shape against the floor z = 0.
+  const HalfSpace floor(Vector3(0, 0, 2), 0);  // normal normalised
+  CHECK(floor.normal() == Vector3(0, 0, 1));
+  CHECK(signed_distance(floor, Box(at(0, 0, 3) * Transform::rot_x(M_PI / 4), Vector3(1, 1, 1))) ==
+        doctest::Approx(3 - std::sqrt(2.0)).epsilon(1e-14));
+  CHECK(signed_distance(lying, floor) == doctest::Approx(2.5).epsilon(1e-14));
+  CHECK(signed_distance(Capsule(Vector3(0, 0, -1), Vector3(0, 0, 2), 0.5), floor) == doctest::Approx(-1.5));
+}
+
+TEST_CASE("two half-spaces: the gap between opposite ones, -inf for any others") {
+  const HalfSpace below(Vector3(0, 0, 1), 1.0);    // z < 1
+  const HalfSpace above(Vector3(0, 0, -1), -3.0);  // z > 3
+  CHECK(signed_distance(below, above) == doctest::Approx(2.0));
+  CHECK(signed_distance(below, HalfSpace(Vector3(0, 0, -1), 0.0)) == doctest::Approx(-1.0));  // z > 0 overlaps by 1
+  CHECK(signed_distance(below, HalfSpace(Vector3(1, 0, 0), 0.0)) == -std::numeric_limits<double>::infinity());
+}
+
+TEST_CASE("symmetric and invariant under a common rigid motion, for every pair") {
+  const Transform T = at(0.3, -0.2, 0.5) * Transform::rot_z(0.7) * Transform::rot_x(-0.4);
+  const Transform M = at(-1.1, 0.4, 2.0) * Transform::rot_x(1.3) * Transform::rot_z(-2.1);
+  const std::vector<Shape> shapes = {Sphere(Vector3(0.1, 0.2, 0.9), 0.3),
+                                     Capsule(Vector3(-0.5, 0, 0.2), Vector3(0.4, 0.3, 0.6), 0.15),
+                                     Cylinder(T, 0.25, 0.4),
+                                     Box(at(0.2, 0.6, 0.1) * Transform::rot_x(0.5), Vector3(0.3, 0.2, 0.4)),
+                                     HalfSpace(Vector3(0.2, 0.1, 1.0), -0.3)};
+  for (std::size_t i = 0; i < shapes.size(); ++i) {
+    for (std::size_t j = 0; j < shapes.size(); ++j) {
+      if (i == j && i >= 2) continue;  // identical cylinders and boxes: the next test case
+      CAPTURE(i);
+      CAPTURE(j);
+      const double d = signed_distance(shapes[i], shapes[j]);
+      CHECK(std::isfinite(d));
+      CHECK(d == doctest::Approx(signed_distance(shapes[j], shapes[i])).epsilon(1e-9));
+      CHECK(d == doctest::Approx(signed_distance(transformed(M, shapes[i]), transformed(M, shapes[j]))).epsilon(1e-9));
+    }
+  }
+}
+
+TEST_CASE("identical overlapping shapes: exact for boxes, EPA's documented bound for a round minimum") {
+  const Transform M = Transform::translation(-1.1, 0.4, 2.0) * Transform::rot_x(1.3) * Transform::rot_z(-2.1);
+  const Box box(Transform::rot_x(0.5), Vector3(0.3, 0.2, 0.4));
+  CHECK(signed_distance(box, box) == doctest::Approx(-0.4).epsilon(1e-12));
+  CHECK(signed_distance(transformed(M, box), transformed(M, box)) == doctest::Approx(-0.4).epsilon(1e-12));
+  // Every radial direction is a minimum of the depth: EPA's polytope must refine the whole
+  // circle, and its upper bound stays within 0.5% (never short of the true depth 2 r = 0.5).
+  const Cylinder c(Transform::rot_x(-0.4), 0.25, 0.4);
+  for (const Cylinder& k : {c, std::get<Cylinder>(transformed(M, c))}) {
+    const double d = signed_distance(k, k);
+    CHECK(d <= -0.5 + 1e-12);
+    CHECK(d >= -0.5 * 1.005);
+  }
+}
+
+TEST_CASE("the bounding sphere encloses the shape and bounds the distance from below") {
+  const Cylinder c(at(1, 2, 3), 0.3, 0.4);
+  const BoundingSphere b = bounding_sphere(c);
+  CHECK(b.radius == doctest::Approx(0.5));
+  CHECK(bounding_sphere(HalfSpace(Vector3(0, 0, 1), 0)).radius == std::numeric_limits<double>::infinity());
+  const Box box(at(3, 2, 3), Vector3(0.5, 0.5, 0.5));
+  CHECK(distance_lower_bound(b, bounding_sphere(box)) <= signed_distance(c, box));
+  // A scene takes the smallest distance, also when the broad phase skips far obstacles.
+  const Scene scene({Sphere(Vector3(10, 0, 0), 0.5), box, Sphere(Vector3(1, 2, 3.9), 0.1), HalfSpace(Vector3(0, 0, 1), -5)});
+  CHECK(scene.distance(c) == doctest::Approx(0.4));
+  CHECK(Scene().distance(c) == std::numeric_limits<double>::infinity());
+}
+
+TEST_CASE("bad shapes are refused, naming the field and the value") {
+  CHECK(message_of([] { Sphere(Vector3(0, 0, 0), -0.1); }) == "Sphere radius: expected a finite value >= 0, got -0.1");
+  CHECK(message_of([] { Sphere(Vector3(0, NAN, 0), 0.1); }).find("Sphere center") == 0);
+  CHECK(message_of([] { Capsule(Vector3(0, 0, 0), Vector3(1, 0, 0), NAN); }).find("Capsule radius") == 0);
+  CHECK(message_of([] { Capsule(Vector3(0, 0, INFINITY), Vector3(1, 0, 0), 0.1); }).find("Capsule a") == 0);
+  CHECK(message_of([] { Cylinder(Transform::identity(), 0.1, -1); }).find("Cylinder half_length") == 0);
+  CHECK(message_of([] {
+          Transform T;
+          T.R(0, 1) = 0.1;  // not orthonormal
+          Cylinder(T, 0.1, 1);
+        }).find("Cylinder pose: expected an orthonormal") == 0);
+  CHECK(message_of([] { Box(Transform::identity(), Vector3(1, -2, 1)); }) ==
+        "Box half_extents[1]: expected a finite value >= 0, got -2");
+  CHECK(message_of([] { HalfSpace(Vector3(0, 0, 0), 1); }).find("HalfSpace normal: expected a vector of length") == 0);
+  CHECK(message_of([] { HalfSpace(Vector3(0, 0, 1), INFINITY); }).find("HalfSpace offset") == 0);
+  // Negative control: the limits themselves are accepted.
+  CHECK(message_of([] {
+          Sphere(Vector3(0, 0, 0), 0);
+          Capsule(Vector3(1, 1, 1), Vector3(1, 1, 1), 0);
+          Cylinder(Transform::identity(), 0, 0);
+          Box(Transform::identity(), Vector3(0, 0, 0));
+          HalfSpace(Vector3(0, 0, 1e-12), 0);
+        }).empty());
+}
