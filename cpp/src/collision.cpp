@@ -156,7 +156,8 @@ double min_along(const Capsule& s, const Vector3& n) { return std::min(n.dot(s.a
 double min_along(const Cylinder& s, const Vector3& n) {
   const Vector3 z = s.pose().R.col(2);
   const double nz = n.dot(z);
-  const double radial = std::sqrt(std::max(0.0, 1.0 - nz * nz));
+  // |n_perp| directly: sqrt(1 - nz^2) would lose ~1e-9 to cancellation for n near the axis.
+  const double radial = (n - nz * z).norm();
   return n.dot(s.pose().p) - std::abs(nz) * s.half_length() - radial * s.radius();
 }
 double min_along(const Box& s, const Vector3& n) {

@@ -60,6 +60,14 @@ TEST_CASE("signed distances of hand-computed configurations") {
   CHECK(signed_distance(Capsule(Vector3(0, 0, -1), Vector3(0, 0, 2), 0.5), floor) == doctest::Approx(-1.5));
 }
 
+TEST_CASE("a cylinder nearly upright on a half-space: no cancellation in the radial term") {
+  // Tilted 1e-8 rad: the lowest point is h cos(t) + r sin(t) below the centre; sqrt(1 - cos^2 t)
+  // would round cos t to 1 and drop r sin(t) = 1e-8 m.
+  const double t = 1e-8;
+  const Cylinder c(Transform::translation(0, 0, 5) * Transform::rot_x(t), 1.0, 1.0);
+  CHECK(std::abs(signed_distance(c, HalfSpace(Vector3(0, 0, 1), 0)) - (5 - std::cos(t) - std::sin(t))) < 1e-14);
+}
+
 TEST_CASE("two half-spaces: the gap between opposite ones, -inf for any others") {
   const HalfSpace below(Vector3(0, 0, 1), 1.0);    // z < 1
   const HalfSpace above(Vector3(0, 0, -1), -3.0);  // z > 3

@@ -92,7 +92,9 @@ def support(shape, U):
     T = shape.pose
     if isinstance(shape, directik.Cylinder):
         z = U @ T[:3, 2]
-        return U @ T[:3, 3] + 0.5 * shape.length * np.abs(z) + shape.radius * np.sqrt(np.maximum(0.0, 1.0 - z * z))
+        # |u_perp| directly: sqrt(1 - z^2) loses 1e-9 to cancellation for u near the axis.
+        radial = np.linalg.norm(U - z[:, None] * T[:3, 2], axis=1)
+        return U @ T[:3, 3] + 0.5 * shape.length * np.abs(z) + shape.radius * radial
     return U @ T[:3, 3] + np.abs(U @ T[:3, :3]) @ shape.half_extents
 
 
