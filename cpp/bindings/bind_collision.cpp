@@ -44,6 +44,33 @@ template <>
 class type_caster<directik::HalfSpace> : public constructed_caster<directik::HalfSpace> {};
 template <>
 class type_caster<directik::Scene> : public constructed_caster<directik::Scene> {};
+
+/// A Shape argument by the exact class of the object: pybind11's generic variant caster tries
+/// each alternative in turn and spends about 2 us on every miss (its cross-module lookup), which
+/// would make a HalfSpace argument cost ten times a Sphere one.
+template <>
+struct type_caster<directik::Shape> {
+  PYBIND11_TYPE_CASTER(directik::Shape, const_name("Sphere | Capsule | Cylinder | Box | HalfSpace"));
+  bool load(handle src, bool) {
+    return load_as<directik::Sphere>(src) || load_as<directik::Capsule>(src) || load_as<directik::Cylinder>(src) ||
+           load_as<directik::Box>(src) || load_as<directik::HalfSpace>(src);
+  }
+  static handle cast(const directik::Shape& shape, return_value_policy, handle parent) {
+    return std::visit([&](const auto& s) { return make_caster<decltype(s)>::cast(s, return_value_policy::copy, parent); },
+                      shape);
+  }
+
+ private:
+  template <typename T>
+  bool load_as(handle src) {
+    const type_info* info = get_type_info(typeid(T));
+    if (info == nullptr || Py_TYPE(src.ptr()) != info->type) return false;
+    make_caster<T> caster;
+    if (!caster.load(src, false)) return false;
+    value = cast_op<const T&>(caster);
+    return true;
+  }
+};
 }  // namespace pybind11::detail
 
 namespace directik::bindings {

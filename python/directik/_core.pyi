@@ -7,7 +7,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'solve_batch', 'solve_path']
+__all__: list[str] = ['Box', 'Capsule', 'Cylinder', 'DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'HalfSpace', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'Scene', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Sphere', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'shape_distance', 'solve_batch', 'solve_path']
 class InvalidArgumentError(ValueError):
     pass
 class MissingDataError(RuntimeError):
@@ -1001,6 +1001,315 @@ class Solver:
         """
         c in use (m/rad)
         """
+class Sphere:
+    """
+    A ball: the points within radius of center (m). Immutable.
+    
+    As link geometry it is given in the link frame, as an obstacle in the base frame.
+    """
+    def __copy__(self) -> Sphere:
+        ...
+    def __deepcopy__(self, memo: typing.Any) -> Sphere:
+        ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float]:
+        ...
+    def __init__(self, center: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Parameters
+        ----------
+        center : (3,) array
+            Centre (m).
+        radius : float
+            Radius (m), >= 0.
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Non-finite center, negative / NaN / infinite radius.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def transformed(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Sphere:
+        """
+        The shape moved by T: given in frame F, with T the pose of F in frame G, it comes back in G
+        (link frame -> base frame: T is the link's pose).
+        
+        Parameters
+        ----------
+        T : (4, 4) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            T is not a rigid transform.
+        """
+    @property
+    def center(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Centre (m).
+        """
+    @property
+    def radius(self) -> float:
+        """
+        Radius (m).
+        """
+class Capsule:
+    """
+    A capsule: the segment a-b swept by a ball of the given radius (m). Immutable.
+    """
+    def __copy__(self) -> Capsule:
+        ...
+    def __deepcopy__(self, memo: typing.Any) -> Capsule:
+        ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float]:
+        ...
+    def __init__(self, a: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], b: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Parameters
+        ----------
+        a, b : (3,) array
+            End points of the segment (m); a == b gives a sphere.
+        radius : float
+            Radius (m), >= 0.
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Non-finite end points, negative / NaN / infinite radius.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def transformed(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Capsule:
+        """
+        The shape moved by T: given in frame F, with T the pose of F in frame G, it comes back in G
+        (link frame -> base frame: T is the link's pose).
+        
+        Parameters
+        ----------
+        T : (4, 4) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            T is not a rigid transform.
+        """
+    @property
+    def a(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        First end point (m).
+        """
+    @property
+    def b(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Second end point (m).
+        """
+    @property
+    def radius(self) -> float:
+        """
+        Radius (m).
+        """
+class Cylinder:
+    """
+    A solid circular cylinder along the z axis of pose, centred at its origin (URDF's
+    <cylinder>: length along z). Immutable.
+    """
+    def __copy__(self) -> Cylinder:
+        ...
+    def __deepcopy__(self, memo: typing.Any) -> Cylinder:
+        ...
+    def __getstate__(self) -> tuple[numpy.typing.NDArray[numpy.float64], float, float]:
+        ...
+    def __init__(self, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], radius: typing.SupportsFloat | typing.SupportsIndex, length: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Parameters
+        ----------
+        pose : (4, 4) array
+            The cylinder's frame; its z axis is the axis.
+        radius : float
+            Radius (m), >= 0.
+        length : float
+            Full length along z (m), >= 0.
+        
+        Raises
+        ------
+        InvalidArgumentError
+            pose is not a rigid transform; negative / NaN / infinite radius or length.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def transformed(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Cylinder:
+        """
+        The shape moved by T: given in frame F, with T the pose of F in frame G, it comes back in G
+        (link frame -> base frame: T is the link's pose).
+        
+        Parameters
+        ----------
+        T : (4, 4) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            T is not a rigid transform.
+        """
+    @property
+    def length(self) -> float:
+        """
+        Full length along z (m).
+        """
+    @property
+    def pose(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Frame (4, 4).
+        """
+    @property
+    def radius(self) -> float:
+        """
+        Radius (m).
+        """
+class Box:
+    """
+    A solid box centred at pose's origin, edges along pose's axes (half extents in m). Immutable.
+    """
+    def __copy__(self) -> Box:
+        ...
+    def __deepcopy__(self, memo: typing.Any) -> Box:
+        ...
+    def __getstate__(self) -> tuple[numpy.typing.NDArray[numpy.float64], typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]]:
+        ...
+    def __init__(self, pose: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], half_extents: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
+        """
+        Parameters
+        ----------
+        pose : (4, 4) array
+            The box's frame.
+        half_extents : (3,) array
+            Half the edge lengths along pose's x, y, z (m), each >= 0 (URDF's <box size> is twice this).
+        
+        Raises
+        ------
+        InvalidArgumentError
+            pose is not a rigid transform; a negative / NaN / infinite half extent.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def transformed(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Box:
+        """
+        The shape moved by T: given in frame F, with T the pose of F in frame G, it comes back in G
+        (link frame -> base frame: T is the link's pose).
+        
+        Parameters
+        ----------
+        T : (4, 4) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            T is not a rigid transform.
+        """
+    @property
+    def half_extents(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Half edge lengths (m).
+        """
+    @property
+    def pose(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Frame (4, 4).
+        """
+class HalfSpace:
+    """
+    A half-space obstacle {x : normal . x < offset}: normal (0, 0, 1), offset 0 is
+    everything below z = 0. Immutable; the normal is stored normalised (and the offset
+    divided by its length, so the set is the one given).
+    """
+    def __copy__(self) -> HalfSpace:
+        ...
+    def __deepcopy__(self, memo: typing.Any) -> HalfSpace:
+        ...
+    def __getstate__(self) -> tuple[typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"], float]:
+        ...
+    def __init__(self, normal: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], offset: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        """
+        Parameters
+        ----------
+        normal : (3,) array
+            Points out of the obstacle; any non-zero length.
+        offset : float
+            m (for a unit normal).
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Non-finite values or |normal| < 1e-12.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def transformed(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> HalfSpace:
+        """
+        The shape moved by T: given in frame F, with T the pose of F in frame G, it comes back in G
+        (link frame -> base frame: T is the link's pose).
+        
+        Parameters
+        ----------
+        T : (4, 4) array
+        
+        Raises
+        ------
+        InvalidArgumentError
+            T is not a rigid transform.
+        """
+    @property
+    def normal(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        Unit normal (out of the obstacle).
+        """
+    @property
+    def offset(self) -> float:
+        """
+        Offset (m) for the unit normal.
+        """
+class Scene:
+    """
+    Obstacles in the robot's base frame: a fixed sequence of shapes.
+    """
+    def __getitem__(self, i: typing.SupportsInt | typing.SupportsIndex) -> Sphere | Capsule | Cylinder | Box | HalfSpace:
+        ...
+    def __getstate__(self) -> tuple[list[Sphere | Capsule | Cylinder | Box | HalfSpace]]:
+        ...
+    def __init__(self, shapes: collections.abc.Sequence[Sphere | Capsule | Cylinder | Box | HalfSpace]) -> None:
+        """
+        Parameters
+        ----------
+        shapes : sequence of Sphere, Capsule, Cylinder, Box or HalfSpace
+            The obstacles, in the base frame.
+        """
+    def __iter__(self) -> collections.abc.Iterator:
+        ...
+    def __len__(self) -> int:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: typing.Any) -> None:
+        ...
+    def distance(self, shape: Sphere | Capsule | Cylinder | Box | HalfSpace) -> float:
+        """
+        Smallest signed distance (m) from shape (base frame) to an obstacle; inf for an empty scene.
+        """
+    @property
+    def shapes(self) -> list[Sphere | Capsule | Cylinder | Box | HalfSpace]:
+        """
+        The obstacles (a list copy).
+        """
 def checked_pose(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], what: str = 'pose') -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     The (4, 4) pose as every function taking a pose accepts it: a rotation block within
@@ -1067,6 +1376,23 @@ def read_model_file(path: str) -> ModelFile:
     ------
     InvalidArgumentError
         Unreadable file, malformed JSON or a schema violation (the message names the key).
+    """
+def shape_distance(a: Sphere | Capsule | Cylinder | Box | HalfSpace, b: Sphere | Capsule | Cylinder | Box | HalfSpace) -> float:
+    """
+    Signed distance between two shapes (m): the gap when apart, minus the penetration depth (the
+    shortest translation that separates them) when they overlap, 0 when touching.
+    
+    Closed forms for sphere / capsule pairs, half-space against any shape, sphere-box and
+    sphere-cylinder; GJK (apart) and EPA or, for two boxes, the separating axes (overlapping) for the
+    others. Two half-spaces: -(offset_a + offset_b) when their normals are opposite, else -inf.
+    
+    Parameters
+    ----------
+    a, b : Sphere, Capsule, Cylinder, Box or HalfSpace
+    
+    Returns
+    -------
+    float
     """
 def solve_batch(robot: Robot, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
     """
