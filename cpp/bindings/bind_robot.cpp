@@ -142,6 +142,12 @@ void bind_robot(py::module_& m) {
       .def_property_readonly("gravity", [](const Robot& mo) { return Eigen::Vector3d(mo.gravity()); },
                              "(3,) gravity in the world frame (m/s^2).")
       .def_property_readonly("links", &Robot::links, "The links of the chain.")
+      .def_property_readonly("reach_center", [](const Robot& mo) { return Eigen::Vector3d(mo.reach_center()); },
+                             "(3,) world frame: origin of the frame joint 1 moves in (base @ links[0].fixed).")
+      .def_property_readonly("reach_radius", &Robot::reach_radius,
+                             "Upper bound (m) on the flange's distance from reach_center over all q within the limits:\n"
+                             "the later fixed translations, the tool's and each prismatic joint's largest travel\n"
+                             "(inf for an unlimited prismatic joint). A target beyond it is Status.OutOfReach.")
       .def_property_readonly("joint_types", [](const Robot& mo) {
         std::vector<JointType> t;
         for (const Link& l : mo.links()) t.push_back(l.type);

@@ -6,7 +6,11 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <algorithm>
+#include <cctype>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "bindings.hpp"
 #include "convert.hpp"
@@ -27,6 +31,7 @@ const char* status_name(Status s) {
     case Status::MaxIterations: return "MaxIterations";
     case Status::TimeLimit: return "TimeLimit";
     case Status::Interrupted: return "Interrupted";
+    case Status::OutOfReach: return "OutOfReach";
   }
   return "?";
 }
@@ -59,9 +64,10 @@ bool to_tasks(const py::handle& targets, std::vector<Task>& tasks) {
 namespace {
 
 /// Runs solver.solve(task, q0, result) with the GIL released. Every 10 ms of the solve the
-/// solving thread (the caller's) takes the GIL back for a Ctrl-C check (Solver::set_poll); a
-/// signal sets the solver's stop flag, the solve returns within an iteration, and
-/// KeyboardInterrupt is raised. A solve shorter than 10 ms never checks.
+/// solving thread (the caller's) takes the GIL back for a Ctrl-C check (SolveControl::poll); a
+/// signal sets the call's stop flag, the solve returns within an iteration, and
+/// KeyboardInterrupt is raised. A solve shorter than 10 ms never checks. The control is this
+/// call's own: a concurrent call on the same Solver, rejected as busy, never touches it.
 void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd& q0, SolveResult& result) {
   struct Watch {
     std::atomic<bool> stop{false};
@@ -78,20 +84,92 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
       if (!running) watch->stop.store(true);  // the interpreter is exiting: end the solve (its thread parks)
     }
   } watch;
-  solver.set_stop_flag(&watch.stop);
-  solver.set_poll(&Watch::check, &watch);
-  struct Unset {
-    Solver& s;
-    ~Unset() {
-      s.set_stop_flag(nullptr);
-      s.set_poll(nullptr, nullptr);
-    }
-  } unset{solver};
+  SolveControl control;
+  control.stop = &watch.stop;
+  control.poll = &Watch::check;
+  control.poll_context = &watch;
   {
     ReleasedGil release;
-    solver.solve(task, q0, result);
+    solver.solve(task, q0, result, control);
   }
   if (watch.interrupted) throw py::error_already_set();
+}
+
+/// The option names: the fields SolverOptions binds (its properties).
+std::vector<std::string> option_names(const py::handle& cls) {
+  std::vector<std::string> names;
+  const py::object property = py::module_::import("builtins").attr("property");
+  for (const py::handle name : py::module_::import("builtins").attr("dir")(cls)) {
+    if (py::isinstance(cls.attr(name), property)) names.push_back(name.cast<std::string>());
+  }
+  return names;
+}
+
+/// An enum option from a member of its enum or the member's name in any case, '_' and '-'
+/// ignored ("pattern_move"), plus objective="none" for First.
+py::object enum_option(const std::string& name, const py::object& current, const py::handle& value) {
+  const py::handle enum_type = py::type::of(current);
+  if (py::isinstance(value, enum_type)) return py::reinterpret_borrow<py::object>(value);
+  const py::dict members = enum_type.attr("__members__");
+  if (py::isinstance<py::str>(value)) {
+    std::string key;
+    for (char ch : value.cast<std::string>()) {
+      if (ch != '_' && ch != '-') key += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    }
+    if (name == "objective" && key == "none") key = "first";
+    for (const auto& member : members) {
+      std::string lower = member.first.cast<std::string>();
+      for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+      if (lower == key) return py::reinterpret_borrow<py::object>(member.second);
+    }
+  }
+  std::string choices;
+  for (const auto& member : members) choices += (choices.empty() ? "" : ", ") + member.first.cast<std::string>();
+  throw InvalidArgument(name + ": expected one of " + choices + " (or lowercase names), got " +
+                        py::repr(value).cast<std::string>());
+}
+
+/// SolverOptions(**options), the one place keyword options become SolverOptions (directik's
+/// make_options, Solver and every function taking **options come here): an unknown name or a
+/// value of the wrong kind raises InvalidArgumentError; value ranges are the Solver's to check.
+SolverOptions options_from_keywords(const py::kwargs& options) {
+  py::object out = py::cast(SolverOptions());
+  const std::vector<std::string> names = option_names(py::type::of(out));
+  for (const auto& item : options) {
+    const std::string name = item.first.cast<std::string>();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::vector<std::string> sorted = names;
+      std::sort(sorted.begin(), sorted.end());
+      std::string all;
+      for (const std::string& n : sorted) all += (all.empty() ? "" : ", ") + n;
+      throw InvalidArgument("unknown option '" + name + "'; expected one of: " + all);
+    }
+    const py::object current = out.attr(name.c_str());
+    const bool is_enum = py::isinstance(current, py::module_::import("enum").attr("Enum"));
+    const py::object value = is_enum ? enum_option(name, current, item.second) : py::reinterpret_borrow<py::object>(item.second);
+    try {
+      out.attr(name.c_str()) = value;
+    } catch (py::error_already_set& e) {
+      if (!e.matches(PyExc_TypeError)) throw;
+      throw InvalidArgument(name + ": expected a " + py::type::of(current).attr("__name__").cast<std::string>() +
+                            ", got " + py::repr(value).cast<std::string>());
+    }
+  }
+  return out.cast<SolverOptions>();
+}
+
+/// "SolverOptions(tolerance=1e-08, pattern=<Pattern.Simple: 0>)": the fields that differ from
+/// the defaults, in name order.
+std::string options_repr(const py::object& self) {
+  const py::object defaults = py::cast(SolverOptions());
+  const py::object array_equal = py::module_::import("numpy").attr("array_equal");
+  std::string fields;
+  for (const std::string& name : option_names(py::type::of(self))) {
+    const py::object value = self.attr(name.c_str());
+    if (array_equal(value, defaults.attr(name.c_str())).cast<bool>()) continue;
+    fields += (fields.empty() ? "" : ", ") + name + "=" + py::repr(value).cast<std::string>();
+  }
+  return "SolverOptions(" + fields + ")";
 }
 
 SolveResult solve_py(Solver& solver, const py::object& target, const std::optional<DoubleArg>& seed) {
@@ -151,12 +229,14 @@ void bind_search(py::module_& m) {
       .finalize();
   py::native_enum<Status>(m, "Status", "enum.Enum", "How a solve ended.")
       .value("Converged", Status::Converged, "within tolerance")
-      .value("LocalMinimum", Status::LocalMinimum, "no better trial at the step resolution, on every start")
-      .value("Stalled", Status::Stalled, "progress too slow on every start")
-      .value("MaxEvaluations", Status::MaxEvaluations, "evaluation budget spent")
-      .value("MaxIterations", Status::MaxIterations, "iteration budget spent")
-      .value("TimeLimit", Status::TimeLimit, "wall-clock budget spent")
-      .value("Interrupted", Status::Interrupted, "stopped by the caller (Ctrl-C)")
+      .value("LocalMinimum", Status::LocalMinimum, "not reached: no better trial at the step resolution, on every start")
+      .value("Stalled", Status::Stalled, "not reached: progress too slow on every start")
+      .value("MaxEvaluations", Status::MaxEvaluations, "not reached: evaluation budget spent")
+      .value("MaxIterations", Status::MaxIterations, "not reached: iteration budget spent")
+      .value("TimeLimit", Status::TimeLimit, "not reached: wall-clock budget spent")
+      .value("Interrupted", Status::Interrupted, "not reached: stopped by the caller (Ctrl-C)")
+      .value("OutOfReach", Status::OutOfReach,
+             "beyond the robot's reach bound (Robot.reach_radius around Robot.reach_center): no search ran")
       .finalize();
 
   py::class_<Task> task(m, "Task",
@@ -230,8 +310,13 @@ void bind_search(py::module_& m) {
         return std::string(buf);
       });
 
-  py::class_<SolverOptions>(m, "SolverOptions", "Options of the direct-search solver (see directik.Solver).")
-      .def(py::init<>())
+  py::class_<SolverOptions>(m, "SolverOptions",
+                            "Options of the direct-search solver: SolverOptions(**options) takes any field by name\n"
+                            "(enum fields also as lowercase names, pattern='exhaustive'; see directik.Solver for\n"
+                            "each and its default). An unknown name or a value of the wrong kind raises\n"
+                            "InvalidArgumentError; value ranges are checked when a Solver is built.")
+      .def(py::init(&options_from_keywords))
+      .def("__repr__", &options_repr)
       .def_readwrite("pattern", &SolverOptions::pattern)
       .def_readwrite("decision", &SolverOptions::decision)
       .def_readwrite("error_function", &SolverOptions::error_function,

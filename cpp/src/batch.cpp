@@ -65,6 +65,18 @@ void BatchPoller::poll(bool force) {
   if (!control_->poll()) control_->stop.store(true);
 }
 
+SolveControl BatchPoller::solve_control(bool calling) {
+  SolveControl c;
+  if (control_ == nullptr) return c;
+  c.stop = &control_->stop;
+  if (calling && control_->poll) {
+    c.poll = [](void* self) { static_cast<BatchPoller*>(self)->poll(false); };
+    c.poll_context = this;
+    c.poll_interval = control_->poll_interval;
+  }
+  return c;
+}
+
 void BatchPoller::finish(const char* what, long total) const {
   if (control_ == nullptr) return;
   const long done = control_->done.load();
@@ -99,7 +111,6 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
     }
   }
   Solver probe(robot, options);  // validates the options once, before any thread starts
-  if (control != nullptr) probe.set_stop_flag(&control->stop);  // solves in flight stop too
   const Eigen::VectorXd mid = robot->mid_configuration();
 
   BatchResult out;
@@ -114,9 +125,11 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
     next.store(N);
   };
   detail::BatchPoller poller(control);
-  // calling: the calling thread's loop, the only one that runs control->poll.
+  // calling: the calling thread's loop, the only one that runs control->poll (also during its
+  // solves); every solve in flight watches the stop flag.
   auto work = [&](Solver& solver, bool calling) {
     try {
+      const SolveControl solve_control = poller.solve_control(calling);
       SolveResult r;
       r.q.resize(n);
       r.step.resize(n);
@@ -127,7 +140,8 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
         } else {
           seed = mid;
         }
-        solver.solve(targets[static_cast<std::size_t>(k)], seed, r);
+        solver.solve(targets[static_cast<std::size_t>(k)], seed, r, solve_control);
+        if (r.status == Status::Interrupted) break;  // stopped mid-solve: not solved, not counted
         out.store(k, r);
         poller.solved();
         if (calling) poller.poll(false);
@@ -156,7 +170,6 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
           pool.emplace_back([&] {
             try {
               Solver solver(robot, options);
-              if (control != nullptr) solver.set_stop_flag(&control->stop);
               work(solver, false);
             } catch (...) {
               fail();

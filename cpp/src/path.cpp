@@ -38,7 +38,6 @@ PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOpt
   }
   detail::check_seed(*robot, seed, "seed");
   Solver solver(robot, options);
-  if (control != nullptr) solver.set_stop_flag(&control->stop);
 
   PathResult out;
   out.points.resize(N, n);
@@ -50,9 +49,11 @@ PathResult solve_path(const std::shared_ptr<const Robot>& robot, const SolverOpt
   r.q.resize(n);
   r.step.resize(n);
   detail::BatchPoller poller(control);
+  const SolveControl solve_control = poller.solve_control(true);  // polls during each solve too
   for (long k = 0; k < N && !poller.stopped(); ++k) {
     const auto i = static_cast<std::size_t>(k);
-    solver.solve(targets[i], base, r);
+    solver.solve(targets[i], base, r, solve_control);
+    if (r.status == Status::Interrupted) break;  // stopped mid-solve: not solved, not counted
     out.points.store(k, r);
     poller.solved();
     poller.poll(false);

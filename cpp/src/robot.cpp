@@ -152,6 +152,7 @@ Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
   base_identity_ = base_.R == Matrix3::Identity() && base_.p == Vector3::Zero();
   tool_identity_ = tool_.R == Matrix3::Identity() && tool_.p == Vector3::Zero();
   detail::check_finite("gravity", gravity_.data(), 3);
+  set_reach();
   if (inertias_) {
     detail::check_size("inertias", n, static_cast<long>(inertias_->size()));
     for (long i = 0; i < n; ++i) {
@@ -165,6 +166,27 @@ Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
       }
     }
   }
+}
+
+// Soundness of the reach bound. Write the flange position as the nested sum
+//   p = c + R_0 (m_1 + M_1 (t_1 + R_1 (m_2 + M_2 (t_2 + ... (m_n + M_n t_tool)))))
+// where c = reach_center_ (the translation of base * links[0].fixed) and R_0 its rotation, each
+// joint motion Motion_i = (M_i, m_i) is a rotation about the local z axis through the origin
+// (m_i = 0, revolute) or a translation m_i = (0, 0, q_i) (prismatic), and (R_i, t_i) =
+// links[i].fixed for i = 1..n-1. Rotations preserve length, so by the triangle inequality
+// |p - c| <= sum_i |m_i| + sum_{i>=1} |t_i| + |t_tool|, and |m_i| = |q_i| <= max(|lower_i|, |upper_i|)
+// within the limits. The bound depends on no q, so it holds for every configuration.
+void Robot::set_reach() {
+  const Transform first = base_ * links_.front().fixed;
+  reach_center_ = first.p;
+  double radius = tool_.p.norm();
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (i > 0) radius += links_[i].fixed.p.norm();
+    if (links_[i].type == JointType::Prismatic) {
+      radius += std::max(std::abs(lower_[static_cast<long>(i)]), std::abs(upper_[static_cast<long>(i)]));
+    }
+  }
+  reach_radius_ = radius;
 }
 
 const std::vector<Inertia>& Robot::inertias() const {

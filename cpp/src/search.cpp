@@ -115,7 +115,6 @@ struct Solver::Impl {
   std::vector<double> history;  ///< the exact-coordinate progress window
   double length;                ///< characteristic length (m)
   std::mt19937_64 rng;
-  detail::StopHooks hooks;
   detail::StartStrategy starts;
   detail::ObjectiveRefinement refinement;
 };
@@ -131,6 +130,9 @@ Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
   c_ = options_.orientation_scale > 0 ? options_.orientation_scale : auto_c_factor * impl_->length;
 }
 
+Solver::Solver(const Robot& robot, const SolverOptions& options)
+    : Solver(std::make_shared<const Robot>(robot), options) {}
+
 Solver::Solver(const Solver& other)
     : robot_(other.robot_), options_(other.options_), c_(other.c_), impl_(std::make_unique<Impl>(*other.impl_)) {}
 Solver::Solver(Solver&& other) noexcept = default;
@@ -140,14 +142,6 @@ Solver& Solver::operator=(const Solver& other) {
 }
 Solver& Solver::operator=(Solver&& other) noexcept = default;
 Solver::~Solver() = default;
-
-void Solver::set_stop_flag(const std::atomic<bool>* flag) { impl_->hooks.stop = flag; }
-
-void Solver::set_poll(void (*poll)(void* context), void* context, double interval) {
-  impl_->hooks.poll = poll;
-  impl_->hooks.poll_context = context;
-  impl_->hooks.poll_interval = interval;
-}
 
 double Solver::error_at(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& q) const {
   return error_at(Task::pose(target), q);
@@ -162,20 +156,22 @@ double Solver::error_at(const Task& task, const Eigen::Ref<const Eigen::VectorXd
 SolveResult Solver::solve(const Transform& target) { return solve(Task::pose(target), impl_->mid); }
 SolveResult Solver::solve(const Task& task) { return solve(task, impl_->mid); }
 
-SolveResult Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed) {
-  return solve(Task::pose(target), seed);
+SolveResult Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                          const SolveControl& control) {
+  return solve(Task::pose(target), seed, control);
 }
 
-SolveResult Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed) {
+SolveResult Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed, const SolveControl& control) {
   SolveResult result;
   result.q.resize(robot_->dof());
   result.step.resize(robot_->dof());
-  solve(task, seed, result);
+  solve(task, seed, result, control);
   return result;
 }
 
-void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result) {
-  solve(Task::pose(target), seed, result);  // Task::pose checks the target
+void Solver::solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result,
+                   const SolveControl& control) {
+  solve(Task::pose(target), seed, result, control);  // Task::pose checks the target
 }
 
 namespace {
@@ -193,9 +189,37 @@ void check_solve_arguments(const Robot& robot, const SolverOptions& options, dou
                           std::to_string(result.q.size()) + " and " + std::to_string(result.step.size()));
   }
 }
+
+/// True when no configuration can meet the task's position: every flange position lies within
+/// reach_radius of reach_center (Robot::reach_radius), and meeting the task needs each position
+/// component within tolerance + slack, so a distance of at most sqrt(3) (tolerance + slack).
+bool out_of_reach(const Robot& robot, const Task& task, double tolerance) {
+  const double distance = (task.target().p - robot.reach_center()).norm();
+  return distance - robot.reach_radius() > std::sqrt(3.0) * (tolerance + task.position_slack());
+}
 }  // namespace
 
-void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result) {
+void Solver::report_out_of_reach(const detail::SearchRun& run, const Task& task, SolveResult& result) const {
+  const Impl& im = *impl_;
+  const PoseError pe = task.errors(robot_->fk(im.q));
+  result.q = im.q;  // the seed, continuous joints wrapped: no search ran
+  result.step.setZero();
+  result.status = Status::OutOfReach;
+  result.success = false;
+  result.position_error = pe.position;
+  result.orientation_error = pe.orientation;
+  result.error = detail::point_error(run.error_target, robot_->fk(im.q)).error;
+  result.iterations = 0;
+  result.evaluations = 0;
+  result.link_products = 0;
+  result.restarts = 0;
+  result.model_steps = 0;
+  result.objective_value = std::numeric_limits<double>::quiet_NaN();
+  result.elapsed = run.elapsed();
+}
+
+void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result,
+                   const SolveControl& control) {
   if (busy_.value.exchange(true, std::memory_order_acquire)) {
     throw InvalidArgument("Solver: expected one thread at a time, got a second concurrent solve; give each thread its own Solver");
   }
@@ -207,10 +231,14 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
   Impl& im = *impl_;
   check_solve_arguments(robot, options_, c_, task, seed, result);
 
-  detail::SearchRun run(robot, options_, c_, im.length, im.hooks, task, im.ws, im.q, im.history);
+  detail::SearchRun run(robot, options_, c_, im.length, control, task, im.ws, im.q, im.history);
   im.ws.reset_counters();
   im.rng.seed(options_.rng_seed);
   for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, seed[i]);
+  if (out_of_reach(robot, task, options_.tolerance)) {
+    report_out_of_reach(run, task, result);
+    return;
+  }
   const detail::StartsOutcome starts = im.starts.run(run, im.rng, im.best_q, im.best_step);
 
   result.objective_value = std::numeric_limits<double>::quiet_NaN();

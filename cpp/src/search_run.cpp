@@ -14,7 +14,7 @@ Clock::duration seconds(double s) {
 }  // namespace
 
 SearchRun::SearchRun(const Robot& robot_, const SolverOptions& options_, double c, double characteristic_length_,
-                     const StopHooks& hooks, const Task& task_, SearchWorkspace& ws_, Eigen::VectorXd& q_,
+                     const SolveControl& control, const Task& task_, SearchWorkspace& ws_, Eigen::VectorXd& q_,
                      std::vector<double>& history_)
     : robot(robot_),
       options(options_),
@@ -24,9 +24,9 @@ SearchRun::SearchRun(const Robot& robot_, const SolverOptions& options_, double 
       task(task_),
       error_target(detail::error_target(task_, options_.error_function, c)),
       characteristic_length(characteristic_length_),
-      hooks_(hooks),
+      control_(control),
       began_(Clock::now()),
-      next_poll_(began_ + seconds(hooks.poll_interval)) {
+      next_poll_(began_ + seconds(control.poll_interval)) {
   const double tol = options.tolerance;
   tolerance_ = tol;
   pos_sq_tol_ = tol * tol;
@@ -51,11 +51,11 @@ void SearchRun::begin_start(long cap) {
 
 std::optional<Status> SearchRun::budget_spent() const {
   const Clock::time_point now = Clock::now();
-  if (hooks_.poll != nullptr && now >= next_poll_) {
-    next_poll_ = now + seconds(hooks_.poll_interval);
-    hooks_.poll(hooks_.poll_context);
+  if (control_.poll != nullptr && now >= next_poll_) {
+    next_poll_ = now + seconds(control_.poll_interval);
+    control_.poll(control_.poll_context);
   }
-  if (hooks_.stop != nullptr && hooks_.stop->load(std::memory_order_relaxed)) return Status::Interrupted;
+  if (control_.stop != nullptr && control_.stop->load(std::memory_order_relaxed)) return Status::Interrupted;
   if (ws.evaluations >= options.max_evaluations) return Status::MaxEvaluations;
   if (iterations >= options.max_iterations || start_iterations() >= start_iteration_cap) return Status::MaxIterations;
   if (std::chrono::duration<double>(now - began_).count() >= options.max_time) return Status::TimeLimit;

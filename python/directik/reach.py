@@ -93,22 +93,17 @@ def orientation_frames(count: int) -> np.ndarray:
 
 
 def reach_sphere(robot: _core.Robot) -> tuple:
-    """(centre (3,), radius) of a sphere that contains every flange position of `robot`.
-
-    The centre is the origin of the frame joint 1 moves (base * links[0].fixed); the radius adds
-    the translation of every later fixed transform and of the tool, and the largest travel of
-    each prismatic joint. Raises InvalidArgumentError for an unlimited prismatic joint."""
-    links = robot.links
-    centre = (robot.base @ links[0].fixed)[:3, 3]
-    radius = sum(float(np.linalg.norm(l.fixed[:3, 3])) for l in links[1:]) + float(np.linalg.norm(robot.tool[:3, 3]))
-    for i, t in enumerate(robot.joint_types):
-        if t == JointType.Prismatic:
-            travel = max(abs(robot.lower[i]), abs(robot.upper[i]))
-            if not math.isfinite(travel):
-                raise InvalidArgumentError(
-                    f"reach of joint {i + 1}: expected finite prismatic limits, got [{robot.lower[i]}, {robot.upper[i]}];"
-                    " pass extent=")
-            radius += travel
+    """(centre (3,), radius) of a sphere that contains every flange position of `robot`:
+    `Robot.reach_center` and `Robot.reach_radius` (the solver's out-of-reach test). Raises
+    InvalidArgumentError for an unlimited prismatic joint (an infinite radius)."""
+    radius = robot.reach_radius
+    if not math.isfinite(radius):
+        i = next(i for i, t in enumerate(robot.joint_types)
+                 if t == JointType.Prismatic and not math.isfinite(max(abs(robot.lower[i]), abs(robot.upper[i]))))
+        raise InvalidArgumentError(
+            f"reach of joint {i + 1}: expected finite prismatic limits, got [{robot.lower[i]}, {robot.upper[i]}];"
+            " pass extent=")
+    centre = np.asarray(robot.reach_center, dtype=float)
     return centre, radius
 
 

@@ -7,9 +7,9 @@ and solves an n x n system by Cholesky. The source's direct searches (``pattern=
 ``"factorial"``, ``"exhaustive"``), and the sweeps with ``search_step="off"``, decide from error
 values and evaluate no derivative of the error. docs/search.md says what each mode evaluates.
 
-The search itself lives in the compiled core (`directik._core.Solver`); this module only
-turns keyword options into `SolverOptions` (accepting enum members or their names as
-lowercase strings, e.g. ``pattern="exhaustive"``, ``decision="pattern_move"``) and rejects
+The search itself lives in the compiled core (`directik._core.Solver`), and so does the
+conversion of keyword options: `SolverOptions(**options)` accepts enum members or their names as
+lowercase strings (e.g. ``pattern="exhaustive"``, ``decision="pattern_move"``) and rejects
 unknown options with `InvalidArgumentError`.
 
 Thread safety: a Robot may be shared; each thread needs its own `Solver`.
@@ -27,26 +27,9 @@ from ._core import (Decision, ErrorFunction, InvalidArgumentError, JointScaling,
 
 __all__ = ["Decision", "ErrorFunction", "JointScaling", "Objective", "Pattern", "SearchStep", "SolveResult", "Strategy", "Solver", "SolverOptions", "Status", "solve"]
 
-_ENUMS = {"pattern": Pattern, "decision": Decision, "error_function": ErrorFunction, "scaling": JointScaling,
-          "search_step": SearchStep, "objective": Objective, "strategy": Strategy}
-#: Accepted spellings besides the members' names.
-_ALIASES = {("objective", "none"): "first"}
 OPTION_NAMES = tuple(
     name for name in dir(SolverOptions) if not name.startswith("_") and not callable(getattr(SolverOptions, name))
 )
-
-
-def _enum_value(name: str, enum: Any, value: Any) -> Any:
-    if isinstance(value, enum):
-        return value
-    if isinstance(value, str):
-        key = value.replace("_", "").replace("-", "").lower()
-        key = _ALIASES.get((name, key), key)
-        for member_name, member in enum.__members__.items():
-            if member_name.lower() == key:
-                return member
-    choices = ", ".join(enum.__members__)
-    raise InvalidArgumentError(f"{name}: expected one of {choices} (or lowercase names), got {value!r}")
 
 
 def require_robot(robot: Any, where: str) -> _core.Robot:
@@ -59,19 +42,9 @@ def require_robot(robot: Any, where: str) -> _core.Robot:
 
 
 def make_options(**options: Any) -> SolverOptions:
-    """`SolverOptions` from keyword arguments; raises InvalidArgumentError on an unknown name or
-    a value of the wrong kind. Value ranges are checked by the Solver constructor."""
-    out = SolverOptions()
-    for name, value in options.items():
-        if name not in OPTION_NAMES:
-            raise InvalidArgumentError(f"unknown option {name!r}; expected one of: {', '.join(sorted(OPTION_NAMES))}")
-        if name in _ENUMS:
-            value = _enum_value(name, _ENUMS[name], value)
-        try:
-            setattr(out, name, value)
-        except TypeError as exc:
-            raise InvalidArgumentError(f"{name}: expected a {type(getattr(out, name)).__name__}, got {value!r}") from exc
-    return out
+    """`SolverOptions(**options)`: raises InvalidArgumentError on an unknown name or a value of the
+    wrong kind. Value ranges are checked by the Solver constructor."""
+    return SolverOptions(**options)
 
 
 class Solver(_core.Solver):

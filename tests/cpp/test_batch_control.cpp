@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <thread>
 
@@ -22,11 +23,9 @@ namespace {
 
 using test::puma;
 
-/// Targets 10 m away: every solve runs to its time budget.
+/// Unreachable targets inside the reach bound: every solve runs to its time budget.
 std::vector<Transform> unreachable(long N) {
-  std::vector<Transform> T(static_cast<std::size_t>(N), Transform::identity());
-  for (Transform& t : T) t.p = Vector3(10.0, 0.0, 0.0);
-  return T;
+  return std::vector<Transform>(static_cast<std::size_t>(N), test::unreachable_within_bound(*puma()));
 }
 
 SolverOptions slow_options() {
@@ -48,9 +47,34 @@ TEST_CASE("a poll returning false stops solve_batch on 1 and 3 threads with Inte
     CHECK_THROWS_AS(solve_batch(robot, slow_options(), unreachable(N), RowMatrixXd(), threads, &control), Interrupted);
     CHECK(control.stop.load());
     CHECK(polls == 3);
-    CHECK(control.done.load() >= 3);
     CHECK(control.done.load() < N);  // at most one solve per thread after the stop
   }
+}
+
+TEST_CASE("the calling thread's poll runs during one long solve, in solve_batch (1 and 2 threads) and solve_path") {
+  // One target per thread whose solve alone would take 10^8 iterations (minutes): before, the
+  // poll ran only between solves, so nothing stopped it until its budget was spent.
+  const auto robot = puma();
+  SolverOptions o;
+  o.max_time = std::numeric_limits<double>::infinity();
+  o.max_restarts = 1000000000;
+  o.max_iterations = 100000000;
+  for (int threads : {1, 2}) {
+    BatchControl control;
+    int polls = 0;
+    control.poll_interval = 0.0;
+    control.poll = [&] { return ++polls < 3; };
+    CHECK_THROWS_WITH_AS(solve_batch(robot, o, unreachable(threads), RowMatrixXd(), threads, &control),
+                         doctest::Contains("stopped after 0 of"), Interrupted);
+    CHECK(polls == 3);
+  }
+  BatchControl control;
+  int polls = 0;
+  control.poll_interval = 0.0;
+  control.poll = [&] { return ++polls < 3; };
+  CHECK_THROWS_WITH_AS(solve_path(robot, o, unreachable(1), robot->mid_configuration(), 0.5, &control),
+                       doctest::Contains("stopped after 0 of 1"), Interrupted);
+  CHECK(polls == 3);
 }
 
 TEST_CASE("the stop flag set from another thread stops solve_batch and solve_path") {
@@ -104,13 +128,13 @@ TEST_CASE("a control that never stops changes no result and counts every target"
   single.poll = [&] { return ++polls > 0; };
   polls = 0;
   CHECK(solve_batch(robot, o, targets, RowMatrixXd(), 1, &single).q == plain.q);
-  CHECK(polls == 24);
+  CHECK(polls >= 24);  // after every target, and during the longer solves
 
   // Negative control of the Interrupted rule: a stop that comes only after the last target was
   // solved loses nothing, so the full result is returned.
   BatchControl late;
   late.poll_interval = 0.0;
-  late.poll = [] { return false; };
+  late.poll = [&late] { return late.done.load() < 1; };  // false only once the one target is solved
   const std::vector<Transform> one(targets.begin(), targets.begin() + 1);
   BatchResult r;
   CHECK_NOTHROW(r = solve_batch(robot, o, one, RowMatrixXd(), 1, &late));

@@ -21,6 +21,16 @@ inline std::shared_ptr<const Robot> puma() {
                                                      Eigen::VectorXd::Constant(6, 3)));
 }
 
+/// A pose the robot cannot reach but inside its reach bound, so the solver searches it to the end
+/// of its budget (a target beyond the bound ends at once, Status::OutOfReach): 99.5 % of
+/// reach_radius from reach_center along world x. For the PUMA 560 that is 8 mm beyond the farthest
+/// the arm gets (checked by the restarts in the test of the bound).
+inline Transform unreachable_within_bound(const Robot& robot) {
+  Transform far = Transform::identity();
+  far.p = robot.reach_center() + Vector3(0.995 * robot.reach_radius(), 0, 0);
+  return far;
+}
+
 /// One solve the allocation guards run (the operator-new count in test_alloc_count.cpp and the
 /// live EIGEN_RUNTIME_NO_MALLOC check in test_no_malloc.cpp), with what shows its path ran.
 struct SearchScenario {
@@ -47,8 +57,7 @@ inline std::vector<SearchScenario> search_scenarios(const Transform& target) {
       out.push_back({"SEARCH step", o, task, true, [](const SolveResult& r) { return r.model_steps > 0; }});
     }
   }
-  Transform far = Transform::identity();
-  far.p = Vector3(10, 0, 0);  // unreachable: every new start is an annealing move
+  const Transform far = unreachable_within_bound(*puma());  // every new start is an annealing move
   SolverOptions annealing;
   annealing.strategy = Strategy::Annealing;
   annealing.max_iterations = 300;

@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <random>
+#include <thread>
 
 #include "directik/dh.hpp"
 #include "directik/detail/exploration.hpp"
@@ -190,29 +192,60 @@ TEST_CASE("success means every pose-error component below the tolerance") {
 
 TEST_CASE("a set stop flag ends a solve with Interrupted; a clear one changes nothing") {
   auto robot = puma();
-  Transform far = Transform::identity();
-  far.p = Vector3(10, 0, 0);  // unreachable: without the flag the solve runs to its budget
+  const Transform far = test::unreachable_within_bound(*robot);  // without the flag the solve runs to its budget
   SolverOptions o;
   o.max_iterations = 200;
   o.max_time = std::numeric_limits<double>::infinity();  // counts, not the clock (sanitised builds are slow)
   Solver solver(robot, o);
+  const Eigen::VectorXd mid = robot->mid_configuration();
   std::atomic<bool> stop{false};
-  solver.set_stop_flag(&stop);
-  const SolveResult kept = solver.solve(far);
+  SolveControl control;
+  control.stop = &stop;
+  const SolveResult kept = solver.solve(far, mid, control);
   CHECK(kept.status == Status::MaxIterations);  // negative control: the clear flag never fires
   stop.store(true);
-  const SolveResult r = solver.solve(far);
+  const SolveResult r = solver.solve(far, mid, control);
   CHECK(r.status == Status::Interrupted);
   CHECK(!r.success);
   CHECK(r.iterations == 0);
-  solver.set_stop_flag(nullptr);
+  // The control belongs to the call: the next call without one is not stopped.
   CHECK(solver.solve(far).status == Status::MaxIterations);
+}
+
+TEST_CASE("a concurrent solve refused as busy leaves the running solve's control alone") {
+  // The control is an argument of the call, never state of the Solver: the refused call (with no
+  // control of its own) cannot clear the running one's stop flag or poll.
+  auto robot = puma();
+  const Transform far = test::unreachable_within_bound(*robot);
+  SolverOptions o;
+  o.max_time = std::numeric_limits<double>::infinity();
+  o.max_restarts = 1000000000;
+  o.max_iterations = 100000000;  // minutes, unless stopped
+  Solver solver(robot, o);
+  struct Hook {
+    std::atomic<bool> stop{false};
+    std::atomic<int> calls{0};
+    static void poll(void* context) { ++static_cast<Hook*>(context)->calls; }
+  } hook;
+  SolveControl control;
+  control.stop = &hook.stop;
+  control.poll = &Hook::poll;
+  control.poll_context = &hook;
+  control.poll_interval = 0.0;
+  SolveResult r;
+  std::thread running([&] { r = solver.solve(far, robot->mid_configuration(), control); });
+  while (hook.calls.load() == 0) std::this_thread::yield();  // the solve runs
+  CHECK_THROWS_WITH_AS(solver.solve(far), doctest::Contains("one thread at a time"), InvalidArgument);
+  const int before = hook.calls.load();
+  while (hook.calls.load() < before + 3) std::this_thread::yield();  // its poll still runs
+  hook.stop.store(true);  // and its stop flag still stops it
+  running.join();
+  CHECK(r.status == Status::Interrupted);
 }
 
 TEST_CASE("the poll hook runs on the solving thread during a solve and may stop it") {
   auto robot = puma();
-  Transform far = Transform::identity();
-  far.p = Vector3(10, 0, 0);
+  const Transform far = test::unreachable_within_bound(*robot);
   SolverOptions o;
   o.max_iterations = 200;
   o.max_time = std::numeric_limits<double>::infinity();
@@ -226,22 +259,26 @@ TEST_CASE("the poll hook runs on the solving thread during a solve and may stop 
       if (++hook->calls == hook->stop_after) hook->stop.store(true);
     }
   } hook;
-  solver.set_stop_flag(&hook.stop);
-  solver.set_poll(&Hook::poll, &hook, 0.0);  // every iteration
+  const Eigen::VectorXd mid = robot->mid_configuration();
+  SolveControl control;
+  control.stop = &hook.stop;
+  control.poll = &Hook::poll;
+  control.poll_context = &hook;
+  control.poll_interval = 0.0;  // every iteration
   // Negative control: a hook that sets nothing changes nothing, yet it was called.
-  CHECK(solver.solve(far).status == Status::MaxIterations);
+  CHECK(solver.solve(far, mid, control).status == Status::MaxIterations);
   CHECK(hook.calls > 100);
   hook.calls = 0;
   hook.stop_after = 3;
-  const SolveResult r = solver.solve(far);
+  const SolveResult r = solver.solve(far, mid, control);
   CHECK(r.status == Status::Interrupted);
   CHECK(hook.calls == 3);
   CHECK(r.iterations == 2);
   // A solve shorter than the interval never calls it.
   hook.calls = 0;
   hook.stop.store(false);
-  solver.set_poll(&Hook::poll, &hook, 3600.0);
-  CHECK(solver.solve(far).status == Status::MaxIterations);
+  control.poll_interval = 3600.0;
+  CHECK(solver.solve(far, mid, control).status == Status::MaxIterations);
   CHECK(hook.calls == 0);
 }
 
@@ -297,4 +334,75 @@ TEST_CASE("a seed just past its limit is reported with the digits that put it th
   } catch (const InvalidArgument& e) {
     CHECK(std::string(e.what()) == "seed: expected joint 2 within [-3, 3], got 3.2");
   }
+}
+
+TEST_CASE("Solver(robot, options) takes a Robot by value as well as a shared_ptr") {
+  const Robot robot = *puma();  // an ordinary object, as in the README
+  SolverOptions o;
+  o.tolerance = 1e-8;
+  Solver by_value(robot, o);
+  Solver shared(puma(), o);
+  Eigen::VectorXd q(6);
+  q << 0.3, -0.5, 0.4, 0.2, -0.6, 0.1;
+  const Transform target = robot.fk(q);
+  const SolveResult a = by_value.solve(target);
+  CHECK(a.success);
+  CHECK(a.q == shared.solve(target).q);
+  CHECK(&by_value.robot() != &robot);  // its own copy: the Robot may go out of scope
+}
+
+TEST_CASE("reach bound: no sampled flange position exceeds it; a target beyond it is OutOfReach at once") {
+  // Independent reference: FK of random configurations (and of the corners of the limit box).
+  // On the PUMA 560 the bound is within 1.5 % of the farthest point; on a collinear chain of two
+  // prismatic joints with a link offset between them and a tool offset it is attained exactly at
+  // the upper corner, so leaving out any term (a later link, a travel, the tool) fails here.
+  std::vector<Link> links{Link{Transform::identity(), JointType::Prismatic, "z1"},
+                          Link{Transform::identity(), JointType::Prismatic, "z2"}};
+  links[1].fixed.p = Vector3(0, 0, 0.3);
+  Transform tool = Transform::identity();
+  tool.p = Vector3(0, 0, 0.1);
+  Transform base = Transform::identity();
+  base.p = Vector3(1, 2, 3);
+  const Robot collinear(links, Eigen::Vector2d(-0.1, 0.0), Eigen::Vector2d(0.2, 0.2), base, tool);
+  CHECK(collinear.reach_radius() == doctest::Approx(0.8));
+  CHECK(collinear.reach_center() == base.p);
+  for (const Robot& robot : {*puma(), collinear}) {
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    double farthest = 0;
+    Eigen::VectorXd q(robot.dof());
+    for (int k = 0; k < 100000; ++k) {
+      for (int i = 0; i < robot.dof(); ++i) {
+        const double t = k % 4 == 0 ? (u(rng) < 0.5 ? 0.0 : 1.0) : u(rng);
+        q[i] = robot.lower()[i] + t * (robot.upper()[i] - robot.lower()[i]);
+      }
+      farthest = std::max(farthest, (robot.fk(q).p - robot.reach_center()).norm());
+    }
+    CHECK(farthest <= robot.reach_radius());
+    CHECK(farthest >= 0.985 * robot.reach_radius());  // 0.877 of 0.889 m; 0.8 of 0.8 m
+  }
+  auto robot = puma();
+  Solver solver(robot);
+  Transform far = Transform::identity();
+  far.p = robot->reach_center() + Vector3(0, 1.01 * robot->reach_radius(), 0);
+  const SolveResult r = solver.solve(far);
+  CHECK(r.status == Status::OutOfReach);
+  CHECK(!r.success);
+  CHECK(r.evaluations == 0);
+  CHECK(r.q == robot->mid_configuration());
+  CHECK(r.position_error == doctest::Approx((robot->fk(r.q).p - far.p).norm()));
+  CHECK(solver.solve(Task::position(far.p)).status == Status::OutOfReach);
+  CHECK(solver.solve(Task::pointing(far.p, Vector3(0, 0, 1))).status == Status::OutOfReach);
+  // Negative controls: just inside the bound the search runs (and ends on its budget); a bound
+  // on the position that covers the gap makes the target reachable in principle, so it is searched.
+  SolverOptions o;
+  o.max_iterations = 50;
+  o.max_time = std::numeric_limits<double>::infinity();
+  Solver counted(robot, o);
+  const SolveResult inside = counted.solve(test::unreachable_within_bound(*robot));
+  CHECK(inside.status == Status::MaxIterations);
+  CHECK(inside.evaluations > 0);
+  Vector6 bounds;
+  bounds << 0.02 * robot->reach_radius(), 0.02 * robot->reach_radius(), 0.02 * robot->reach_radius(), 0, 0, 0;
+  CHECK(counted.solve(Task::pose(far, bounds)).status != Status::OutOfReach);
 }

@@ -44,7 +44,7 @@ TEST_CASE("budget_spent: none on a fresh run; the evaluation budget, the stop fl
   Eigen::VectorXd q = robot->mid_configuration();
   std::vector<double> history(8, 0.0);
   std::atomic<bool> stop{false};
-  detail::StopHooks hooks;
+  SolveControl hooks;
   hooks.stop = &stop;
   const Task task = Task::pose(robot->fk(q));
   detail::SearchRun run(*robot, o, 0.2, 1.0, hooks, task, ws, q, history);

@@ -19,18 +19,27 @@ from conftest import random_configurations
 
 pytestmark = pytest.mark.skipif(sys.platform != "linux", reason="counts threads in /proc/self/task")
 
+#: A UR5 target 0.99 m from its shoulder: inside the reach bound (Robot.reach_radius, 1.009 m), so
+#: the solver searches, but beyond the arm's reach (0.95 m at most over 1e5 sampled
+#: configurations), so every solve runs until its budget. (A target beyond the bound would end at
+#: once, Status.OutOfReach.)
+FAR = [0.99, 0.0, 0.089159]
+
 CHILD = textwrap.dedent(
     """
-    import json, os, sys, time
+    import json, os, signal, sys, time
     import numpy as np
     import directik
+
+    FAR = [0.99, 0.0, 0.089159]
 
     def tasks():
         return len(os.listdir("/proc/self/task"))
 
-    robot = directik.robots.load("puma560")
+    signal.signal(signal.SIGINT, signal.default_int_handler)  # also when started with SIGINT ignored
+    robot = directik.robots.load("ur5")
     far = np.repeat(np.eye(4)[None], 4000, axis=0)
-    far[:, 0, 3] = 10.0                        # unreachable: each solve runs to max_time
+    far[:, :3, 3] = FAR                        # unreachable, within the reach bound: each solve runs to max_time
     before = tasks()
     kind = sys.argv[1]
     print("READY", flush=True)
@@ -86,9 +95,9 @@ def test_sigint_interrupts_a_long_call_promptly_and_leaves_no_thread(kind):
 
 
 def test_exception_from_progress_callback_stops_the_batch():
-    robot = directik.robots.load("puma560")
+    robot = directik.robots.load("ur5")
     far = np.repeat(np.eye(4)[None], 400, axis=0)
-    far[:, 0, 3] = 10.0
+    far[:, :3, 3] = FAR
     calls = []
 
     def progress(k):
@@ -130,3 +139,116 @@ def test_progress_true_uses_tqdm_when_installed(capsys):
     robot = directik.robots.load("ur5")
     directik.solve_batch(robot, robot.fk(random_configurations(robot, 5, seed=3)), progress=True)
     assert "5/5" in capsys.readouterr().err
+
+
+# --- One long solve: every entry point stops mid-solve ------------------------------------------
+
+LONG_SOLVE_CHILD = textwrap.dedent(
+    """
+    import json, signal, sys, time
+    import numpy as np
+    import directik
+
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    robot = directik.robots.load("ur5")
+    T = np.eye(4)
+    T[:3, 3] = [0.99, 0.0, 0.089159]           # FAR of the test module
+    targets = np.repeat(T[None], 3, axis=0)
+    long = dict(max_time=30.0, max_restarts=10**9)  # one solve alone would run 30 s
+    calls = {
+        "solve": lambda: directik.solve(robot, T, **long),
+        "Solver.solve": lambda: directik.Solver(robot, **long).solve(T),
+        "solve_batch-1": lambda: directik.solve_batch(robot, targets, threads=1, **long),
+        "solve_batch-2": lambda: directik.solve_batch(robot, targets, threads=2, **long),
+        "solve_path": lambda: directik.solve_path(robot, targets, robot.mid_configuration(), **long),
+        "solve_all": lambda: directik.solve_all(robot, T, max_time=30.0, max_restarts=10**9, max_iterations=10**15),
+        "reachability_map": lambda: directik.reachability_map(
+            robot, resolution=0.01, orientations=1, threads=2, max_restarts=10**9,
+            extent=[(0.985, 0.995), (-0.005, 0.005), (0.084, 0.094)]),
+    }
+    print("READY", flush=True)
+    started = time.monotonic()
+    try:
+        calls[sys.argv[1]]()
+        outcome = "finished"
+    except KeyboardInterrupt:
+        outcome = "KeyboardInterrupt"
+    print(json.dumps(dict(outcome=outcome, ran=time.monotonic() - started)), flush=True)
+    """
+)
+
+
+@pytest.mark.parametrize("kind", ["solve", "Solver.solve", "solve_batch-1", "solve_batch-2", "solve_path", "solve_all",
+                                  "reachability_map"])
+def test_sigint_interrupts_one_long_solve(kind):
+    """Each call is one solve (per thread) of 30 s; Ctrl-C half a second in ends it mid-solve.
+    Before, solve_batch, solve_path and reachability_map looked at signals only between solves."""
+    child = subprocess.Popen([sys.executable, "-c", LONG_SOLVE_CHILD, kind], stdout=subprocess.PIPE, text=True)
+    try:
+        assert child.stdout.readline().strip() == "READY"
+        time.sleep(0.5)
+        child.send_signal(signal.SIGINT)
+        out, _ = child.communicate(timeout=120)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    assert child.returncode == 0, out
+    report = json.loads(out.strip().splitlines()[-1])
+    assert report["outcome"] == "KeyboardInterrupt", report
+    assert report["ran"] < 10.0, report  # generous; uninterrupted, the solve runs 30 s
+
+
+BUSY_CHILD = textwrap.dedent(
+    """
+    import json, os, signal, threading, time
+    import numpy as np
+    import directik
+
+    signal.signal(signal.SIGINT, signal.default_int_handler)
+    robot = directik.robots.load("ur5")
+    T = np.eye(4)
+    T[:3, 3] = [0.99, 0.0, 0.089159]           # FAR of the test module
+    solver = directik.Solver(robot, max_time=30.0, max_restarts=10**9)
+    rounds = []
+    for _ in range(int(os.environ["ROUNDS"])):
+        rejected = []
+
+        def intruder():
+            # Calls the same Solver while the main thread's solve runs (from the moment it starts):
+            # every call is refused as busy; then Ctrl-C must still end the running solve.
+            while len(rejected) < 20:
+                try:
+                    solver.solve(T)
+                except directik.InvalidArgumentError as exc:
+                    rejected.append(str(exc))
+            os.kill(os.getpid(), signal.SIGINT)
+
+        thread = threading.Thread(target=intruder)
+        started = time.monotonic()
+        thread.start()
+        try:
+            solver.solve(T)
+            outcome = "finished"
+        except KeyboardInterrupt:
+            outcome = "KeyboardInterrupt"
+        rounds.append(dict(outcome=outcome, ran=time.monotonic() - started, busy=all("one thread at a time" in r for r in rejected)))
+        thread.join()
+    print(json.dumps(rounds), flush=True)
+    """
+)
+
+
+def test_rejected_concurrent_solve_leaves_the_running_one_interruptible():
+    """A second thread's calls on a busy Solver are refused; they must not take the running
+    solve's stop flag or Ctrl-C check with them (before, each call installed its own on the shared
+    Solver and removed them on the way out). Several rounds: the second thread starts with the solve."""
+    env = dict(os.environ, ROUNDS="8")
+    out = subprocess.run([sys.executable, "-c", BUSY_CHILD], capture_output=True, text=True, env=env, timeout=400)
+    assert out.returncode == 0, out.stderr
+    rounds = json.loads(out.stdout.strip().splitlines()[-1])
+    assert len(rounds) == 8
+    for r in rounds:
+        assert r["busy"], r
+        assert r["outcome"] == "KeyboardInterrupt", rounds
+        assert r["ran"] < 10.0, rounds  # generous; uninterrupted, the solve runs 30 s

@@ -36,16 +36,17 @@ struct BatchResult {
 
 /// Cooperative control of a long solve_batch / solve_path, shared with the caller: stop it from
 /// any thread, watch its progress, or have the calling thread run a check every poll_interval
-/// (the Python bindings check for Ctrl-C there). Every worker's Solver watches `stop`
-/// (Solver::set_stop_flag), so solves in progress end at their next iteration (Interrupted).
+/// (the Python bindings check for Ctrl-C there). Every solve watches `stop` (SolveControl), so
+/// solves in progress end at their next iteration (Interrupted).
 struct BatchControl {
   /// Set from any thread to stop: no further target is started, the threads are joined and the
   /// call throws Interrupted (unless every target had already been solved).
   std::atomic<bool> stop{false};
   /// Targets solved so far (read from any thread while the call runs).
   std::atomic<long> done{0};
-  /// Called on the calling thread about every poll_interval seconds while the call runs (after
-  /// its own solves and while it waits for the pool); returning false stops the call as stop does.
+  /// Called on the calling thread about every poll_interval seconds while the call runs (during
+  /// and after its own solves, and while it waits for the pool); returning false stops the call
+  /// as stop does.
   std::function<bool()> poll;
   double poll_interval = 0.01;  ///< s
 };

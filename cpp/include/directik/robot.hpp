@@ -166,6 +166,13 @@ class Robot {
   /// Mid-point of the limits — the default IK seed: the finite limit of a one-sided joint, 0 for
   /// a joint with neither limit.
   Eigen::VectorXd mid_configuration() const;
+  /// Centre of the reach sphere (world frame): the origin of the frame joint 1 moves in,
+  /// base * links[0].fixed. Every flange position lies within reach_radius() of it.
+  const Vector3& reach_center() const { return reach_center_; }
+  /// A sound upper bound (m) on |p_flange(q) - reach_center()| over every q within the limits:
+  /// the translations of links[1..n-1].fixed and of the tool, plus each prismatic joint's largest
+  /// travel max(|lower|, |upper|); +inf when a prismatic joint is unlimited. Computed once, here.
+  double reach_radius() const { return reach_radius_; }
   /// Throws InvalidArgument if q has the wrong size or is not finite.
   void check_configuration(const Eigen::Ref<const Eigen::VectorXd>& q, const char* what = "q") const;
   /// True when every q_i lies in [lower_i - tol, upper_i + tol].
@@ -221,6 +228,7 @@ class Robot {
 
  private:
   friend struct detail::RobotAccess;
+  void set_reach();  ///< computes reach_center_ and reach_radius_ (robot.cpp, with the proof)
   std::vector<Link> links_;
   Eigen::VectorXd lower_, upper_;
   Transform base_, tool_;
@@ -231,6 +239,8 @@ class Robot {
   std::string name_;
   std::vector<detail::LinkForm> forms_;  // cached from links_ (see detail::LinkForm)
   bool base_identity_ = false, tool_identity_ = false;
+  Vector3 reach_center_ = Vector3::Zero();
+  double reach_radius_ = 0.0;
 };
 
 

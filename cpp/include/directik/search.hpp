@@ -28,6 +28,10 @@
 
 namespace directik {
 
+namespace detail {
+class SearchRun;
+}
+
 /// Outcome of one solve.
 struct SolveResult {
   Eigen::VectorXd q;           ///< best joint vector found (within limits; continuous joints in (-pi, pi])
@@ -47,6 +51,21 @@ struct SolveResult {
   Eigen::VectorXd step;        ///< per-joint step of the last exploration of the returned start (pattern search)
 };
 
+/// How the caller can end one solve in progress (the last argument of Solver::solve). It belongs
+/// to that call alone: nothing of it stays in the Solver, so a second, rejected call on the same
+/// Solver cannot touch it. Everything it points to must outlive the call; nothing is owned.
+struct SolveControl {
+  /// A flag another thread may set to end the solve at its next iteration with
+  /// Status::Interrupted; nullptr for none.
+  const std::atomic<bool>* stop = nullptr;
+  /// A function the solving thread itself calls with poll_context every poll_interval seconds
+  /// of the solve (at an iteration boundary, before `stop` is read), e.g. to check for Ctrl-C and
+  /// set the stop flag; a solve shorter than poll_interval never calls it. nullptr for none.
+  void (*poll)(void* context) = nullptr;
+  void* poll_context = nullptr;
+  double poll_interval = 0.01;  ///< s
+};
+
 /// Direct-search IK solver for one robot. Owns its workspace (allocated in the constructor);
 /// solve() allocates nothing except in the by-value overload's result. Not thread-safe: use
 /// one Solver per thread (the Robot may be shared); a solve that overlaps another on the same
@@ -57,6 +76,8 @@ class Solver {
   ///         expansion < 1, a tree pattern above its joint count limit, ExactCoordinate without the
   ///         squared error, negative budgets, ...).
   Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options = SolverOptions());
+  /// The same for a Robot held by value: the Solver keeps its own copy.
+  Solver(const Robot& robot, const SolverOptions& options = SolverOptions());
   /// A copy has its own workspace (allocated here) and starts idle; a moved-from Solver may only
   /// be assigned to or destroyed.
   Solver(const Solver& other);
@@ -65,26 +86,23 @@ class Solver {
   Solver& operator=(Solver&& other) noexcept;
   ~Solver();
 
-  /// Solves for the flange pose target (world frame) from seed (size n, within limits).
+  /// Solves for the flange pose target (world frame) from seed (size n, within limits). control
+  /// (optional) lets the caller stop the solve in progress (SolveControl).
   /// @throws InvalidArgument on a wrong-size, non-finite or out-of-limits seed.
-  SolveResult solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed);
+  SolveResult solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                    const SolveControl& control = SolveControl());
   /// As above, from the mid-point of the limits.
   SolveResult solve(const Transform& target);
   /// Fills a preallocated result (result.q and result.step of size n): no allocation at all.
-  void solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result);
+  void solve(const Transform& target, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result,
+             const SolveControl& control = SolveControl());
   /// The same for any task (a pose target T is Task::pose(T)); success = task.satisfied(),
   /// position_error / orientation_error = task.errors() of the returned q.
-  SolveResult solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed);
+  SolveResult solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                    const SolveControl& control = SolveControl());
   SolveResult solve(const Task& task);
-  void solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result);
-
-  /// A flag another thread may set to end the solve in progress (and later ones) at the next
-  /// iteration with Status::Interrupted; nullptr (the default) for none. Not owned.
-  void set_stop_flag(const std::atomic<bool>* flag);
-  /// A function the solving thread itself calls every `interval` seconds of a solve (at an
-  /// iteration boundary, before the stop flag is read), e.g. to check for Ctrl-C and set the stop
-  /// flag; a solve shorter than `interval` never calls it. nullptr (the default) for none.
-  void set_poll(void (*poll)(void* context), void* context, double interval = 0.01);
+  void solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& seed, SolveResult& result,
+             const SolveControl& control = SolveControl());
 
   const SolverOptions& options() const { return options_; }
   const Robot& robot() const { return *robot_; }
@@ -102,6 +120,8 @@ class Solver {
 
  private:
   struct Impl;  ///< the workspace and the search's parts (search.cpp), allocated once here
+  /// Fills result for a task beyond the robot's reach (Status::OutOfReach) without searching.
+  void report_out_of_reach(const detail::SearchRun& run, const Task& task, SolveResult& result) const;
   std::shared_ptr<const Robot> robot_;
   SolverOptions options_;
   double c_ = 0.2;

@@ -63,12 +63,16 @@ enum class JointScaling {
 /// How a solve ended.
 enum class Status {
   Converged,      ///< position and orientation error within the tolerance
-  LocalMinimum,   ///< impasse: no trial better at the step resolution, on every start tried
-  Stalled,        ///< on every start tried, the error fell too slowly to reach the tolerance within the budget
-  MaxEvaluations, ///< evaluation budget spent
-  MaxIterations,  ///< iteration budget spent
-  TimeLimit,      ///< wall-clock budget spent
-  Interrupted,    ///< stopped through the stop flag (set_stop_flag), e.g. on Ctrl-C
+  LocalMinimum,   ///< not reached: impasse, no trial better at the step resolution, on every start tried
+  Stalled,        ///< not reached: on every start tried, the error fell too slowly to reach the tolerance within the budget
+  MaxEvaluations, ///< not reached: evaluation budget spent
+  MaxIterations,  ///< not reached: iteration budget spent
+  TimeLimit,      ///< not reached: wall-clock budget spent
+  Interrupted,    ///< not reached: stopped through the stop flag (SolveControl), e.g. on Ctrl-C
+  /// Out of reach, decided before any search: the target position is farther from
+  /// Robot::reach_center() than Robot::reach_radius() plus what the tolerance allows
+  /// (sqrt(3) (tolerance + position bound)), so no configuration can meet it.
+  OutOfReach,
 };
 
 /// Largest SolverOptions::stall_iterations: the Solver keeps that many past errors, so the bound

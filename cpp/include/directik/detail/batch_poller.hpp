@@ -18,6 +18,9 @@ class BatchPoller {
   void solved();
   /// Runs control->poll when poll_interval has passed since the last one (or always, if force).
   void poll(bool force);
+  /// The control of one solve: a worker's watches the stop flag; the calling thread's also runs
+  /// poll(false) during the solve, so a long single solve neither delays a stop nor Ctrl-C.
+  SolveControl solve_control(bool calling);
   /// Throws Interrupted("<what>: stopped after k of total targets") if stopped before the end.
   void finish(const char* what, long total) const;
 

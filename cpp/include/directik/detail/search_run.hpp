@@ -15,20 +15,13 @@
 #include "directik/detail/search_step.hpp"
 #include "directik/detail/search_workspace.hpp"
 #include "directik/robot.hpp"
+#include "directik/search.hpp"
 #include "directik/solver_options.hpp"
 #include "directik/task.hpp"
 
 namespace directik::detail {
 
 using Clock = std::chrono::steady_clock;
-
-/// The caller's hooks into a running solve (Solver::set_stop_flag, Solver::set_poll).
-struct StopHooks {
-  const std::atomic<bool>* stop = nullptr;
-  void (*poll)(void* context) = nullptr;
-  void* poll_context = nullptr;
-  double poll_interval = 0.01;  ///< s
-};
 
 /// One solve's state: its task, budget and counters, and the current start (the first, a
 /// restart, an annealing move or a refinement trial), which begin_start resets. Holds
@@ -37,7 +30,7 @@ class SearchRun {
  public:
   /// `q` is the current point (size n), `history` the progress window (size stall_iterations).
   SearchRun(const Robot& robot, const SolverOptions& options, double c, double characteristic_length,
-            const StopHooks& hooks, const Task& task, SearchWorkspace& ws, Eigen::VectorXd& q,
+            const SolveControl& control, const Task& task, SearchWorkspace& ws, Eigen::VectorXd& q,
             std::vector<double>& history);
 
   const Robot& robot;
@@ -74,7 +67,7 @@ class SearchRun {
   double elapsed() const;
 
  private:
-  StopHooks hooks_;
+  SolveControl control_;
   Clock::time_point began_;
   mutable Clock::time_point next_poll_;
   double tolerance_ = 0;
