@@ -26,7 +26,7 @@ LATENCIES: dict = {}
 
 def _interrupted_call(robot, kind, latencies):
     far = np.repeat(np.eye(4)[None], 4000, axis=0)
-    far[:, 0, 3] = 10.0
+    far[:, :3, 3] = [0.99, 0.0, 0.089159]  # UR5: unreachable but inside the reach bound (not OutOfReach)
     sent = []
 
     def fire():
@@ -52,7 +52,7 @@ def _interrupted_call(robot, kind, latencies):
 @pytest.mark.skipif(os.name != "posix", reason="SIGINT to self")
 @pytest.mark.parametrize("kind", ["batch", "path", "solve"])
 def test_interrupt_latency(benchmark, kind):
-    robot = directik.robots.load("puma560")
+    robot = directik.robots.load("ur5")
     latencies: list = []
     benchmark.group = "interrupt-latency"
     benchmark.pedantic(_interrupted_call, args=(robot, kind, latencies), rounds=5, iterations=1)

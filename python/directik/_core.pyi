@@ -426,6 +426,18 @@ class Robot:
         Display name.
         """
     @property
+    def reach_center(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
+        """
+        (3,) world frame: origin of the frame joint 1 moves in (base @ links[0].fixed).
+        """
+    @property
+    def reach_radius(self) -> float:
+        """
+        Upper bound (m) on the flange's distance from reach_center over all q within the limits:
+        the later fixed translations, the tool's and each prismatic joint's largest travel
+        (inf for an unlimited prismatic joint). A target beyond it is Status.OutOfReach.
+        """
+    @property
     def tool(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4) frame_n_T_flange.
@@ -636,23 +648,26 @@ class Status(enum.Enum):
     Converged
         within tolerance
     LocalMinimum
-        no better trial at the step resolution, on every start
+        not reached: no better trial at the step resolution, on every start
     Stalled
-        progress too slow on every start
+        not reached: progress too slow on every start
     MaxEvaluations
-        evaluation budget spent
+        not reached: evaluation budget spent
     MaxIterations
-        iteration budget spent
+        not reached: iteration budget spent
     TimeLimit
-        wall-clock budget spent
+        not reached: wall-clock budget spent
     Interrupted
-        stopped by the caller (Ctrl-C)
+        not reached: stopped by the caller (Ctrl-C)
+    OutOfReach
+        beyond the robot's reach bound (Robot.reach_radius around Robot.reach_center): no search ran
     """
     Converged: typing.ClassVar[Status]
     Interrupted: typing.ClassVar[Status]
     LocalMinimum: typing.ClassVar[Status]
     MaxEvaluations: typing.ClassVar[Status]
     MaxIterations: typing.ClassVar[Status]
+    OutOfReach: typing.ClassVar[Status]
     Stalled: typing.ClassVar[Status]
     TimeLimit: typing.ClassVar[Status]
     @classmethod
@@ -705,7 +720,7 @@ class Task:
         ...
     def __repr__(self) -> str:
         ...
-    def __setstate__(self, arg0: tuple) -> None:
+    def __setstate__(self, arg0: typing.Any) -> None:
         ...
     def satisfied(self, T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tolerance: typing.SupportsFloat | typing.SupportsIndex) -> bool:
         """
@@ -730,7 +745,10 @@ class Task:
         """
 class SolverOptions:
     """
-    Options of the direct-search solver (see directik.Solver).
+    Options of the direct-search solver: SolverOptions(**options) takes any field by name
+    (enum fields also as lowercase names, pattern='exhaustive'; see directik.Solver for
+    each and its default). An unknown name or a value of the wrong kind raises
+    InvalidArgumentError; value ranges are checked when a Solver is built.
     """
     decision: Decision
     objective: Objective
@@ -740,7 +758,9 @@ class SolverOptions:
     strategy: Strategy
     def __getstate__(self) -> typing.Any:
         ...
-    def __init__(self) -> None:
+    def __init__(self, **kwargs) -> None:
+        ...
+    def __repr__(self) -> str:
         ...
     def __setstate__(self, arg0: typing.Any) -> None:
         ...

@@ -378,7 +378,7 @@ TEST_CASE("reach bound: no sampled flange position exceeds it; a target beyond i
       }
       farthest = std::max(farthest, (robot.fk(q).p - robot.reach_center()).norm());
     }
-    CHECK(farthest <= robot.reach_radius());
+    CHECK(farthest <= robot.reach_radius() + 1e-12);  // exact arithmetic: <=; 1e-12 for rounding
     CHECK(farthest >= 0.985 * robot.reach_radius());  // 0.877 of 0.889 m; 0.8 of 0.8 m
   }
   auto robot = puma();

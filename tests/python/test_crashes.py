@@ -416,9 +416,9 @@ EXIT_CHILD = """
     import numpy as np
     import directik
 
-    robot = directik.robots.load("puma560")
+    robot = directik.robots.load("ur5")
     far = np.eye(4)
-    far[0, 3] = 10.0                                   # unreachable: each solve runs to max_time
+    far[:3, 3] = [0.99, 0.0, 0.089159]  # unreachable but inside the reach bound: each solve runs to max_time
     qs = np.zeros((20000, 6))
     kind = sys.argv[1]
 

@@ -215,24 +215,32 @@ BUSY_CHILD = textwrap.dedent(
         rejected = []
 
         def intruder():
-            # Calls the same Solver while the main thread's solve runs (from the moment it starts):
-            # every call is refused as busy; then Ctrl-C must still end the running solve.
+            # Calls the same Solver from the moment the main thread's solve starts, with a seed
+            # outside the limits (so a call that gets the Solver first fails at once, and holds
+            # it only briefly); every call made while the solve runs is refused as busy. Then
+            # Ctrl-C must still end the running solve.
             while len(rejected) < 20:
                 try:
-                    solver.solve(T)
+                    solver.solve(T, np.full(6, 100.0))
                 except directik.InvalidArgumentError as exc:
-                    rejected.append(str(exc))
+                    if "one thread at a time" in str(exc):
+                        rejected.append(str(exc))
             os.kill(os.getpid(), signal.SIGINT)
 
         thread = threading.Thread(target=intruder)
         started = time.monotonic()
         thread.start()
+        outcome = "finished"
         try:
-            solver.solve(T)
-            outcome = "finished"
+            while outcome == "finished":
+                try:
+                    solver.solve(T)
+                except directik.InvalidArgumentError:  # the intruder held it for an instant: again
+                    continue
+                outcome = "finished-by-itself"
         except KeyboardInterrupt:
             outcome = "KeyboardInterrupt"
-        rounds.append(dict(outcome=outcome, ran=time.monotonic() - started, busy=all("one thread at a time" in r for r in rejected)))
+        rounds.append(dict(outcome=outcome, ran=time.monotonic() - started))
         thread.join()
     print(json.dumps(rounds), flush=True)
     """
@@ -242,13 +250,13 @@ BUSY_CHILD = textwrap.dedent(
 def test_rejected_concurrent_solve_leaves_the_running_one_interruptible():
     """A second thread's calls on a busy Solver are refused; they must not take the running
     solve's stop flag or Ctrl-C check with them (before, each call installed its own on the shared
-    Solver and removed them on the way out). Several rounds: the second thread starts with the solve."""
-    env = dict(os.environ, ROUNDS="8")
-    out = subprocess.run([sys.executable, "-c", BUSY_CHILD], capture_output=True, text=True, env=env, timeout=400)
+    Solver and removed them on the way out, and a round in about 20 ran on without its Ctrl-C check).
+    Many rounds: the second thread starts with the solve, where the old race was."""
+    env = dict(os.environ, ROUNDS="60")
+    out = subprocess.run([sys.executable, "-c", BUSY_CHILD], capture_output=True, text=True, env=env, timeout=900)
     assert out.returncode == 0, out.stderr
     rounds = json.loads(out.stdout.strip().splitlines()[-1])
-    assert len(rounds) == 8
+    assert len(rounds) == 60
     for r in rounds:
-        assert r["busy"], r
         assert r["outcome"] == "KeyboardInterrupt", rounds
         assert r["ran"] < 10.0, rounds  # generous; uninterrupted, the solve runs 30 s

@@ -3,6 +3,7 @@ Newton iteration, the exhaustive local-minimum property, determinism, threads, b
 
 from __future__ import annotations
 
+import math
 import threading
 
 import numpy as np
@@ -527,3 +528,78 @@ def test_annealing_strategy_is_deterministic_and_solves():
 def test_bad_annealing_options_raise(option):
     with pytest.raises(InvalidArgumentError, match=next(iter(option))):
         directik.Solver(directik.robots.load("puma560"), strategy="annealing", **option)
+
+
+# --- SolverOptions from keywords ----------------------------------------------------------------
+
+def test_solver_options_take_keywords_like_solver_does():
+    opts = directik.SolverOptions(tolerance=1e-8, pattern="exhaustive", decision=Decision.Opportunistic,
+                                  objective="none", max_time=0.5)
+    assert opts.tolerance == 1e-8 and opts.max_time == 0.5
+    assert opts.pattern == Pattern.Exhaustive and opts.decision == Decision.Opportunistic
+    assert opts.objective == directik.Objective.First
+    assert directik.SolverOptions().tolerance == 1e-6  # no keywords: the defaults
+    # The same rules as every **options of the package (one code path): make_options is this.
+    assert repr(directik.solver.make_options(tolerance=1e-8, pattern="exhaustive")) == repr(
+        directik.SolverOptions(tolerance=1e-8, pattern="exhaustive"))
+
+
+@pytest.mark.parametrize("options, message", [
+    (dict(tolrance=1e-8), r"unknown option 'tolrance'; expected one of: .*tolerance"),
+    (dict(pattern="spiral"), r"pattern: expected one of Simple, Factorial, Exhaustive, ExactCoordinate .* got 'spiral'"),
+    (dict(pattern=Decision.Opportunistic), r"pattern: expected one of"),
+    (dict(tolerance="small"), r"tolerance: expected a float, got 'small'"),
+    (dict(max_restarts=1.5), r"max_restarts: expected a int, got 1.5"),
+])
+def test_solver_options_refuse_unknown_names_and_wrong_kinds(options, message):
+    with pytest.raises(InvalidArgumentError, match=message):
+        directik.SolverOptions(**options)
+    with pytest.raises(InvalidArgumentError, match=message):
+        directik.Solver(directik.robots.load("ur5"), **options)
+
+
+def test_solver_options_repr_lists_the_fields_that_differ_from_the_defaults():
+    assert repr(directik.SolverOptions()) == "SolverOptions()"
+    opts = directik.SolverOptions(tolerance=1e-8, pattern="simple", objective_weights=[1.0, 2.0])
+    text = repr(opts)
+    assert text.startswith("SolverOptions(") and text.endswith(")")
+    assert "tolerance=1e-08" in text and "Pattern.Simple" in text and "objective_weights=array([1., 2.])" in text
+    assert "max_time" not in text  # a default is left out
+    assert repr(directik.Solver(directik.robots.load("ur5"), tolerance=1e-7).options) == "SolverOptions(tolerance=1e-07)"
+
+
+# --- Out of reach ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("name", directik.robots.names())
+def test_reach_bound_contains_every_sampled_flange_position(name):
+    """Sound: no flange position of 20,000 uniform configurations (FK, the independent reference)
+    lies farther from reach_center than reach_radius."""
+    robot = directik.robots.load(name)
+    T = robot.fk(random_configurations(robot, 20000, seed=5))
+    distance = np.linalg.norm(T[:, :3, 3] - robot.reach_center, axis=1)
+    assert distance.max() <= robot.reach_radius + 1e-12
+    np.testing.assert_allclose(robot.reach_center, (robot.base @ robot.links[0].fixed)[:3, 3])
+
+
+def test_target_beyond_the_reach_bound_is_out_of_reach_at_once():
+    robot = directik.robots.load("ur5")
+    far = np.eye(4)
+    far[0, 3] = 5.0  # 5 m: the UR5 reaches about 1 m
+    r = directik.solve(robot, far, max_time=30.0)  # searched, this would take the whole 30 s
+    assert r.status == Status.OutOfReach and not r.success
+    assert r.evaluations == 0 and r.restarts == 0 and r.elapsed < 1.0
+    np.testing.assert_allclose(r.q, robot.mid_configuration())
+    assert r.position_error == pytest.approx(np.linalg.norm(robot.fk(r.q)[:3, 3] - far[:3, 3]))
+    for task in (directik.Task.position(far[:3, 3]), directik.Task.pointing(far[:3, 3], [0, 0, 1])):
+        assert directik.solve(robot, task).status == Status.OutOfReach
+    batch = directik.solve_batch(robot, np.repeat(far[None], 3, axis=0), threads=2)
+    assert list(batch.status) == [Status.OutOfReach] * 3
+    # Negative control: inside the bound but beyond what the arm reaches, the search runs and the
+    # status says the target was not reached for its own reason (here the iteration budget).
+    near = np.eye(4)
+    near[:3, 3] = [0.99, 0.0, 0.089159]
+    inside = directik.solve(robot, near, max_iterations=200, max_time=math.inf)
+    assert inside.status == Status.MaxIterations and inside.evaluations > 0
+    for status in Status:  # the text of every other failure says so
+        if status not in (Status.Converged, Status.OutOfReach):
+            assert status.__doc__.startswith("not reached"), (status, status.__doc__)
