@@ -79,7 +79,7 @@ def test_python_threads_sharing_one_robot(ur5, targets):
 def test_one_solver_shared_by_two_threads_raises_instead_of_racing(ur5):
     solver = directik.Solver(ur5, max_time=0.02, max_restarts=10**9)
     far = np.eye(4)
-    far[:3, 3] = (5.0, 0.0, 0.0)  # unreachable: every solve runs for its whole budget
+    far[:3, 3] = (0.99, 0.0, 0.089159)  # unreachable inside the reach bound: every solve runs for its whole budget
     guard_errors, other_errors = [], []
     done = threading.Event()
 
@@ -165,7 +165,7 @@ def test_path_flags_a_jump(ur5):
 
 def test_unreachable_target_fails_within_budget_with_best_configuration(ur5):
     T = np.eye(4)
-    T[:3, 3] = (3.0, 0.0, 0.5)  # the UR5 reaches about 0.85 m
+    T[:3, 3] = (0.99, 0.0, 0.089159)  # the UR5 reaches 0.95 m from its shoulder; its reach bound is 1.009 m
     # bounded by evaluations (the clock far away): the same outcome on any machine
     budget = dict(max_evaluations=20000, max_time=60.0)
     result = directik.solve(ur5, T, **budget)

@@ -153,7 +153,9 @@ def test_solve_on_arbitrary_targets_and_seeds(target, seed):
     assert res.q.shape == (6,) and np.all(np.isfinite(res.q))
     assert PUMA.within_limits(res.q, 1e-12)
     assert res.success == (res.status == directik.Status.Converged)
-    assert 0 < res.evaluations <= 2 * EVALS
+    beyond = np.linalg.norm(target[:3, 3] - PUMA.reach_center) > PUMA.reach_radius + 2e-6  # sqrt(3) tolerance
+    assert (res.status == directik.Status.OutOfReach) == beyond
+    assert (res.evaluations == 0) if beyond else (0 < res.evaluations <= 2 * EVALS)
 
 
 option_values = st.one_of(floats_any, st.integers(-10**12, 10**12), st.text(max_size=6), st.none(), st.booleans())
@@ -252,7 +254,9 @@ def test_solve_on_valid_rigid_targets_reachable_or_not(target, seed):
     # the best configuration found (finite, within limits) and honest errors.
     res = directik.solve(PUMA, target, rng_seed=seed, **BOUNDED)
     assert np.all(np.isfinite(res.q)) and PUMA.within_limits(res.q, 1e-12)
-    assert 0 < res.evaluations <= 2 * EVALS
+    beyond = np.linalg.norm(target[:3, 3] - PUMA.reach_center) > PUMA.reach_radius + 2e-6  # sqrt(3) tolerance
+    assert (res.status == directik.Status.OutOfReach) == beyond
+    assert (res.evaluations == 0) if beyond else (0 < res.evaluations <= 2 * EVALS)
     F = PUMA.fk(res.q)
     assert res.position_error == pytest.approx(np.linalg.norm(F[:3, 3] - target[:3, 3]), rel=1e-9, abs=1e-12)
     if np.linalg.norm(target[:3, 3]) > 10.0:

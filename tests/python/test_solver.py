@@ -224,8 +224,8 @@ def _same_search(a, b):
 # pattern point can include the current best point), which a transform may turn into a tie:
 # Decision.PatternMove. Targets off the arm's surface make every start end at a local minimum,
 # so the restarts run too; resolution 1e-4 ends each start while compared values still differ
-# by far more than rounding.
-OFF_SURFACE = [(0.2, 0.1, 0.9), (0.9, 0.0, 0.0), (0.1, 0.5, -0.4), (0.6, -0.5, 0.5)]
+# by far more than rounding. All lie inside the arm's reach bound (0.71 m), so they are searched.
+OFF_SURFACE = [(0.2, 0.1, 0.6), (0.65, 0.0, 0.0), (0.1, 0.5, -0.4), (0.4, -0.3, 0.4)]
 
 
 @pytest.mark.parametrize("pattern", [Pattern.Simple, Pattern.Factorial, Pattern.Exhaustive])
@@ -265,7 +265,8 @@ def test_annealing_weighs_error_differences_so_the_transform_changes_it():
 def test_exhaustive_local_minimum_has_no_better_neighbour(name):
     robot = directik.robots.load(name)
     T = robot.fk(random_configurations(robot, 1, seed=2)[0])
-    T[:3, 3] += np.array([3.0, -2.0, 1.5])  # out of reach: the search ends at a minimum
+    # Unreachable, but inside the reach bound (so searched): the search ends at a minimum.
+    T[:3, 3] = robot.reach_center + 0.995 * robot.reach_radius * np.array([3.0, -2.0, 1.5]) / np.linalg.norm([3.0, -2.0, 1.5])
     solver = directik.Solver(robot, pattern="exhaustive", decision="steepest_descent", max_restarts=0,
                              resolution=1e-4, initial_step=0.2, max_scale_adaptations=0, max_time=5.0)
     res = solver.solve(T)
@@ -331,7 +332,7 @@ def test_continuous_joints_wrap():
 def test_budgets_are_reported():
     robot = directik.robots.load("puma560")
     T = robot.fk(random_configurations(robot, 1, seed=2)[0])
-    T[:3, 3] += 5.0  # unreachable
+    T[:3, 3] = robot.reach_center + [0.995 * robot.reach_radius, 0, 0]  # unreachable, inside the reach bound
     res = directik.solve(robot, T, max_evaluations=500, max_restarts=10**6)
     assert res.status == Status.MaxEvaluations and not res.success
     res = directik.solve(robot, T, max_time=2e-3, max_restarts=10**6)
@@ -593,7 +594,7 @@ def test_target_beyond_the_reach_bound_is_out_of_reach_at_once():
     for task in (directik.Task.position(far[:3, 3]), directik.Task.pointing(far[:3, 3], [0, 0, 1])):
         assert directik.solve(robot, task).status == Status.OutOfReach
     batch = directik.solve_batch(robot, np.repeat(far[None], 3, axis=0), threads=2)
-    assert list(batch.status) == [Status.OutOfReach] * 3
+    assert list(batch.status) == [Status.OutOfReach.value] * 3
     # Negative control: inside the bound but beyond what the arm reaches, the search runs and the
     # status says the target was not reached for its own reason (here the iteration budget).
     near = np.eye(4)
