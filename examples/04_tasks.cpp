@@ -36,7 +36,9 @@ int main() {
   }
 
   options.objective = Objective::Distance;
-  options.max_time = 0.02;
+  // Bounded by evaluations, not the clock, so that the result is the same on a loaded machine.
+  options.max_time = std::numeric_limits<double>::infinity();
+  options.max_evaluations = 1000000;
   Solver closest(arm, options);
   const SolveResult r = closest.solve(T, q_now);
   std::cout << "closest to q_now: success " << r.success << ", distance " << r.objective_value << " rad (the "

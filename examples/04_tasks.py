@@ -29,7 +29,9 @@ for name, task in [("position", Task.position(T[:3, 3])),
           f"orientation error {r.orientation_error:.1e} rad")
     assert r.success
 
-r = directik.solve(robot, T, q_now, objective="distance", tolerance=1e-8, max_time=0.02)
+# Bounded by evaluations, not the clock, so that the result is the same on a loaded machine.
+r = directik.solve(robot, T, q_now, objective="distance", tolerance=1e-8, max_time=float("inf"),
+                   max_evaluations=1_000_000)
 print(f"closest to q_now: {r.objective_value:.3f} rad away (the generating configuration: "
       f"{np.linalg.norm(q_true - q_now):.3f} rad)")
 assert r.success and r.objective_value <= np.linalg.norm(q_true - q_now) + 1e-9
