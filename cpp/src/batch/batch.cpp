@@ -9,6 +9,7 @@
 #include <mutex>
 #include <system_error>
 #include <thread>
+#include <vector>
 
 #include "robot/checks.hpp"
 #include "directik/error.hpp"
@@ -94,6 +95,57 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
   return solve_batch(robot, options, pose_tasks(targets), seeds, threads, control);
 }
 
+namespace {
+
+/// Every seed row checked before anything is solved, so a bad one is reported with its index.
+void check_seeds(const Robot& robot, const Eigen::Ref<const RowMatrixXd>& seeds, long N) {
+  detail::check_size("seeds rows", N, seeds.rows());
+  detail::check_size("seeds columns", robot.dof(), seeds.cols());
+  Eigen::VectorXd row(robot.dof());
+  for (long k = 0; k < N; ++k) {
+    row = seeds.row(k).transpose();
+    detail::check_seed(robot, row, "seeds[" + std::to_string(k) + "]");
+  }
+}
+
+/// Runs worker(false) on T - 1 new threads and worker(true) on this one, then waits for the
+/// others while polling (a stop requested now ends their queues too). A thread that cannot be
+/// started (resource limits) leaves its share to the ones running: nothing is lost but
+/// parallelism. worker must not throw.
+template <typename Worker>
+void run_on_threads(int T, detail::BatchPoller& poller, const BatchControl* control, Worker&& worker) {
+  std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(T - 1));
+  std::mutex running_mutex;
+  std::condition_variable running_cv;
+  int running = 0;
+  try {
+    for (int t = 1; t < T; ++t) {
+      std::lock_guard<std::mutex> lock(running_mutex);
+      pool.emplace_back([&] {
+        worker(false);
+        std::lock_guard<std::mutex> done(running_mutex);
+        --running;
+        running_cv.notify_all();
+      });
+      ++running;  // after emplace_back: a thread that did not start is not waited for
+    }
+  } catch (const std::system_error&) {
+  }
+  worker(true);
+  const auto interval = std::chrono::duration<double>(control != nullptr ? control->poll_interval : 1.0);
+  std::unique_lock<std::mutex> lock(running_mutex);
+  while (!running_cv.wait_for(lock, interval, [&] { return running == 0; })) {
+    lock.unlock();
+    poller.poll(true);
+    lock.lock();
+  }
+  lock.unlock();
+  for (std::thread& th : pool) th.join();
+}
+
+}  // namespace
+
 BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverOptions& options,
                         const std::vector<Task>& targets, const Eigen::Ref<const RowMatrixXd>& seeds,
                         int threads, BatchControl* control) {
@@ -101,15 +153,7 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
   const long N = static_cast<long>(targets.size());
   const int n = robot->dof();
   const bool have_seeds = seeds.size() > 0;
-  if (have_seeds) {
-    detail::check_size("seeds rows", N, seeds.rows());
-    detail::check_size("seeds columns", n, seeds.cols());
-    Eigen::VectorXd row(n);
-    for (long k = 0; k < N; ++k) {
-      row = seeds.row(k).transpose();
-      detail::check_seed(*robot, row, "seeds[" + std::to_string(k) + "]");
-    }
-  }
+  if (have_seeds) check_seeds(*robot, seeds, N);
   Solver probe(robot, options);  // validates the options once, before any thread starts
   const Eigen::VectorXd mid = robot->mid_configuration();
 
@@ -128,77 +172,42 @@ BatchResult solve_batch(const std::shared_ptr<const Robot>& robot, const SolverO
   // calling: the calling thread's loop, the only one that runs control->poll (also during its
   // solves); every solve in flight watches the stop flag.
   auto work = [&](Solver& solver, bool calling) {
+    const SolveControl solve_control = poller.solve_control(calling);
+    SolveResult r;
+    r.q.resize(n);
+    r.step.resize(n);
+    Eigen::VectorXd seed(n);
+    for (long k = next.fetch_add(1); k < N && !poller.stopped(); k = next.fetch_add(1)) {
+      if (have_seeds) {
+        seed = seeds.row(k).transpose();
+      } else {
+        seed = mid;
+      }
+      solver.solve(targets[static_cast<std::size_t>(k)], seed, r, solve_control);
+      if (r.status == Status::Interrupted) break;  // stopped mid-solve: not solved, not counted
+      out.store(k, r);
+      poller.solved();
+      if (calling) poller.poll(false);
+    }
+  };
+  // Each thread has its own Solver (workspace); the calling thread uses the probe.
+  auto worker = [&](bool calling) {
     try {
-      const SolveControl solve_control = poller.solve_control(calling);
-      SolveResult r;
-      r.q.resize(n);
-      r.step.resize(n);
-      Eigen::VectorXd seed(n);
-      for (long k = next.fetch_add(1); k < N && !poller.stopped(); k = next.fetch_add(1)) {
-        if (have_seeds) {
-          seed = seeds.row(k).transpose();
-        } else {
-          seed = mid;
-        }
-        solver.solve(targets[static_cast<std::size_t>(k)], seed, r, solve_control);
-        if (r.status == Status::Interrupted) break;  // stopped mid-solve: not solved, not counted
-        out.store(k, r);
-        poller.solved();
-        if (calling) poller.poll(false);
+      if (calling) {
+        work(probe, true);
+      } else {
+        Solver solver(robot, options);
+        work(solver, false);
       }
     } catch (...) {
       fail();
     }
   };
-
   const int T = batch_thread_count(threads, N);
   if (T == 1) {
-    work(probe, true);
+    worker(true);
   } else {
-    std::vector<std::thread> pool;
-    pool.reserve(static_cast<std::size_t>(T - 1));
-    std::mutex running_mutex;
-    std::condition_variable running_cv;
-    int running = 0;
-    try {
-      for (int t = 1; t < T; ++t) {
-        {
-          std::lock_guard<std::mutex> lock(running_mutex);
-          ++running;
-        }
-        try {
-          pool.emplace_back([&] {
-            try {
-              Solver solver(robot, options);
-              work(solver, false);
-            } catch (...) {
-              fail();
-            }
-            std::lock_guard<std::mutex> lock(running_mutex);
-            --running;
-            running_cv.notify_all();
-          });
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(running_mutex);
-          --running;
-          throw;
-        }
-      }
-    } catch (const std::system_error&) {
-      // A thread could not be started (resource limits): the ones already running, and this
-      // one, drain the queue between them; nothing is lost but parallelism.
-    }
-    work(probe, true);
-    // Wait for the pool, polling meanwhile: a stop requested now ends the others' queues too.
-    const auto interval = std::chrono::duration<double>(control != nullptr ? control->poll_interval : 1.0);
-    std::unique_lock<std::mutex> lock(running_mutex);
-    while (!running_cv.wait_for(lock, interval, [&] { return running == 0; })) {
-      lock.unlock();
-      poller.poll(true);
-      lock.lock();
-    }
-    lock.unlock();
-    for (std::thread& th : pool) th.join();
+    run_on_threads(T, poller, control, worker);
   }
   if (failure) std::rethrow_exception(failure);
   poller.finish("solve_batch", N);

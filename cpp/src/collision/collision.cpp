@@ -245,6 +245,8 @@ struct Simplex {
 /// coordinates is a candidate and the nearest candidate wins, which is exact (the nearest point
 /// lies in the relative interior of one face) and needs no case analysis that round-off could
 /// mislead.
+// Complexity (lizard CCN 25): one loop over the faces, edges and vertices of a simplex of up to
+// four points, each with its barycentric test; splitting it would scatter one textbook algorithm.
 bool nearest_on_simplex(Simplex& s, Vector3& v) {
   double best = kInf;
   int best_mask = 1;
@@ -392,6 +394,8 @@ bool complete_tetrahedron(const Core& A, const Core& B, Simplex& s) {
 }
 
 /// EPA penetration depth of the cores (>= 0), from a GJK simplex that holds the origin.
+// Complexity (lizard CCN 24): the polytope expansion of EPA (find the nearest face, add the support
+// point, remove the faces it sees, stitch the horizon) in one function, as the algorithm reads.
 double epa(const Core& A, const Core& B, Simplex s) {
   constexpr int kMaxVertices = 260, kMaxFaces = 2 * kMaxVertices, kMaxEdges = 3 * kMaxFaces;
   constexpr double kTolerance = 1e-10;  // m: support distance minus face distance
