@@ -14,7 +14,7 @@ PY="${PYTHON:-python3}"
 step() { printf '\n=== %s ===\n' "$*"; }
 
 step "system packages"
-APT_PACKAGES="libeigen3-dev libtinyxml2-dev nlohmann-json3-dev doctest-dev cmake ninja-build g++ python3-venv python3-dev"
+APT_PACKAGES="libeigen3-dev libtinyxml2-dev nlohmann-json3-dev doctest-dev doxygen cmake ninja-build g++ python3-venv python3-dev"
 [ -n "${DIRECTIK_SKIP_PEERS:-}" ] || APT_PACKAGES="$APT_PACKAGES liborocos-kdl-dev"
 missing=""
 for p in $APT_PACKAGES; do dpkg -s "$p" >/dev/null 2>&1 || missing="$missing $p"; done

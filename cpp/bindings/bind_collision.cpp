@@ -182,7 +182,7 @@ void bind_collision(py::module_& m) {
                 return Capsule(to_vector3(a, "Capsule a"), to_vector3(b, "Capsule b"), radius);
               }),
               py::arg("a"), py::arg("b"), py::arg("radius"),
-              "Parameters\n----------\na, b : (3,) array\n    End points of the segment (m); a == b gives a sphere.\n"
+              "Parameters\n----------\na : (3,) array\n    One end point of the segment (m).\nb : (3,) array\n    The other end point (m); b == a gives a sphere.\n"
               "radius : float\n    Radius (m), >= 0.\n\nRaises\n------\nInvalidArgumentError\n"
               "    Non-finite end points, negative / NaN / infinite radius.");
   capsule.def_property_readonly("a", [](const Capsule& s) { return Eigen::Vector3d(s.a()); }, "First end point (m).");
@@ -271,7 +271,7 @@ void bind_collision(py::module_& m) {
         "Closed forms for sphere / capsule pairs, half-space against any shape, sphere-box and\n"
         "sphere-cylinder; GJK (apart) and EPA or, for two boxes, the separating axes (overlapping) for the\n"
         "others. Two half-spaces: -(offset_a + offset_b) when their normals are opposite, else -inf.\n\n"
-        "Parameters\n----------\na, b : Sphere, Capsule, Cylinder, Box or HalfSpace\n\nReturns\n-------\nfloat");
+        "Parameters\n----------\na : Sphere, Capsule, Cylinder, Box or HalfSpace\nb : Sphere, Capsule, Cylinder, Box or HalfSpace\n\nReturns\n-------\nfloat");
 
   py::class_<Scene> scene(m, "Scene", "Obstacles in the robot's base frame: a fixed sequence of shapes.");
   scene.def(py::init([](const std::vector<Shape>& shapes) { return Scene(shapes); }), py::arg("shapes"),

@@ -311,8 +311,8 @@ void bind_search(py::module_& m) {
       });
 
   py::class_<SolverOptions>(m, "SolverOptions",
-                            "Options of the direct-search solver: SolverOptions(**options) takes any field by name\n"
-                            "(enum fields also as lowercase names, pattern='exhaustive'; see directik.Solver for\n"
+                            "Options of the direct-search solver: ``SolverOptions(**options)`` takes any field by name\n"
+                            "(enum fields also as lowercase names, ``pattern='exhaustive'``; see directik.Solver for\n"
                             "each and its default). An unknown name or a value of the wrong kind raises\n"
                             "InvalidArgumentError; value ranges are checked when a Solver is built.")
       .def(py::init(&options_from_keywords))

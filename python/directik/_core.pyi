@@ -745,8 +745,8 @@ class Task:
         """
 class SolverOptions:
     """
-    Options of the direct-search solver: SolverOptions(**options) takes any field by name
-    (enum fields also as lowercase names, pattern='exhaustive'; see directik.Solver for
+    Options of the direct-search solver: ``SolverOptions(**options)`` takes any field by name
+    (enum fields also as lowercase names, ``pattern='exhaustive'``; see directik.Solver for
     each and its default). An unknown name or a value of the wrong kind raises
     InvalidArgumentError; value ranges are checked when a Solver is built.
     """
@@ -1089,8 +1089,10 @@ class Capsule:
         """
         Parameters
         ----------
-        a, b : (3,) array
-            End points of the segment (m); a == b gives a sphere.
+        a : (3,) array
+            One end point of the segment (m).
+        b : (3,) array
+            The other end point (m); b == a gives a sphere.
         radius : float
             Radius (m), >= 0.
         
@@ -1408,7 +1410,8 @@ def shape_distance(a: Sphere | Capsule | Cylinder | Box | HalfSpace, b: Sphere |
     
     Parameters
     ----------
-    a, b : Sphere, Capsule, Cylinder, Box or HalfSpace
+    a : Sphere, Capsule, Cylinder, Box or HalfSpace
+    b : Sphere, Capsule, Cylinder, Box or HalfSpace
     
     Returns
     -------
