@@ -11,9 +11,9 @@
 
 namespace directik {
 
-/// One DH row. For Craig's modified DH (`Convention::Modified`), row i holds
+/// One DH row. For Craig's modified DH (`DHConvention::Modified`), row i holds
 /// a_{i-1}, alpha_{i-1}, d_i, theta_offset_i and A_i = RotX(alpha) TransX(a) RotZ(theta) TransZ(d).
-/// For standard (distal) DH (`Convention::Standard`), row i holds a_i, alpha_i, d_i,
+/// For standard (distal) DH (`DHConvention::Standard`), row i holds a_i, alpha_i, d_i,
 /// theta_offset_i and A_i = RotZ(theta) TransZ(d) TransX(a) RotX(alpha).
 /// Revolute: theta = q + theta_offset; prismatic: d_i = q + d.
 struct DHRow {
