@@ -34,7 +34,8 @@ def cases():
 
 def solve_all_cases(cases, **options):
     robot, qs, Ts, seeds = cases
-    out = [directik.solve(robot, T, s, tolerance=1e-6, max_time=0.05, **options) for T, s in zip(Ts, seeds)]
+    out = [directik.solve(robot, T, s, tolerance=1e-6, max_time=float("inf"), max_evaluations=400_000,
+                           **options) for T, s in zip(Ts, seeds)]
     for r, T in zip(out, Ts):
         assert r.success and within_tolerance(robot, T, r.q, 1e-6)  # the task is always met
     return out
@@ -89,8 +90,9 @@ def test_objectives_work_on_partial_tasks():
     q = random_configurations(robot, 1, seed=12)[0]
     p = robot.fk(q)[:3, 3]
     seed = robot.mid_configuration()
-    a = directik.solve(robot, Task.position(p), seed, tolerance=1e-6, max_time=0.05)
-    b = directik.solve(robot, Task.position(p), seed, tolerance=1e-6, max_time=0.05, objective="distance")
+    bounded = dict(tolerance=1e-6, max_time=float("inf"), max_evaluations=400_000)  # no clock: same under load
+    a = directik.solve(robot, Task.position(p), seed, **bounded)
+    b = directik.solve(robot, Task.position(p), seed, objective="distance", **bounded)
     assert a.success and b.success
     assert np.linalg.norm(b.q - seed) <= np.linalg.norm(a.q - seed) + 1e-12
 
