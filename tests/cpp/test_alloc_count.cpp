@@ -115,7 +115,7 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   CHECK(allocations == 0);
   // Every SEARCH step, partial tasks, annealing restarts and objective refinement: no allocation
   // either, and each of those paths did run (model steps taken, restarts, an objective value).
-  for (const test::SearchScenario& scenario : test::search_scenarios(target)) {
+  for (const test::SearchScenario& scenario : test::search_scenarios(*m, target)) {
     INFO(scenario.name);
     Solver s(m, scenario.options);
     {

@@ -42,8 +42,9 @@ struct SearchScenario {
 };
 
 /// Every SEARCH step on every task kind, annealing restarts, and every objective (with both
-/// strategies), for a reachable target. Budgets are counts, not the clock (sanitised builds are slow).
-inline std::vector<SearchScenario> search_scenarios(const Transform& target) {
+/// strategies), for a target `robot` reaches (the annealing scenario uses one it cannot reach,
+/// inside its own reach bound). Budgets are counts, not the clock (sanitised builds are slow).
+inline std::vector<SearchScenario> search_scenarios(const Robot& robot, const Transform& target) {
   std::vector<SearchScenario> out;
   const Task tasks[] = {Task::pose(target), Task::position(target.p), Task::pointing(target.p, target.R.col(2)),
                         Task::pose(target, (Vector6() << 0, 0, 0, 0, 0, INFINITY).finished())};
@@ -57,7 +58,7 @@ inline std::vector<SearchScenario> search_scenarios(const Transform& target) {
       out.push_back({"SEARCH step", o, task, true, [](const SolveResult& r) { return r.model_steps > 0; }});
     }
   }
-  const Transform far = unreachable_within_bound(*puma());  // every new start is an annealing move
+  const Transform far = unreachable_within_bound(robot);  // every new start is an annealing move
   SolverOptions annealing;
   annealing.strategy = Strategy::Annealing;
   annealing.max_iterations = 300;

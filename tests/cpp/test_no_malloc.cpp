@@ -119,7 +119,7 @@ TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate no
   SolveResult result;
   result.q.resize(7);
   result.step.resize(7);
-  for (const test::SearchScenario& scenario : test::search_scenarios(target)) {
+  for (const test::SearchScenario& scenario : test::search_scenarios(*m, target)) {
     INFO(scenario.name);
     Solver solver(m, scenario.options);
     CHECK(forbidden_allocation_message([&] { solver.solve(scenario.task, seed, result); }) == "");
