@@ -32,10 +32,7 @@ def main() -> None:
     print("| robot | eps | success | evaluations | restarts |\n|---|---|---|---|---|")
     for name in args.robots.split(","):
         robot = directik.robots.load(name)
-        rng = np.random.default_rng(5)
-        lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
-        hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
-        targets = robot.fk(rng.uniform(lo, hi, size=(args.count, robot.dof)))
+        targets = seeded_targets(robot, args.count)
         for eps in (float(e) for e in args.eps.split(",")):
             b = directik.solve_batch(robot, targets, threads=1, tolerance=eps, max_time=float("inf"),
                                      max_evaluations=2_000_000)
@@ -43,15 +40,20 @@ def main() -> None:
                   f"{int(b.restarts.sum())} |")
 
 
+def seeded_targets(robot, count: int) -> np.ndarray:
+    """(count, 4, 4) poses of joint vectors uniform within the limits (unlimited: [-pi, pi]), seed 5."""
+    rng = np.random.default_rng(5)
+    lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
+    hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
+    return robot.fk(rng.uniform(lo, hi, size=(count, robot.dof)))
+
+
 def search_steps(args: argparse.Namespace) -> None:
     """What the SEARCH step buys: median iterations and evaluations per step kind, same targets."""
     print("| robot | eps | search_step | success | median iterations | median evaluations |\n|---|---|---|---|---|---|")
     for name in args.robots.split(","):
         robot = directik.robots.load(name)
-        rng = np.random.default_rng(5)
-        lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
-        hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
-        targets = robot.fk(rng.uniform(lo, hi, size=(args.count, robot.dof)))
+        targets = seeded_targets(robot, args.count)
         for eps in (float(e) for e in args.eps.split(",")):
             for step in ("curvature", "secant", "off"):
                 solver = directik.Solver(robot, tolerance=eps, max_time=float("inf"), max_evaluations=2_000_000,

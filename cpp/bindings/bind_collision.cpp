@@ -10,6 +10,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "pickle.hpp"
 #include "directik/collision.hpp"
 
 // `Sphere.__new__(Sphere)` (or a pickle without a state) makes a Python object whose C++ value no
@@ -88,19 +89,6 @@ Vector3 to_vector3(const py::handle& obj, const char* what) {
   return Vector3(a.data()[0], a.data()[1], a.data()[2]);
 }
 
-py::tuple state_tuple(const py::object& state, std::size_t size, const char* what) {
-  if (!py::isinstance<py::tuple>(state)) {
-    throw py::type_error(std::string(what) + " pickle state: expected a tuple, got " +
-                         std::string(py::str(py::type::handle_of(state).attr("__name__"))));
-  }
-  auto t = py::reinterpret_borrow<py::tuple>(state);
-  if (t.size() != size) {
-    throw InvalidArgument(std::string(what) + " pickle state: expected " + std::to_string(size) + " entries, got " +
-                          std::to_string(t.size()));
-  }
-  return t;
-}
-
 Transform pose_from(const py::handle& obj, const char* what) {
   const DoubleArray a = to_double_array(obj, what, "a (4, 4) array");
   return to_transform(a, what);
@@ -171,7 +159,7 @@ void bind_collision(py::module_& m) {
   sphere.def_property_readonly("radius", &Sphere::radius, "Radius (m).");
   sphere.def(py::pickle([](const Sphere& s) { return py::make_tuple(Eigen::Vector3d(s.center()), s.radius()); },
                         [](const py::object& state) {
-                          py::tuple t = state_tuple(state, 2, "Sphere");
+                          py::tuple t = check_tuple(state, 2, "Sphere");
                           return Sphere(to_vector3(t[0], "Sphere center"), t[1].cast<double>());
                         }));
   def_common(sphere);
@@ -191,7 +179,7 @@ void bind_collision(py::module_& m) {
   capsule.def(py::pickle(
       [](const Capsule& s) { return py::make_tuple(Eigen::Vector3d(s.a()), Eigen::Vector3d(s.b()), s.radius()); },
       [](const py::object& state) {
-        py::tuple t = state_tuple(state, 3, "Capsule");
+        py::tuple t = check_tuple(state, 3, "Capsule");
         return Capsule(to_vector3(t[0], "Capsule a"), to_vector3(t[1], "Capsule b"), t[2].cast<double>());
       }));
   def_common(capsule);
@@ -218,7 +206,7 @@ void bind_collision(py::module_& m) {
   cylinder.def(py::pickle(
       [](const Cylinder& s) { return py::make_tuple(to_array(s.pose()), s.radius(), 2.0 * s.half_length()); },
       [](const py::object& state) {
-        py::tuple t = state_tuple(state, 3, "Cylinder");
+        py::tuple t = check_tuple(state, 3, "Cylinder");
         return Cylinder(pose_from(t[0], "Cylinder pose"), t[1].cast<double>(), 0.5 * t[2].cast<double>());
       }));
   def_common(cylinder);
@@ -238,7 +226,7 @@ void bind_collision(py::module_& m) {
       "half_extents", [](const Box& s) { return Eigen::Vector3d(s.half_extents()); }, "Half edge lengths (m).");
   box.def(py::pickle([](const Box& s) { return py::make_tuple(to_array(s.pose()), Eigen::Vector3d(s.half_extents())); },
                      [](const py::object& state) {
-                       py::tuple t = state_tuple(state, 2, "Box");
+                       py::tuple t = check_tuple(state, 2, "Box");
                        return Box(pose_from(t[0], "Box pose"), to_vector3(t[1], "Box half_extents"));
                      }));
   def_common(box);
@@ -260,7 +248,7 @@ void bind_collision(py::module_& m) {
   half_space.def(
       py::pickle([](const HalfSpace& s) { return py::make_tuple(Eigen::Vector3d(s.normal()), s.offset()); },
                  [](const py::object& state) {
-                   py::tuple t = state_tuple(state, 2, "HalfSpace");
+                   py::tuple t = check_tuple(state, 2, "HalfSpace");
                    return HalfSpace(to_vector3(t[0], "HalfSpace normal"), t[1].cast<double>());
                  }));
   def_common(half_space);
@@ -298,7 +286,7 @@ void bind_collision(py::module_& m) {
   });
   scene.def(py::pickle([](const Scene& s) { return py::make_tuple(s.shapes()); },
                        [](const py::object& state) {
-                         py::tuple t = state_tuple(state, 1, "Scene");
+                         py::tuple t = check_tuple(state, 1, "Scene");
                          return Scene(t[0].cast<std::vector<Shape>>());
                        }));
 }
