@@ -80,7 +80,9 @@ def test_time_budget_overshoot(benchmark, max_time):
     TimeLimit status; the overshoot is a figure, machine-dependent."""
     robot = directik.robots.load("puma560")
     T = robot.fk(robot.mid_configuration())
-    T[:3, 3] += 5.0  # out of reach: every solve runs for its whole budget
+    # Unreachable but inside the reach bound (beyond it a solve ends at once, OutOfReach): every
+    # solve runs for its whole budget.
+    T[:3, 3] = robot.reach_center + [0.995 * robot.reach_radius, 0, 0]
     solver = directik.Solver(robot, max_time=max_time, max_restarts=10**6)
     benchmark.group = "time-budget"
     res = benchmark.pedantic(solver.solve, args=(T,), rounds=3, iterations=1)
