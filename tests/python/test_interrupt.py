@@ -65,22 +65,31 @@ CHILD = textwrap.dedent(
 )
 
 
-def _interrupt_child(kind):
-    env = dict(os.environ)
-    child = subprocess.Popen([sys.executable, "-c", CHILD, kind], stdout=subprocess.PIPE, text=True, env=env)
+def _signal_child(script, kind, timeout):
+    """Runs `script` for `kind`, sends SIGINT half a second after it prints READY (inside the long
+    call by now); returns its last line as a dict, with "sent" the monotonic time of the signal
+    (CLOCK_MONOTONIC: the same clock in both processes on Linux)."""
+    child = subprocess.Popen([sys.executable, "-c", script, kind], stdout=subprocess.PIPE, text=True,
+                             env=dict(os.environ))
     try:
         assert child.stdout.readline().strip() == "READY"
-        time.sleep(0.5)  # inside the long call by now
-        sent = time.monotonic()  # CLOCK_MONOTONIC: the same clock in both processes on Linux
+        time.sleep(0.5)
+        sent = time.monotonic()
         child.send_signal(signal.SIGINT)
-        out, _ = child.communicate(timeout=60)
+        out, _ = child.communicate(timeout=timeout)
     finally:
         if child.poll() is None:
             child.kill()
             child.wait()
     assert child.returncode == 0, out
     report = json.loads(out.strip().splitlines()[-1])
-    report["latency"] = report["caught"] - sent
+    report["sent"] = sent
+    return report
+
+
+def _interrupt_child(kind):
+    report = _signal_child(CHILD, kind, 60)
+    report["latency"] = report["caught"] - report["sent"]
     return report
 
 
@@ -183,18 +192,7 @@ LONG_SOLVE_CHILD = textwrap.dedent(
 def test_sigint_interrupts_one_long_solve(kind):
     """Each call is one solve (per thread) of 30 s; Ctrl-C half a second in ends it mid-solve.
     Before, solve_batch, solve_path and reachability_map looked at signals only between solves."""
-    child = subprocess.Popen([sys.executable, "-c", LONG_SOLVE_CHILD, kind], stdout=subprocess.PIPE, text=True)
-    try:
-        assert child.stdout.readline().strip() == "READY"
-        time.sleep(0.5)
-        child.send_signal(signal.SIGINT)
-        out, _ = child.communicate(timeout=120)
-    finally:
-        if child.poll() is None:
-            child.kill()
-            child.wait()
-    assert child.returncode == 0, out
-    report = json.loads(out.strip().splitlines()[-1])
+    report = _signal_child(LONG_SOLVE_CHILD, kind, 120)
     assert report["outcome"] == "KeyboardInterrupt", report
     assert report["ran"] < 10.0, report  # generous; uninterrupted, the solve runs 30 s
 
