@@ -12,6 +12,7 @@
 #include "convert.hpp"
 #include "pickle.hpp"
 #include "directik/collision.hpp"
+#include "directik/solver_options.hpp"
 
 // `Sphere.__new__(Sphere)` (or a pickle without a state) makes a Python object whose C++ value no
 // constructor ran: reading it would read garbage. The casters of the types bound here refuse
@@ -289,6 +290,22 @@ void bind_collision(py::module_& m) {
                          py::tuple t = check_tuple(state, 1, "Scene");
                          return Scene(t[0].cast<std::vector<Shape>>());
                        }));
+
+  // The solver's scene option (SolverOptions is bound in bind_search.cpp; the Scene caster lives here).
+  py::reinterpret_borrow<py::class_<SolverOptions>>(py::type::of<SolverOptions>())
+      .def_property(
+          "scene", [](const SolverOptions& o) { return o.scene ? py::cast(Scene(*o.scene)) : py::none(); },
+          [](SolverOptions& o, const py::object& scene) {
+            if (scene.is_none()) {
+              o.scene.reset();
+            } else if (py::isinstance<Scene>(scene)) {
+              o.scene = std::make_shared<const Scene>(scene.cast<const Scene&>());
+            } else {
+              throw py::type_error("scene: expected a directik.Scene or None, got " +
+                                   py::str(py::type::of(scene).attr("__name__")).cast<std::string>());
+            }
+          },
+          "obstacles (directik.Scene, base frame) the returned q must keep clearance from; None: none");
 }
 
 }  // namespace directik::bindings

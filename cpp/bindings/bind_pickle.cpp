@@ -130,6 +130,8 @@ void bind_pickle(py::module_& m) {
        field_setter("link_products", &SolveResult::link_products), field_setter("restarts", &SolveResult::restarts),
        field_setter("model_steps", &SolveResult::model_steps),
        field_setter("objective_value", &SolveResult::objective_value),
+       field_setter("clearance", &SolveResult::clearance),
+       field_setter("constraint_value", &SolveResult::constraint_value),
        field_setter("elapsed", &SolveResult::elapsed), field_setter("step", &SolveResult::step)}));
 }
 

@@ -16,6 +16,7 @@
 #include "convert.hpp"
 #include "gil.hpp"
 #include "pickle.hpp"
+#include "value_function.hpp"
 #include "directik/search.hpp"
 
 namespace directik::bindings {
@@ -32,6 +33,8 @@ const char* status_name(Status s) {
     case Status::TimeLimit: return "TimeLimit";
     case Status::Interrupted: return "Interrupted";
     case Status::OutOfReach: return "OutOfReach";
+    case Status::InCollision: return "InCollision";
+    case Status::ConstraintViolated: return "ConstraintViolated";
   }
   return "?";
 }
@@ -144,13 +147,19 @@ SolverOptions options_from_keywords(const py::kwargs& options) {
       for (const std::string& n : sorted) all += (all.empty() ? "" : ", ") + n;
       throw InvalidArgument("unknown option '" + name + "'; expected one of: " + all);
     }
+    if (name == "objective" && PyCallable_Check(item.second.ptr()) != 0 && !py::isinstance<py::type>(item.second)) {
+      out.attr("objective_function") = item.second;  // objective=f: Objective.Function minimising f
+      out.attr("objective") = py::cast(Objective::Function);
+      continue;
+    }
     const py::object current = out.attr(name.c_str());
     const bool is_enum = py::isinstance(current, py::module_::import("enum").attr("Enum"));
     const py::object value = is_enum ? enum_option(name, current, item.second) : py::reinterpret_borrow<py::object>(item.second);
     try {
       out.attr(name.c_str()) = value;
     } catch (py::error_already_set& e) {
-      if (!e.matches(PyExc_TypeError)) throw;
+      // A setter's own TypeError (constraints=[1.0]: "constraints[0]: expected a callable ...") says more.
+      if (!e.matches(PyExc_TypeError) || std::string(e.what()).find("incompatible function arguments") == std::string::npos) throw;
       throw InvalidArgument(name + ": expected a " + py::type::of(current).attr("__name__").cast<std::string>() +
                             ", got " + py::repr(value).cast<std::string>());
     }
@@ -221,6 +230,8 @@ void bind_search(py::module_& m) {
       .value("Distance", Objective::Distance, "closest to the seed in joint space (weighted)")
       .value("Manipulability", Objective::Manipulability, "largest sqrt(det(J J^T)) (J for scoring only)")
       .value("JointCentering", Objective::JointCentering, "farthest from the joint limits")
+      .value("Function", Objective::Function,
+             "smallest objective_function(q), a callable used by its values only (objective=f sets both)")
       .finalize();
   py::native_enum<JointScaling>(m, "JointScaling", "enum.Enum", "Per-joint scale factors of the step.")
       .value("Uniform", JointScaling::Uniform, "same step on every joint")
@@ -237,6 +248,10 @@ void bind_search(py::module_& m) {
       .value("Interrupted", Status::Interrupted, "not reached: stopped by the caller (Ctrl-C)")
       .value("OutOfReach", Status::OutOfReach,
              "beyond the robot's reach bound (Robot.reach_radius around Robot.reach_center): no search ran")
+      .value("InCollision", Status::InCollision,
+             "reached, but only in collision: q meets the task, its clearance is below the option clearance")
+      .value("ConstraintViolated", Status::ConstraintViolated,
+             "reached, but only violating a constraint: q meets the task, some constraint g(q) < 0")
       .finalize();
 
   py::class_<Task> task(m, "Task",
@@ -346,7 +361,36 @@ void bind_search(py::module_& m) {
       .def_readwrite("max_time", &SolverOptions::max_time, "s")
       .def_readwrite("max_restarts", &SolverOptions::max_restarts,
                      "new starts allowed after the first (SolveResult.restarts counts those used)")
-      .def_readwrite("rng_seed", &SolverOptions::rng_seed);
+      .def_readwrite("rng_seed", &SolverOptions::rng_seed)
+      .def_property(
+          "objective_function", [](const SolverOptions& o) { return python_callable(o.objective_function); },
+          [](SolverOptions& o, const py::object& f) {
+            o.objective_function = f.is_none() ? ValueFunction() : to_value_function(f, "objective_function");
+          },
+          "Objective.Function: the cost f(q) -> float minimised (None: unset); objective=f sets it")
+      .def_readwrite("objective_starts", &SolverOptions::objective_starts,
+                     "Objective.Function: further starts refined after the first solution, the best kept")
+      .def_readwrite("self_collision", &SolverOptions::self_collision,
+                     "also keep the robot's links clear of each other (its collision shapes)")
+      .def_readwrite("clearance", &SolverOptions::clearance, "m: distance a collision-free q keeps (>= 0)")
+      .def_property(
+          "constraints",
+          [](const SolverOptions& o) {
+            py::list out;
+            for (const ValueFunction& g : o.constraints) out.append(python_callable(g));
+            return out;
+          },
+          [](SolverOptions& o, const py::object& gs) {
+            if (!py::isinstance<py::list>(gs) && !py::isinstance<py::tuple>(gs)) {
+              throw py::type_error("constraints: expected a list of callables g(q) -> float, got " +
+                                   py::str(py::type::of(gs).attr("__name__")).cast<std::string>());
+            }
+            std::vector<ValueFunction> out;
+            std::size_t k = 0;
+            for (const py::handle g : gs) out.push_back(to_value_function(g, "constraints[" + std::to_string(k++) + "]"));
+            o.constraints = std::move(out);
+          },
+          "callables g(q) -> float; a returned q is feasible when g(q) >= 0 for each");
 
   py::class_<SolveResult>(m, "SolveResult", "Outcome of one solve.")
       .def_readonly("q", &SolveResult::q, "(n,) best joint vector found (within limits)")
@@ -362,6 +406,10 @@ void bind_search(py::module_& m) {
       .def_readonly("model_steps", &SolveResult::model_steps, "accepted SEARCH steps (of the quadratic model)")
       .def_readonly("objective_value", &SolveResult::objective_value,
                     "the objective at q (distance, manipulability or centering measure); NaN for objective='none'")
+      .def_readonly("clearance", &SolveResult::clearance,
+                    "m: the robot's distance at q (negative: penetration) when scene or self_collision is set, else NaN")
+      .def_readonly("constraint_value", &SolveResult::constraint_value,
+                    "the smallest constraint value g(q) (>= 0: every constraint met); NaN without constraints")
       .def_readonly("elapsed", &SolveResult::elapsed, "s")
       .def_readonly("step", &SolveResult::step, "(n,) per-joint step of the last exploration (pattern search)")
       .def("__repr__", [](const SolveResult& r) {

@@ -47,6 +47,11 @@ struct SolveResult {
   long model_steps = 0;        ///< accepted SEARCH steps (curvature or secant model), all starts
   /// The objective at q: distance (rad/m), manipulability, or the centering measure; NaN for First.
   double objective_value = 0;
+  /// Robot::distance at q (m, negative when penetrating) when collisions are checked
+  /// (SolverOptions::scene or self_collision; +inf when no pair is checked), NaN otherwise.
+  double clearance = 0;
+  /// The smallest SolverOptions::constraints value g(q) (>= 0: all met), NaN without constraints.
+  double constraint_value = 0;
   double elapsed = 0;          ///< wall-clock seconds
   Eigen::VectorXd step;        ///< per-joint step of the last exploration of the returned start (pattern search)
 };
@@ -122,6 +127,8 @@ class Solver {
   struct Impl;  ///< the workspace and the search's parts (search.cpp), allocated once here
   /// Fills result for a task beyond the robot's reach (Status::OutOfReach) without searching.
   void report_out_of_reach(const detail::SearchRun& run, const Task& task, SolveResult& result) const;
+  /// Fills result.clearance and result.constraint_value at q.
+  void report_value_goals(const Eigen::VectorXd& q, SolveResult& result);
   std::shared_ptr<const Robot> robot_;
   SolverOptions options_;
   double c_ = 0.2;

@@ -6,11 +6,21 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <functional>
+#include <memory>
+#include <vector>
 
 #include "directik/error_function.hpp"
 #include "directik/patterns.hpp"
 
 namespace directik {
+
+class Scene;  // collision.hpp
+
+/// A goal the solver knows only by its values at q (a user's cost, a constraint): it neither
+/// assumes nor estimates derivatives of it. Called on the solving thread; q has dof() entries and
+/// lies within the limits. An exception it throws ends the solve and propagates to the caller.
+using ValueFunction = std::function<double(const Eigen::Ref<const Eigen::VectorXd>& q)>;
 
 /// Decision rule choosing the next base point from the trials (source §3.2.3).
 enum class Decision {
@@ -42,6 +52,7 @@ enum class Objective {
   Distance,        ///< closest to the seed: sqrt(sum_i w_i (q_i - seed_i)^2), continuous joints wrapped
   Manipulability,  ///< largest sqrt(det(J J^T)) (J computed from the robot to score, never to step)
   JointCentering,  ///< farthest from the limits: smallest mean ((q_i - mid_i) / half range_i)^2
+  Function,        ///< smallest SolverOptions::objective_function(q): a user's cost, used by its values only
 };
 
 /// What happens when a start ends at a local minimum or stalls.
@@ -73,6 +84,14 @@ enum class Status {
   /// Robot::reach_center() than Robot::reach_radius() plus what the tolerance allows
   /// (sqrt(3) (tolerance + position bound)), so no configuration can meet it.
   OutOfReach,
+  /// Reached, but only in collision: the returned q meets the task and its clearance
+  /// (SolveResult::clearance) is below SolverOptions::clearance; no configuration that meets the
+  /// task and is clear was found within the budget.
+  InCollision,
+  /// Reached, but only violating a constraint: the returned q meets the task (and is clear of
+  /// collisions when they are checked) but some SolverOptions::constraints g has g(q) < 0; no
+  /// feasible configuration was found within the budget.
+  ConstraintViolated,
 };
 
 /// Largest SolverOptions::stall_iterations: the Solver keeps that many past errors, so the bound
@@ -134,6 +153,19 @@ struct SolverOptions {
   // --- Objective refinement: what the remaining freedom is used for ----------------------------
   Objective objective = Objective::First;  ///< what the remaining freedom is used for
   Eigen::VectorXd objective_weights;       ///< Distance: per-joint weights w_i >= 0 (empty: all 1)
+  ValueFunction objective_function;        ///< Function: the cost minimised (required by it, unused otherwise)
+  /// Further task-satisfying starts the refinement of Function runs (each from a random restart,
+  /// refined in turn, the best kept): 0 refines the first solution only. A user's cost has no
+  /// structure the search can use to pick the branch of the self-motion it is lowest on, so its
+  /// minimum is searched from several.
+  int objective_starts = 0;
+  // --- Value-only goals: collisions and constraints (docs/search.md, "Goals known by their values") ---
+  /// Success also needs the returned q to be feasible: clear of collisions (when scene or
+  /// self_collision is set: Robot::distance(q) >= clearance) and g(q) >= 0 for every constraint.
+  std::shared_ptr<const Scene> scene;      ///< obstacles in the base frame; null: none
+  bool self_collision = false;             ///< also check the robot's links against each other
+  double clearance = 0.0;                  ///< m: the distance a clear configuration keeps (>= 0)
+  std::vector<ValueFunction> constraints;  ///< feasible when g(q) >= 0 for each g
 };
 
 }  // namespace directik

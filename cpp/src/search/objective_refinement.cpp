@@ -3,9 +3,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "search/exploration.hpp"
 #include "search/local_search.hpp"
+#include "search/start_strategy.hpp"
+#include "search/value_goals.hpp"
 
 namespace directik::detail {
 
@@ -43,7 +46,10 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
     : objective_(options.objective),
       weights_(options.objective_weights.size() == robot.dof() ? options.objective_weights
                                                                 : Eigen::VectorXd::Ones(robot.dof())),
-      jacobian_(6, robot.dof()) {}
+      function_(options.objective_function),
+      extra_starts_(options.objective == Objective::Function ? options.objective_starts : 0),
+      jacobian_(6, robot.dof()),
+      start_q_(robot.dof()) {}
 
 double ObjectiveRefinement::cost(const Robot& robot, const Eigen::VectorXd& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& seed) {
@@ -64,6 +70,10 @@ double ObjectiveRefinement::cost(const Robot& robot, const Eigen::VectorXd& q,
     }
     case Objective::JointCentering:
       return centering_cost(q, robot);
+    case Objective::Function: {
+      const double c = function_(q);
+      return std::isnan(c) ? std::numeric_limits<double>::infinity() : c;  // NaN is never an improvement
+    }
   }
   return 0.0;
 }
@@ -103,31 +113,65 @@ void ObjectiveRefinement::trial_point(SearchRun& run, int t, double h, const Eig
   }
 }
 
-void ObjectiveRefinement::refine(SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed,
-                                 Eigen::VectorXd& best_q, std::mt19937_64& rng) {
+double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                   Eigen::VectorXd& best_q, std::mt19937_64& rng) {
+  double best = refine_one(run, goals, seed, best_q, rng);
+  // Function: further starts, each refined, the best kept.
+  for (int k = 0; k < extra_starts_; ++k) {
+    run.begin_start();
+    if (run.budget_spent()) break;
+    ++extra_starts_run_;
+    uniform_start(run.robot, run.q, rng);
+    for (int i = 0; i < run.robot.dof(); ++i) run.q[i] = trial_coordinate(run.robot, run.ws, i, run.q[i]);
+    run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+    if (local_search(run) != Status::Converged) continue;
+    double violation = 0.0;
+    if (goals.active() && StartStrategy::feasible_end(run, goals, violation) != Status::Converged) continue;
+    start_q_ = run.q;
+    const double c = refine_one(run, goals, seed, start_q_, rng);
+    if (c < best) {
+      best = c;
+      best_q = start_q_;
+    }
+  }
+  return best;
+}
+
+double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                       Eigen::VectorXd& best_q, std::mt19937_64& rng) {
   // Coordinate moves of length h on the task-satisfying set: from best_q moved along joint i
   // (or, for Distance, towards the seed), a short solve projects back onto the task; the
-  // configuration is kept only if it meets the task and the objective improved.
+  // configuration is kept only if it meets the task, the objective improved and (with value-only
+  // goals) it is feasible: infeasible trials are rejected, not weighed (the extreme barrier).
+  // Function: the move doubles after a success (up to 0.5) and ends below 1e-4, a pattern search
+  // on the set; the built-in objectives keep the fixed schedule (0.25 halved down to 1e-3).
+  const bool expand = objective_ == Objective::Function;
+  const double smallest = expand ? 1e-4 : 1e-3;
   const int trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
   double best = cost(run.robot, best_q, seed);
-  for (double h = 0.25; h >= 1e-3;) {
+  for (double h = 0.25; h >= smallest;) {
     bool improved = false;
     for (int t = 0; t < trials && !improved; ++t) {
       run.begin_start();  // uncapped while the budget is checked
-      if (run.budget_spent()) return;
+      if (run.budget_spent()) return best;
       trial_point(run, t, h, seed, best_q, rng);
       run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
       run.begin_start(20);  // a short projection back onto the task
       if (local_search(run) != Status::Converged) continue;
       const double c = cost(run.robot, run.q, seed);
-      if (c < best - 1e-12 * (1.0 + std::abs(best))) {
+      if (c < best - 1e-12 * (1.0 + std::abs(best)) && !(goals.active() && goals.violation(run.q) > 0.0)) {
         best = c;
         best_q = run.q;
         improved = true;
       }
     }
-    if (!improved) h *= 0.5;
+    if (!improved) {
+      h *= 0.5;
+    } else if (expand) {
+      h = std::min(2.0 * h, 0.5);
+    }
   }
+  return best;
 }
 
 }  // namespace directik::detail

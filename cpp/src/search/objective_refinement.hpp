@@ -8,6 +8,7 @@
 #include <random>
 
 #include "search/search_run.hpp"
+#include "search/value_goals.hpp"
 #include "directik/robot.hpp"
 #include "directik/solver_options.hpp"
 
@@ -26,19 +27,31 @@ class ObjectiveRefinement {
   /// manipulability or the centering measure.
   double value(double cost) const;
 
-  /// Moves best_q (meeting the task) to a task-satisfying configuration of lower cost, until the
-  /// move length falls below 1e-3 or the budget is spent.
-  void refine(SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed, Eigen::VectorXd& best_q,
-              std::mt19937_64& rng);
+  /// Moves best_q (meeting the task, and the value-only goals when goals.active()) to a
+  /// task-satisfying, feasible configuration of lower cost, until the move length falls below 1e-3
+  /// or the budget is spent; for Function, then from objective_starts further starts as well.
+  /// Returns the cost at best_q.
+  double refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                Eigen::VectorXd& best_q, std::mt19937_64& rng);
+  /// Further starts run by the last refine() calls (Function's objective_starts), summed.
+  int extra_starts_run() const { return extra_starts_run_; }
+  void reset() { extra_starts_run_ = 0; }
 
  private:
+  /// The coordinate moves from one configuration (see refine in the .cpp); returns the cost.
+  double refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                    Eigen::VectorXd& best_q, std::mt19937_64& rng);
   /// Trial t of a round with move length h into run.q (see refine in the .cpp).
   void trial_point(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
                    const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
 
   Objective objective_;
   Eigen::VectorXd weights_;
+  ValueFunction function_;  ///< Function: a copy of the options' objective_function
+  int extra_starts_ = 0;           ///< Function: objective_starts
+  int extra_starts_run_ = 0;
   Matrix6Xd jacobian_;  ///< Manipulability scoring only
+  Eigen::VectorXd start_q_;  ///< a further start's configuration
 };
 
 }  // namespace directik::detail

@@ -15,6 +15,7 @@
 #include "search/search_workspace.hpp"
 #include "robot/checks.hpp"
 #include "search/start_strategy.hpp"
+#include "search/value_goals.hpp"
 #include "directik/error.hpp"
 
 namespace directik {
@@ -70,6 +71,18 @@ void check_starts_and_objective(const SolverOptions& o, int n) {
   require(o.annealing_cooling > 0 && o.annealing_cooling < 1,
           "annealing_cooling: expected a value in (0, 1), got " + number(o.annealing_cooling));
   require(o.max_restarts >= 0, "max_restarts: expected >= 0, got " + count(o.max_restarts));
+  require(o.objective != Objective::Function || static_cast<bool>(o.objective_function),
+          "objective Function: expected an objective_function, got none");
+  require(o.objective_starts >= 0 && o.objective_starts <= 100000,
+          "objective_starts: expected a value in [0, 100000], got " + count(o.objective_starts));
+}
+
+void check_value_goals(const SolverOptions& o) {
+  require(std::isfinite(o.clearance) && o.clearance >= 0,
+          "clearance: expected a finite distance >= 0 (m), got " + number(o.clearance));
+  for (std::size_t k = 0; k < o.constraints.size(); ++k) {
+    require(static_cast<bool>(o.constraints[k]), "constraints[" + count(static_cast<long>(k)) + "]: expected a function, got none");
+  }
 }
 
 void check_pattern(const SolverOptions& o, int n) {
@@ -108,7 +121,8 @@ struct Solver::Impl {
         history(static_cast<std::size_t>(o.stall_iterations), 0.0),
         length(characteristic_length(robot)),
         starts(o, robot.dof()),
-        refinement(robot, o) {}
+        refinement(robot, o),
+        goals(robot, o) {}
 
   detail::SearchWorkspace ws;
   Eigen::VectorXd q, best_q, best_step, mid;
@@ -117,6 +131,7 @@ struct Solver::Impl {
   std::mt19937_64 rng;
   detail::StartStrategy starts;
   detail::ObjectiveRefinement refinement;
+  detail::ValueGoals goals;
 };
 
 Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
@@ -125,6 +140,7 @@ Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
   check_tolerance_and_steps(options_);
   check_progress_and_budget(options_);
   check_starts_and_objective(options_, n);
+  check_value_goals(options_);
   check_pattern(options_, n);
   impl_ = std::make_unique<Impl>(*robot_, options_);
   c_ = options_.orientation_scale > 0 ? options_.orientation_scale : auto_c_factor * impl_->length;
@@ -215,6 +231,7 @@ void Solver::report_out_of_reach(const detail::SearchRun& run, const Task& task,
   result.restarts = 0;
   result.model_steps = 0;
   result.objective_value = std::numeric_limits<double>::quiet_NaN();
+  result.clearance = result.constraint_value = std::numeric_limits<double>::quiet_NaN();
   result.elapsed = run.elapsed();
 }
 
@@ -239,13 +256,14 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
     report_out_of_reach(run, task, result);
     return;
   }
-  const detail::StartsOutcome starts = im.starts.run(run, im.rng, im.best_q, im.best_step);
+  const detail::StartsOutcome starts = im.starts.run(run, im.goals, im.rng, im.best_q, im.best_step);
 
   result.objective_value = std::numeric_limits<double>::quiet_NaN();
+  im.refinement.reset();
   if (starts.best_status == Status::Converged && options_.objective != Objective::First) {
-    im.refinement.refine(run, seed, im.best_q, im.rng);
-    result.objective_value = im.refinement.value(im.refinement.cost(robot, im.best_q, seed));
+    result.objective_value = im.refinement.value(im.refinement.refine(run, im.goals, seed, im.best_q, im.rng));
   }
+  report_value_goals(im.best_q, result);
   // Converged was decided by the same per-component test (SearchRun::converged), on this q.
   const PoseError pe = task.errors(robot.fk(im.best_q));
   result.q = im.best_q;
@@ -258,9 +276,16 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
   result.iterations = run.iterations;
   result.evaluations = im.ws.evaluations;
   result.link_products = im.ws.link_products;
-  result.restarts = starts.restarts;
+  result.restarts = starts.restarts + im.refinement.extra_starts_run();
   result.model_steps = run.model_steps;
   result.elapsed = run.elapsed();
+}
+
+void Solver::report_value_goals(const Eigen::VectorXd& q, SolveResult& result) {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  detail::ValueGoals& goals = impl_->goals;
+  result.clearance = goals.collisions() ? goals.clearance_at(q) : nan;
+  result.constraint_value = goals.has_constraints() ? goals.constraint_at(q) : nan;
 }
 
 }  // namespace directik

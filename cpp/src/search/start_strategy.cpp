@@ -6,22 +6,40 @@
 
 #include "search/exploration.hpp"
 #include "search/local_search.hpp"
+#include "search/value_goals.hpp"
 
 namespace directik::detail {
 
 namespace {
-bool ended_at_impasse(Status s) { return s == Status::LocalMinimum || s == Status::Stalled; }
+/// A start that ends here is followed by the next one: a local minimum, a stall, or a
+/// configuration that meets the task but not the value-only goals.
+bool ended_at_impasse(Status s) {
+  return s == Status::LocalMinimum || s == Status::Stalled || reached_infeasible(s);
+}
+
+/// Which end point is better: a feasible converged one (rank 0), then a converged one that
+/// violates the value-only goals (rank 1, the lower violation better), then the rest (rank 2,
+/// the lower error better).
+int rank(Status s) { return s == Status::Converged ? 0 : reached_infeasible(s) ? 1 : 2; }
 }  // namespace
 
+bool reached_infeasible(Status s) { return s == Status::InCollision || s == Status::ConstraintViolated; }
+
 Status combined_status(Status best_status, Status last_status) {
-  if (best_status == Status::Converged) return Status::Converged;
+  if (best_status == Status::Converged || reached_infeasible(best_status)) return best_status;
   return ended_at_impasse(best_status) && ended_at_impasse(last_status) ? best_status : last_status;
+}
+
+Status StartStrategy::feasible_end(SearchRun& run, ValueGoals& goals, double& violation) {
+  violation = goals.violation(run.q);
+  if (violation > 0.0) violation = goals.restore(run, violation);
+  return violation > 0.0 ? goals.infeasible_status() : Status::Converged;
 }
 
 StartStrategy::StartStrategy(const SolverOptions& options, int n)
     : strategy_(options.strategy), step_(options.annealing_step), cooling_(options.annealing_cooling), current_q_(n) {}
 
-StartsOutcome StartStrategy::run(SearchRun& run, std::mt19937_64& rng, Eigen::VectorXd& best_q,
+StartsOutcome StartStrategy::run(SearchRun& run, ValueGoals& goals, std::mt19937_64& rng, Eigen::VectorXd& best_q,
                                  Eigen::VectorXd& best_step) {
   StartsOutcome out;
   bool have_best = false;
@@ -31,10 +49,16 @@ StartsOutcome StartStrategy::run(SearchRun& run, std::mt19937_64& rng, Eigen::Ve
     run.ws.step.setZero();
     run.begin_start();
     status = local_search(run);
-    // The first end point, then any lower one or a converged one until one has converged.
-    if (!have_best || (out.best_status != Status::Converged && (run.e.error < out.best.error || status == Status::Converged))) {
+    double violation = 0.0;
+    if (status == Status::Converged && goals.active()) status = feasible_end(run, goals, violation);
+    // The first end point, then any better one (rank, then violation or error) until one is
+    // converged and feasible.
+    const int r = rank(status), best_r = rank(out.best_status);
+    const bool better = r < best_r || (r == best_r && (r == 1 ? violation < out.best_violation : run.e.error < out.best.error));
+    if (!have_best || (best_r != 0 && better)) {
       have_best = true;
       out.best = run.e;
+      out.best_violation = violation;
       best_q = run.q;
       best_step = run.ws.step;
       out.best_status = status;
@@ -57,6 +81,10 @@ void StartStrategy::next_start(const Robot& robot, const SearchWorkspace& ws, in
     anneal(robot, ws, restart, error, q, rng);
     return;
   }
+  uniform_start(robot, q, rng);
+}
+
+void uniform_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng) {
   for (int i = 0; i < robot.dof(); ++i) {
     const auto [lo, hi] = robot.sample_interval(i);
     const double u = uniform01(rng), range = hi - lo;

@@ -17,13 +17,22 @@ namespace directik::detail {
 struct StartsOutcome {
   PointError best;                       ///< error at the best end point
   Status best_status = Status::LocalMinimum;  ///< how the start that found it ended
+  double best_violation = 0.0;           ///< its value-only violation (ValueGoals; 0: feasible)
   Status status = Status::LocalMinimum;  ///< the solve's outcome (combined_status of the two)
   int restarts = 0;                      ///< new starts after the first
 };
 
-/// The status a solve reports: Converged if the best start converged; otherwise the last start's
-/// (a spent budget), unless both ended at an impasse or a stall, then the best start's.
+/// The status a solve reports: the best start's if it met the task (Converged, or InCollision /
+/// ConstraintViolated when it met it only violating the value-only goals); otherwise the last
+/// start's (a spent budget), unless both ended at an impasse or a stall, then the best start's.
 Status combined_status(Status best_status, Status last_status);
+/// InCollision or ConstraintViolated: the task was met, the value-only goals were not.
+bool reached_infeasible(Status s);
+
+class ValueGoals;
+
+/// A point drawn uniformly within the sampling intervals (Robot::sample_interval) into q.
+void uniform_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng);
 
 class StartStrategy {
  public:
@@ -31,9 +40,15 @@ class StartStrategy {
   StartStrategy(const SolverOptions& options, int n);
 
   /// Local searches from run.q, then from new starts while a start ends at a local minimum or
-  /// stalls, the budget lasts and max_restarts allows. The best end point goes to best_q (and its
-  /// last pattern step to best_step).
-  StartsOutcome run(SearchRun& run, std::mt19937_64& rng, Eigen::VectorXd& best_q, Eigen::VectorXd& best_step);
+  /// stalls (or meets the task only violating the value-only goals, when goals.active()), the
+  /// budget lasts and max_restarts allows. The best end point goes to best_q (and its last pattern
+  /// step to best_step).
+  StartsOutcome run(SearchRun& run, ValueGoals& goals, std::mt19937_64& rng, Eigen::VectorXd& best_q,
+                    Eigen::VectorXd& best_step);
+  /// For a start that met the task at run.q: Converged when it also meets the goals, after
+  /// ValueGoals::restore if it did not at first; else the kind of violation. `violation` receives
+  /// what is left (0 when feasible).
+  static Status feasible_end(SearchRun& run, ValueGoals& goals, double& violation);
 
   /// The next start into q, from the end point q (error `error`) the `restart`-th start (1 for the
   /// first new start) ended at: uniform within the limits (Restarts), or simulated annealing over

@@ -1,0 +1,140 @@
+// The goals known only by their values: collision clearance and user constraints (value_goals.hpp).
+#include "search/value_goals.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "search/exploration.hpp"
+#include "search/local_search.hpp"
+
+namespace directik::detail {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}  // namespace
+
+// MERGE-SHIM-BEGIN (replaced by Robot::distance when the robot geometry lands; never on main)
+}  // namespace directik::detail
+namespace directik {
+struct CollisionWorkspace {
+  explicit CollisionWorkspace(const Robot&) {}
+};
+}  // namespace directik
+namespace directik::detail {
+namespace {
+double robot_distance(const Robot&, const Eigen::Ref<const Eigen::VectorXd>&, const Scene*, bool, CollisionWorkspace&,
+                      double = kInf) {
+  return kInf;
+}
+}  // namespace
+// MERGE-SHIM-END
+
+int task_dimension(const Task& task) {
+  switch (task.kind()) {
+    case Task::Kind::Position:
+      return 3;
+    case Task::Kind::Pointing:
+      return 5;
+    case Task::Kind::Pose:
+      break;
+  }
+  int constrained = 0;
+  for (int k = 0; k < 6; ++k) constrained += task.bounds()[k] == 0.0 ? 1 : 0;
+  return constrained;
+}
+
+ValueGoals::ValueGoals(const Robot& robot, const SolverOptions& options)
+    : robot_(robot),
+      scene_(options.scene),
+      self_collision_(options.self_collision),
+      collisions_(options.self_collision || (options.scene && !options.scene->empty())),
+      has_constraints_(!options.constraints.empty()),
+      clearance_(options.clearance),
+      constraints_(options.constraints),
+      best_q_(robot.dof()) {
+  if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot);
+}
+
+ValueGoals::ValueGoals(const ValueGoals& other)
+    : robot_(other.robot_),
+      scene_(other.scene_),
+      self_collision_(other.self_collision_),
+      collisions_(other.collisions_),
+      has_constraints_(other.has_constraints_),
+      clearance_(other.clearance_),
+      constraints_(other.constraints_),
+      best_q_(other.best_q_.size()) {
+  if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot_);
+}
+
+ValueGoals::~ValueGoals() = default;
+
+double ValueGoals::clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  if (!collisions_) return kInf;
+  return robot_distance(robot_, q, scene_.get(), self_collision_, *collision_ws_);
+}
+
+double ValueGoals::constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  double smallest = kInf;
+  for (const ValueFunction& g : constraints_) smallest = std::min(smallest, g(q));
+  return smallest;
+}
+
+double ValueGoals::violation(const Eigen::Ref<const Eigen::VectorXd>& q) {
+  double v = 0.0;
+  last_collides_ = false;
+  if (collisions_) {
+    // Exact below the clearance only: above it the value is not needed, and the pairs whose
+    // bounding spheres are farther apart than the clearance are never measured.
+    const double d = robot_distance(robot_, q, scene_.get(), self_collision_, *collision_ws_, clearance_);
+    if (d < clearance_) {
+      v += clearance_ - d;
+      last_collides_ = true;
+    }
+  }
+  if (has_constraints_) {
+    for (const ValueFunction& g : constraints_) {
+      const double value = g(q);
+      // NaN counts as violated (a constraint that cannot say yes is not met).
+      if (!(value >= 0.0)) v += std::isnan(value) ? kInf : -value;
+    }
+  }
+  return v;
+}
+
+double ValueGoals::restore(SearchRun& run, double violation) {
+  const int n = run.robot.dof();
+  if (n <= task_dimension(run.task)) return violation;  // isolated solutions: nothing to move along
+  best_q_ = run.q;
+  double best = violation;
+  for (double h = 0.25; h >= 1e-3 && best > 0.0;) {
+    bool improved = false;
+    for (int t = 0; t < 2 * n && !improved; ++t) {
+      run.begin_start();  // uncapped while the budget is checked
+      if (run.budget_spent()) {
+        run.q = best_q_;
+        return best;
+      }
+      run.q = best_q_;
+      const int i = t / 2;
+      run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q_[i] + (t % 2 == 0 ? h : -h));
+      run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+      run.begin_start(20);  // a short projection back onto the task
+      if (local_search(run) != Status::Converged) continue;
+      const double v = this->violation(run.q);
+      if (v < best) {
+        best = v;
+        best_q_ = run.q;
+        improved = true;  // the same joint and sign are tried again first (t restarts at 0)
+      }
+    }
+    if (!improved) h *= 0.5;
+  }
+  run.q = best_q_;
+  run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+  if (best > 0.0) this->violation(run.q);  // infeasible_status() of the configuration kept
+  return best;
+}
+
+}  // namespace directik::detail

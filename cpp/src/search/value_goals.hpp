@@ -1,0 +1,77 @@
+#pragma once
+/// @file search/value_goals.hpp
+/// Internal: the goals the search knows only by their values at q (docs/search.md, "Goals known
+/// by their values"): the collision clearance (Robot::distance against SolverOptions::scene and,
+/// with self_collision, among the robot's own links) and the user's constraints g(q) >= 0. They
+/// act on configurations that already meet the task (the pose part has closed forms; these have
+/// none): a feasible one ends the start, an infeasible one is moved along the task-satisfying set
+/// by restore() and, failing that, ends the start as an impasse so that the next start runs. Not
+/// part of the API.
+
+#include <Eigen/Core>
+#include <memory>
+#include <random>
+
+#include "search/search_run.hpp"
+#include "directik/collision.hpp"
+#include "directik/robot.hpp"
+#include "directik/solver_options.hpp"
+
+namespace directik {
+struct CollisionWorkspace;
+}
+
+namespace directik::detail {
+
+/// The value-only goals of one Solver: evaluates them at q and says how far q is from feasible.
+class ValueGoals {
+ public:
+  /// Allocates the collision workspace when collisions are checked (scene or self_collision).
+  ValueGoals(const Robot& robot, const SolverOptions& options);
+  ValueGoals(const ValueGoals& other);
+  ValueGoals& operator=(const ValueGoals&) = delete;
+  ~ValueGoals();
+
+  /// True when any goal is set (collisions or constraints): otherwise nothing here runs.
+  bool active() const { return collisions_ || has_constraints_; }
+  bool collisions() const { return collisions_; }
+  bool has_constraints() const { return has_constraints_; }
+
+  /// The violation at q: max(0, clearance - distance(q)) + sum_k max(0, -g_k(q)), in the goals'
+  /// own units (m for the clearance); 0 exactly when q is feasible. The distance is exact only
+  /// below the clearance (Robot::distance's cap: a clear configuration costs the bounding-sphere
+  /// tests of the pairs). Records which kind was violated (infeasible_status).
+  double violation(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// InCollision when the last violation() found the clearance violated, else ConstraintViolated.
+  Status infeasible_status() const { return last_collides_ ? Status::InCollision : Status::ConstraintViolated; }
+
+  /// Robot::distance(q) in full (no cap); +inf when collisions are not checked.
+  double clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// The smallest g_k(q); +inf without constraints.
+  double constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+
+  /// Moves the task-satisfying run.q (violation `violation` > 0) along the task-satisfying set to
+  /// a feasible configuration if it can: value-only coordinate moves of length h (from 0.25 down
+  /// to 1e-3, halved when no move lowers the violation), each projected back onto the task by a
+  /// short local search and kept when it meets the task and lowers the violation. Returns the
+  /// violation left at run.q (0: feasible). Runs only when the task leaves the robot freedom
+  /// (more joints than constrained task components); otherwise returns `violation` at once.
+  double restore(SearchRun& run, double violation);
+
+ private:
+  const Robot& robot_;
+  std::shared_ptr<const Scene> scene_;
+  bool self_collision_ = false, collisions_ = false, has_constraints_ = false;
+  double clearance_ = 0.0;
+  std::vector<ValueFunction> constraints_;  ///< a copy of the options' (a Solver may move)
+  std::unique_ptr<CollisionWorkspace> collision_ws_;
+  bool last_collides_ = false;
+  Eigen::VectorXd best_q_;  ///< restore(): the best configuration so far
+};
+
+/// Constrained task components (6 for a pose, fewer with free or slack components; 3 for a
+/// position, 5 for a pointing task): a robot with no more joints than this has isolated
+/// solutions, along which no move stays on the task.
+int task_dimension(const Task& task);
+
+}  // namespace directik::detail
