@@ -76,7 +76,15 @@ class Solver(_core.Solver):
           [``"restarts"``; ``"annealing"``]; ``annealing_step`` [0.3]; ``annealing_cooling`` [0.8];
           ``rng_seed`` [0]: same inputs and seed give the same result, unless cut off by max_time.
         * Objective (after the first solution): ``objective`` [``"none"``; ``"distance"``,
-          ``"manipulability"``, ``"joint_centering"``]; ``objective_weights`` [all 1].
+          ``"manipulability"``, ``"joint_centering"``, or a callable ``f(q) -> float`` to
+          minimise]; ``objective_weights`` [all 1]; ``objective_starts`` [0]: with a callable,
+          further solutions refined as well, the lowest f kept.
+        * Goals known by their values (docs/search.md): ``constraints`` [none]: callables
+          ``g(q) -> float``, feasible when ``g(q) >= 0``; ``scene`` [None]: a `Scene` of obstacles
+          (base frame); ``self_collision`` [False]: the robot's links against each other;
+          ``clearance`` [0.0] m. Success then also needs the returned q feasible; a target met
+          only infeasibly ends as ``Status.InCollision`` or ``Status.ConstraintViolated``.
+          Callables run with the GIL held; an exception they raise ends the solve.
 
     Raises
     ------
@@ -114,6 +122,7 @@ def solve(robot: _core.Robot, target: np.ndarray, seed: Optional[np.ndarray] = N
     -------
     SolveResult
         q, success, status, position_error (m), orientation_error (rad), iterations,
-        evaluations, link_products, restarts, elapsed (s).
+        evaluations, link_products, restarts, elapsed (s); clearance (m) and constraint_value
+        when collisions or constraints are checked.
     """
     return Solver(require_robot(robot, "solve"), **options).solve(target, seed)

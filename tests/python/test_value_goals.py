@@ -86,7 +86,7 @@ def test_objective_keyword_takes_a_callable_and_sets_the_function_objective(iiwa
         directik.Solver(iiwa, objective="function")  # Function without a function
     with pytest.raises(TypeError, match="callable"):
         directik.SolverOptions(constraints=[1.0])
-    with pytest.raises(InvalidArgumentError, match="constraints"):
+    with pytest.raises(TypeError, match="list of callables"):
         directik.SolverOptions(constraints=module_level_cost)  # not a list
 
 
