@@ -147,15 +147,31 @@ def _non_default(value):
     return members[(members.index(value) + 1) % len(members)]
 
 
+def _pickled_cost(q):
+    """A module-level function: pickled by reference, so it comes back as itself."""
+    return float(np.sum(q))
+
+
+# Options holding objects rather than numbers: a value other than the default (None / empty).
+_OBJECT_OPTIONS = {
+    "objective_function": lambda: _pickled_cost,
+    "constraints": lambda: [_pickled_cost],
+    "scene": lambda: directik.Scene([directik.Sphere([0.1, 0.2, 0.3], 0.05)]),
+}
+
+
 def _changed_options():
     opts = directik.SolverOptions()
     for name in _properties(directik.SolverOptions, writable_only=True):
-        setattr(opts, name, _non_default(getattr(opts, name)))
+        value = _OBJECT_OPTIONS[name]() if name in _OBJECT_OPTIONS else _non_default(getattr(opts, name))
+        setattr(opts, name, value)
     return opts
 
 
 def _same_options_field(a, b, name):
     x, y = getattr(a, name), getattr(b, name)
+    if isinstance(x, directik.Scene) or isinstance(y, directik.Scene):
+        return repr(x) == repr(y)  # the shapes' reprs print every number at full precision
     if isinstance(x, np.ndarray) or isinstance(y, np.ndarray):
         return _bits_equal(x, y)
     return _bits_equal(x, y) or x == y

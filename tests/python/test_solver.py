@@ -602,5 +602,7 @@ def test_target_beyond_the_reach_bound_is_out_of_reach_at_once():
     inside = directik.solve(robot, near, max_iterations=200, max_time=math.inf)
     assert inside.status == Status.MaxIterations and inside.evaluations > 0
     for status in Status:  # the text of every other failure says so
-        if status not in (Status.Converged, Status.OutOfReach):
+        if status in (Status.InCollision, Status.ConstraintViolated):  # the task met, infeasibly
+            assert status.__doc__.startswith("reached, but only"), (status, status.__doc__)
+        elif status not in (Status.Converged, Status.OutOfReach):
             assert status.__doc__.startswith("not reached"), (status, status.__doc__)
