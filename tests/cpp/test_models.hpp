@@ -75,6 +75,28 @@ inline std::vector<SearchScenario> search_scenarios(const Robot& robot, const Tr
                      [](const SolveResult& r) { return std::isfinite(r.objective_value); }});
     }
   }
+  // Value-only goals: a constraint that the first solution may break (restoration, restarts), an
+  // unsatisfiable one (every start ends infeasible), and a user's objective from further starts.
+  SolverOptions constrained;
+  constrained.constraints = {[](const Eigen::Ref<const Eigen::VectorXd>& q) { return q[0] - 0.25; }};
+  constrained.max_evaluations = 200000;
+  constrained.max_time = INFINITY;
+  out.push_back({"constraint", constrained, Task::pose(target), true,
+                 [](const SolveResult& r) { return r.constraint_value >= 0.0; }});
+  SolverOptions impossible;
+  impossible.constraints = {[](const Eigen::Ref<const Eigen::VectorXd>&) { return -1.0; }};
+  impossible.max_evaluations = 20000;
+  impossible.max_time = INFINITY;
+  out.push_back({"unsatisfiable constraint", impossible, Task::pose(target), false,
+                 [](const SolveResult& r) { return r.status == Status::ConstraintViolated && r.restarts > 0; }});
+  SolverOptions function;
+  function.objective = Objective::Function;
+  function.objective_function = [](const Eigen::Ref<const Eigen::VectorXd>& q) { return q.squaredNorm(); };
+  function.objective_starts = 2;
+  function.max_evaluations = 200000;
+  function.max_time = INFINITY;
+  out.push_back({"objective function", function, Task::pose(target), true,
+                 [](const SolveResult& r) { return std::isfinite(r.objective_value) && r.restarts >= 2; }});
   return out;
 }
 

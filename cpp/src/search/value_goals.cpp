@@ -12,6 +12,11 @@ namespace directik::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// restore(): the move length at which it gives up (rad or m), and the projections it may spend
+/// per joint. Feasibility needs no precision; a set on which the goals cannot be met is left
+/// early for the next start, which may reach another branch.
+constexpr double kSmallestMove = 1e-2;
+constexpr int kProjectionsPerJoint = 12;
 }  // namespace
 
 // MERGE-SHIM-BEGIN (replaced by Robot::distance when the robot geometry lands; never on main)
@@ -108,9 +113,10 @@ double ValueGoals::restore(SearchRun& run, double violation) {
   if (n <= task_dimension(run.task)) return violation;  // isolated solutions: nothing to move along
   best_q_ = run.q;
   double best = violation;
-  for (double h = 0.25; h >= 1e-3 && best > 0.0;) {
+  int projections = 0;
+  for (double h = 0.25; h >= kSmallestMove && best > 0.0 && projections < kProjectionsPerJoint * n;) {
     bool improved = false;
-    for (int t = 0; t < 2 * n && !improved; ++t) {
+    for (int t = 0; t < 2 * n && !improved; ++t, ++projections) {
       run.begin_start();  // uncapped while the budget is checked
       if (run.budget_spent()) {
         run.q = best_q_;
@@ -129,7 +135,7 @@ double ValueGoals::restore(SearchRun& run, double violation) {
         improved = true;  // the same joint and sign are tried again first (t restarts at 0)
       }
     }
-    if (!improved) h *= 0.5;
+    h = improved ? std::min(2.0 * h, 0.5) : 0.5 * h;
   }
   run.q = best_q_;
   run.e = evaluate(run.robot, run.error_target, run.q, run.ws);

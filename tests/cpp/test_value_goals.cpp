@@ -1,0 +1,89 @@
+// Goals known by their values (C++ ValueFunction): constraints hold on the returned q, checked
+// here by evaluating them again and the pose by FK; an exception thrown by one ends the solve and
+// leaves the Solver usable; option checks.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "directik/error.hpp"
+#include "directik/search.hpp"
+#include "test_models.hpp"
+
+using namespace directik;
+
+namespace {
+std::shared_ptr<const Robot> arm7() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
+                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.107, 0}};
+  return std::make_shared<const Robot>(
+      Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8)));
+}
+}  // namespace
+
+TEST_CASE("a constraint holds on every returned configuration, and is broken without it") {
+  const auto robot = arm7();
+  const ValueFunction g = [](const Eigen::Ref<const Eigen::VectorXd>& q) { return q[1] + 0.2; };  // q2 >= -0.2
+  SolverOptions free_options;
+  free_options.max_time = INFINITY;
+  free_options.max_evaluations = 400000;
+  SolverOptions held_options = free_options;
+  held_options.constraints = {g};
+  Solver free_solver(robot, free_options), held(robot, held_options);
+  int broken_without = 0, checked = 0;
+  for (int k = 0; k < 40 && checked < 15; ++k) {
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q[i] = 2.4 * std::sin(1.7 * k + 2.3 * i);
+    if (g(q) < 0.05) continue;  // targets from configurations that satisfy the constraint
+    ++checked;
+    const Transform T = robot->fk(q);
+    const SolveResult a = free_solver.solve(T);
+    broken_without += a.success && g(a.q) < 0.0 ? 1 : 0;
+    const SolveResult r = held.solve(T);
+    INFO("target ", k, ": status ", static_cast<int>(r.status), ", restarts ", r.restarts, ", evaluations ",
+         r.evaluations, ", constraint ", r.constraint_value);
+    REQUIRE(r.success);
+    CHECK(g(r.q) >= 0.0);
+    CHECK(r.constraint_value == doctest::Approx(g(r.q)));
+    CHECK(Task::pose(T).satisfied(robot->fk(r.q), held_options.tolerance));
+    CHECK(std::isnan(r.clearance));
+  }
+  CHECK(checked == 15);
+  CHECK(broken_without >= 2);  // the negative control: the constraint was needed
+}
+
+TEST_CASE("an exception from a value-only goal ends the solve; the Solver stays usable") {
+  const auto robot = arm7();
+  SolverOptions o;
+  o.max_time = INFINITY;
+  o.max_evaluations = 100000;
+  int calls = 0;
+  o.constraints = {[&calls](const Eigen::Ref<const Eigen::VectorXd>&) -> double {
+    ++calls;
+    throw std::runtime_error("user constraint failed");
+  }};
+  Solver s(robot, o);
+  Eigen::VectorXd q = Eigen::VectorXd::Constant(7, 0.3);
+  CHECK_THROWS_WITH_AS(s.solve(robot->fk(q)), "user constraint failed", std::runtime_error);
+  CHECK(calls == 1);
+  CHECK_THROWS_AS(s.solve(robot->fk(q)), std::runtime_error);  // not left busy
+}
+
+TEST_CASE("options of the value-only goals are checked") {
+  const auto robot = arm7();
+  SolverOptions o;
+  o.objective = Objective::Function;
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);  // no objective_function
+  o.objective_function = [](const Eigen::Ref<const Eigen::VectorXd>& q) { return q.sum(); };
+  o.objective_starts = -1;
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);
+  o.objective_starts = 0;
+  o.clearance = -0.01;
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);
+  o.clearance = 0.0;
+  o.constraints = {ValueFunction()};
+  CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);  // an empty function
+  o.constraints.clear();
+  CHECK_NOTHROW(Solver(robot, o));
+}
