@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "convert.hpp"
+#include "shape_caster.hpp"
 #include "directik/model_file.hpp"
 #include "directik/robot.hpp"
 
@@ -31,9 +32,9 @@ void warn_if_unusable_inertias(const Robot& robot) {
 void bind_loaders(py::module_& m) {
   model_warning = PyErr_NewExceptionWithDoc(
       "directik._core.ModelWarning",
-      "A robot loaded, but part of its data is unusable or suspicious: link inertias unusable for dynamics "
-      "(kinematics and IK are unaffected; dynamics raise MissingDataError naming the link) or a joint whose "
-      "lower and upper limits are equal.",
+      "A robot loaded, but part of its data is unusable, approximate or suspicious: link inertias unusable for "
+      "dynamics (kinematics and IK are unaffected; dynamics raise MissingDataError naming the link), STL collision "
+      "meshes replaced by conservative bounding shapes, or a joint whose lower and upper limits are equal.",
       PyExc_UserWarning, nullptr);
   if (!model_warning) throw py::error_already_set();
   m.add_object("ModelWarning", py::handle(model_warning));
@@ -44,18 +45,22 @@ void bind_loaders(py::module_& m) {
   robot_class.def_static(
       "from_urdf",
       [](const std::string& path_or_xml, const std::optional<std::string>& base_link,
-         const std::optional<std::string>& tip_link) {
+         const std::optional<std::string>& tip_link, const std::optional<std::string>& srdf) {
         std::vector<std::string> warnings;
-        auto robot = std::make_shared<Robot>(
-            Robot::from_urdf(path_or_xml, base_link.value_or(""), tip_link.value_or(""), &warnings));
+        auto robot = std::make_shared<Robot>(Robot::from_urdf(path_or_xml, base_link.value_or(""),
+                                                              tip_link.value_or(""), &warnings, srdf.value_or("")));
         for (const std::string& w : warnings) warn_model(w);
         return robot;
       },
       py::arg("path_or_xml"), py::arg("base_link") = py::none(), py::arg("tip_link") = py::none(),
+      py::arg("srdf") = py::none(),
       "The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself). base_link "
       "defaults to the root link, tip_link to the one leaf below the base (an error lists the roots and "
       "leaves when that is ambiguous).\n\n"
-      "Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.\n\n"
+      "Collision geometry from <collision> (STL meshes as bounding shapes), srdf (a path or the XML text) for\n"
+      "the disabled pairs (Robot.from_urdf documents the rules).\n\n"
+      "Warns (ModelWarning) for joints with lower == upper, for link inertias unusable for dynamics and for\n"
+      "STL meshes replaced by bounding shapes.\n\n"
       "Raises\n------\nInvalidArgumentError\n    Malformed or unsafe XML (entity declarations, external DTD), "
       "xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.");
   robot_class.def_static(
@@ -79,6 +84,10 @@ void bind_loaders(py::module_& m) {
       .def_readonly("gravity", &ModelFile::gravity, "(3,) gravity, or None (default).")
       .def_readonly("inertias", &ModelFile::inertias, "Link inertias in the convention's frames, or None.")
       .def_readonly("name", &ModelFile::name, "Display name ('key', else 'name', else 'robot').")
+      .def_readonly("collision_shapes", &ModelFile::collision_shapes,
+                    "'collision' 'shapes': (body name, shapes in the convention's frame) pairs in file order.")
+      .def_readonly("disabled_collisions", &ModelFile::disabled_collisions,
+                    "'collision' 'disabled': (body name, body name) pairs.")
       .def(
           "robot",
           [](const ModelFile& f) {

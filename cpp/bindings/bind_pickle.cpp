@@ -12,6 +12,7 @@
 #include "directik/robot.hpp"
 #include "directik/search.hpp"
 #include "pickle.hpp"
+#include "shape_caster.hpp"
 #include "robot/kinematics_kernels.hpp"
 
 namespace directik::bindings {
@@ -19,7 +20,7 @@ namespace directik::bindings {
 namespace {
 
 /// Version of the Robot state tuple; bump it when the layout changes.
-constexpr int kModelStateVersion = 1;
+constexpr int kModelStateVersion = 2;
 
 /// The py::class_ that another binding file registered for T (to add methods to it).
 template <typename T, typename... Options>
@@ -49,6 +50,27 @@ Inertia inertia_from_state(const py::object& state) {
   return I;
 }
 
+/// The collision geometry as (body_names, shapes per body, disabled pairs, problems per body).
+py::tuple geometry_state(const CollisionGeometry& g) {
+  py::list disabled;
+  for (const auto& [i, j] : g.disabled) disabled.append(py::make_tuple(i, j));
+  return py::make_tuple(g.body_names, g.shapes, disabled, g.problems);
+}
+
+/// The geometry of a state; its sizes are checked by Robot::with_collision_geometry.
+CollisionGeometry geometry_from_state(const py::object& state) {
+  py::tuple t = check_tuple(state, 4, "Robot collision geometry");
+  CollisionGeometry g;
+  g.body_names = t[0].cast<std::vector<std::string>>();
+  g.shapes = t[1].cast<std::vector<std::vector<Shape>>>();
+  for (py::handle p : t[2].cast<py::list>()) {
+    py::tuple pair = check_tuple(py::reinterpret_borrow<py::object>(p), 2, "Robot disabled collision pair");
+    g.disabled.emplace_back(pair[0].cast<int>(), pair[1].cast<int>());
+  }
+  g.problems = t[3].cast<std::vector<std::string>>();
+  return g;
+}
+
 }  // namespace
 
 void bind_pickle(py::module_& m) {
@@ -65,7 +87,8 @@ void bind_pickle(py::module_& m) {
                      t[4].cast<JointType>()};
       })));
 
-  // State: (version, (links, lower, upper, base, tool, gravity, inertias or None, name), __dict__).
+  // State: (version, (links, lower, upper, base, tool, gravity, inertias or None, name), collision
+  // geometry (geometry_state), __dict__).
   // The instance dict carries attributes of Python subclasses (directik.Robot and users' own).
   registered_class<Robot, std::shared_ptr<Robot>>().def(py::pickle(
       [](const py::object& self) {
@@ -85,10 +108,10 @@ void bind_pickle(py::module_& m) {
                                         inertias, mo.name());
         py::dict extra;
         if (py::hasattr(self, "__dict__")) extra = self.attr("__dict__");
-        return py::make_tuple(kModelStateVersion, core, extra);
+        return py::make_tuple(kModelStateVersion, core, geometry_state(mo.collision_geometry()), extra);
       },
       typed_state("Robot", [](const py::object& state) {
-        py::tuple t = check_tuple(state, 3, "Robot");
+        py::tuple t = check_tuple(state, 4, "Robot");
         const int version = t[0].cast<int>();
         if (version != kModelStateVersion) {
           throw InvalidArgument("Robot pickle state: expected version " + std::to_string(kModelStateVersion) +
@@ -106,14 +129,15 @@ void bind_pickle(py::module_& m) {
         }
         const auto n = static_cast<py::ssize_t>(links.size());
         const DoubleArray lower = state_array(c[1], "Robot.lower", {n}), upper = state_array(c[2], "Robot.upper", {n});
-        auto robot = std::make_shared<Robot>(std::move(links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
+        const Robot bare(std::move(links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
                                              Eigen::Map<const Eigen::VectorXd>(upper.data(), n),
                                              to_transform(state_array(c[3], "Robot.base", {4, 4}), "Robot.base"),
                                              to_transform(state_array(c[4], "Robot.tool", {4, 4}), "Robot.tool"),
                                              to_vector(state_array(c[5], "Robot.gravity", {3}), 3, "Robot.gravity"),
                                              std::move(inertias),
                                              c[7].cast<std::string>());
-        return std::make_pair(std::move(robot), t[2].cast<py::dict>());
+        auto robot = std::make_shared<Robot>(bare.with_collision_geometry(geometry_from_state(t[2])));
+        return std::make_pair(std::move(robot), t[3].cast<py::dict>());
       })));
 
   // Every def_readwrite field, whatever bind_search.cpp binds now or later.

@@ -28,6 +28,9 @@ void bind_rates(pybind11::module_& m);
 void bind_batch(pybind11::module_& m);
 /// Collision shapes, Scene and shape_distance (independent of the robot types).
 void bind_collision(pybind11::module_& m);
+/// A robot's collision geometry and distance queries, and bounding_shape; runs after bind_robot
+/// and bind_collision.
+void bind_robot_collision(pybind11::module_& m);
 /// Pickling of the robot and solver types; runs after the files that declare them.
 void bind_pickle(pybind11::module_& m);
 

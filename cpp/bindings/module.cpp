@@ -39,6 +39,7 @@ PYBIND11_MODULE(_core, m) {
   directik::bindings::bind_rates(m);
   directik::bindings::bind_batch(m);
   directik::bindings::bind_collision(m);
+  directik::bindings::bind_robot_collision(m);
   directik::bindings::bind_pickle(m);
   directik::bindings::register_exit_gate(m);
   for (const char* name : {"JointType", "DHConvention", "Pattern", "Decision", "ErrorFunction", "SearchStep", "Strategy",

@@ -28,6 +28,7 @@ from ._core import (
     SingularJacobianError,
     Sphere,
     Task,
+    bounding_shape,
     shape_distance,
 )
 from .robot import Robot
@@ -55,6 +56,7 @@ __all__ = [
     "Scene",
     "Sphere",
     "shape_distance",
+    "bounding_shape",
     "ReachabilityMap",
     "reachability_map",
     "PathResult",

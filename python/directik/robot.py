@@ -154,9 +154,42 @@ class Robot(_CoreRobot):
         """
         return cls._from_dh(rows, DHConvention.Standard, lower, upper, base, tool, name, gravity, inertias)
 
+    def with_collision_shapes(self, body: Union[int, str], shapes: Sequence[object]) -> "Robot":
+        """A copy of this robot whose body `body` has these shapes; this robot is unchanged
+        (C++: `Robot::with_collision_shapes`).
+
+        Parameters
+        ----------
+        body : int or str
+            Body index (0 = base, frame ``link_frames(q)[0]``; i = moved by link i, frame
+            ``link_frames(q)[i]``) or its name (`body_names`).
+        shapes : sequence of Sphere, Capsule, Cylinder or Box
+            In that body's frame.
+
+        Raises
+        ------
+        InvalidArgumentError
+            Unknown body, or a HalfSpace (obstacles go into a Scene).
+        TypeError
+            An entry that is not a shape.
+        """
+        return type(self)(super().with_collision_shapes(body, shapes))
+
+    def with_disabled_collisions(self, pairs: Iterable[Sequence[Union[int, str]]]) -> "Robot":
+        """A copy of this robot with these body pairs (indices or names) excluded from
+        self-collision, replacing the disabled pairs it had; adjacent bodies are never checked
+        (C++: `Robot::with_disabled_collisions`).
+
+        Raises
+        ------
+        InvalidArgumentError
+            Unknown body or a pair that is not two bodies.
+        """
+        return type(self)(super().with_disabled_collisions(pairs))
+
     @classmethod
     def from_urdf(cls, path_or_xml: Union[PathOrStr, str], base_link: Optional[str] = None,
-                  tip_link: Optional[str] = None) -> "Robot":
+                  tip_link: Optional[str] = None, srdf: Optional[Union[PathOrStr, str]] = None) -> "Robot":
         """Robot from the serial chain of a URDF between two links (the C++ loader
         `directik::Robot::from_urdf`, shared by C++ and Python).
 
@@ -172,6 +205,18 @@ class Robot(_CoreRobot):
             The chain runs from base_link (world frame) to tip_link (flange). base_link
             defaults to the root link (the one link that is no joint's child), tip_link to
             the leaf link below base_link when there is exactly one.
+        srdf : str or PathLike, optional
+            An SRDF file or its XML text: its ``<disable_collisions link1= link2=>`` pairs
+            (MoveIt's convention) are excluded from self-collision.
+
+        Collision geometry (`collision_shapes`, one entry per body: the base link, then the
+        link each moving joint moves; links attached by fixed joints keep their shapes in that
+        body's frame): ``<sphere>``, ``<box>``, ``<cylinder>`` and ``<capsule radius length>``
+        exactly; an STL ``<mesh>`` (binary or ASCII, ``scale`` applied; filenames relative to the
+        URDF's folder, ``package://`` searched for upwards from it) as the smallest sphere,
+        oriented box or capsule containing every vertex, with a ModelWarning. A mesh in another
+        format, or one not found, does not stop the load: `collision_problem` names the link and
+        what to do, and `distance` / `in_collision` raise MissingDataError with it.
 
         Raises
         ------
@@ -180,14 +225,16 @@ class Robot(_CoreRobot):
             first: ``xacro robot.urdf.xacro > robot.urdf``), a missing link, a default that is
             ambiguous (several roots; no or several leaves: the message lists them), no chain between
             the links, a ``<mimic>`` joint in the chain (coupled joints are not supported), or
-            an unsupported joint type (floating, planar).
+            an unsupported joint type (floating, planar); invalid collision geometry (a
+            negative, NaN or infinite size, a zero scale: the message names the link); an
+            unreadable or malformed SRDF.
 
         Warns
         -----
         ModelWarning
-            A joint with lower == upper (kept as a joint its limits hold still), or link
+            A joint with lower == upper (kept as a joint its limits hold still), link
             inertias unusable for dynamics (the robot serves kinematics and IK; its dynamics
-            raise MissingDataError naming the link).
+            raise MissingDataError naming the link), or STL meshes replaced by bounding shapes.
         """
         if isinstance(path_or_xml, os.PathLike):
             path_or_xml = os.fspath(path_or_xml)
@@ -196,7 +243,11 @@ class Robot(_CoreRobot):
         for role, name in (("base_link", base_link), ("tip_link", tip_link)):
             if name is not None and not isinstance(name, str):
                 raise TypeError(f"URDF {role}: expected a link name (str) or None, got {type(name).__name__}")
-        return cls(_CoreRobot.from_urdf(path_or_xml, base_link, tip_link))
+        if isinstance(srdf, os.PathLike):
+            srdf = os.fspath(srdf)
+        if srdf is not None and not isinstance(srdf, str):
+            raise TypeError(f"SRDF: expected a path or XML text (str or os.PathLike) or None, got {type(srdf).__name__}")
+        return cls(_CoreRobot.from_urdf(path_or_xml, base_link, tip_link, srdf))
 
     @classmethod
     def from_file(cls, path: PathOrStr) -> "Robot":

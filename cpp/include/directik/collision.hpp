@@ -11,12 +11,22 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <limits>
 #include <variant>
 #include <vector>
 
 #include "directik/transform.hpp"
 
 namespace directik {
+
+class Robot;
+class Sphere;
+class Capsule;
+class Cylinder;
+class Box;
+class HalfSpace;
+using Shape = std::variant<Sphere, Capsule, Cylinder, Box, HalfSpace>;
+Shape transformed(const Transform& T, const Shape& shape) noexcept;
 
 /// A ball: the points within radius of center.
 class Sphere {
@@ -30,6 +40,7 @@ class Sphere {
   double radius() const { return radius_; }
 
  private:
+  friend Shape transformed(const Transform& T, const Shape& shape) noexcept;
   Vector3 center_ = Vector3::Zero();
   double radius_ = 0.0;
 };
@@ -47,6 +58,7 @@ class Capsule {
   double radius() const { return radius_; }
 
  private:
+  friend Shape transformed(const Transform& T, const Shape& shape) noexcept;
   Vector3 a_ = Vector3::Zero(), b_ = Vector3::Zero();
   double radius_ = 0.0;
 };
@@ -69,6 +81,7 @@ class Cylinder {
   double half_length() const { return half_length_; }
 
  private:
+  friend Shape transformed(const Transform& T, const Shape& shape) noexcept;
   Transform pose_;
   double radius_ = 0.0, half_length_ = 0.0;
 };
@@ -88,6 +101,7 @@ class Box {
   const Vector3& half_extents() const { return half_extents_; }
 
  private:
+  friend Shape transformed(const Transform& T, const Shape& shape) noexcept;
   Transform pose_;
   Vector3 half_extents_ = Vector3::Zero();
 };
@@ -105,16 +119,19 @@ class HalfSpace {
   double offset() const { return offset_; }
 
  private:
+  friend Shape transformed(const Transform& T, const Shape& shape) noexcept;
   Vector3 normal_ = Vector3::UnitZ();
   double offset_ = 0.0;
 };
 
-/// Any of the shapes. Its alternatives are all valid by construction.
-using Shape = std::variant<Sphere, Capsule, Cylinder, Box, HalfSpace>;
+/// Any of the shapes (declared above, before the classes). Its alternatives are all valid by
+/// construction.
 
 /// The shape moved by T: a shape given in frame F, with T = T_G_F, comes back in frame G
-/// (link frame -> base frame: T is the link's pose in the base frame). Allocation-free.
-Shape transformed(const Transform& T, const Shape& shape);
+/// (link frame -> base frame: T is the link's pose in the base frame). T must be a rigid
+/// transform (a Transform from Transform::from_matrix, a product of link frames): it is not
+/// checked again. Allocation-free, never throws.
+Shape transformed(const Transform& T, const Shape& shape) noexcept;
 
 /// Signed distance between two shapes (m): the gap between them when they are apart, and minus
 /// the penetration depth (the length of the shortest translation that separates them) when they
@@ -152,6 +169,14 @@ BoundingSphere bounding_sphere(const Shape& shape) noexcept;
 /// (-infinity when either is unbounded).
 double distance_lower_bound(const BoundingSphere& a, const BoundingSphere& b) noexcept;
 
+/// A bounded shape that contains every point (hence their convex hull: a mesh given by its
+/// vertices): the smallest by volume of three candidates, a sphere about the centre of the
+/// points' box, the box along the points' principal axes, and the capsule along the major axis.
+/// Each is grown by 1e-9 of the points' extent (and at least 1e-12 m) so that round-off never
+/// leaves a point outside. Used for URDF STL meshes.
+/// @throws InvalidArgument on no points or a non-finite coordinate
+Shape bounding_shape(const std::vector<Vector3>& points);
+
 /// Obstacles in the base frame, with their bounding spheres computed once.
 class Scene {
  public:
@@ -172,6 +197,20 @@ class Scene {
  private:
   std::vector<Shape> shapes_;
   std::vector<BoundingSphere> bounds_;
+};
+
+/// Buffers for Robot::distance and Robot::in_collision, allocated once for one robot's geometry
+/// (one workspace per thread; a Solver keeps its own). Built for a robot, it serves that robot and
+/// any other with the same number of links and the same shapes per body (copies of it).
+struct CollisionWorkspace {
+  /// @throws nothing but std::bad_alloc
+  explicit CollisionWorkspace(const Robot& robot);
+
+  std::vector<Transform> frames;              ///< link_frames(q): links().size() + 2 entries
+  std::vector<Shape> shapes;                  ///< the robot's shapes in the world frame (where fresh)
+  std::vector<BoundingSphere> bounds;         ///< their bounding spheres, world frame
+  std::vector<BoundingSphere> body_bounds;    ///< one sphere per body enclosing its shapes, world frame
+  std::vector<unsigned char> fresh;           ///< shapes[k] holds the current pose of shape k
 };
 
 }  // namespace directik

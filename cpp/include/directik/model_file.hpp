@@ -14,6 +14,15 @@
 ///   inertial           list of n {"mass", "com": [3], "inertia_com": [[3] x 3]} in the
 ///                      convention's link frame i (Craig's frame i; distal frame i for standard DH)
 ///   key / name         display name (key wins; default "robot")
+///   collision          {"shapes": {body: [shape, ...]}, "disabled": [[body, body], ...]}, both
+///                      optional: body is a body name ("base", "link1", ... "linkn"; body 0 is the base,
+///                      body i moves with joint i), shapes are in the convention's frame i like
+///                      "inertial" (body 0: frame 0), each one of
+///                        {"type": "sphere", "center": [3], "radius": r}
+///                        {"type": "capsule", "a": [3], "b": [3], "radius": r}
+///                        {"type": "cylinder", "pose": [[4] x 4], "radius": r, "length": l}  (axis z)
+///                        {"type": "box", "pose": [[4] x 4], "half_extents": [3]}
+///                      "disabled" pairs are excluded from self-collision (adjacent bodies never count)
 ///
 /// Unknown keys are ignored; a key whose value is null counts as absent. Numbers are JSON
 /// numbers (booleans are not numbers). The parser is nlohmann/json.
@@ -22,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "directik/collision.hpp"
 #include "directik/dh.hpp"
 #include "directik/robot.hpp"
 
@@ -36,6 +46,10 @@ struct ModelFile {
   std::optional<Vector3> gravity;                ///< absent = (0, 0, -9.81)
   std::optional<std::vector<Inertia>> inertias;  ///< in the convention's link frames
   std::string name = "robot";
+  /// "collision" "shapes": (body name, shapes in the convention's frame) in file order.
+  std::vector<std::pair<std::string, std::vector<Shape>>> collision_shapes;
+  /// "collision" "disabled": body name pairs.
+  std::vector<std::pair<std::string, std::string>> disabled_collisions;
 
   /// The robot this file describes (Robot::from_modified_dh / from_standard_dh with the file's values).
   /// @throws InvalidArgument as those

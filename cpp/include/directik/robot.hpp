@@ -6,11 +6,14 @@
 /// which was used.
 
 #include <Eigen/Core>
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "directik/collision.hpp"
 #include "directik/transform.hpp"
 
 namespace directik {
@@ -51,8 +54,28 @@ std::string inertia_problem(const Inertia& inertia);
 
 }  // namespace detail
 
+/// Collision geometry of a robot, by body. Bodies are indexed by link, not by joint coordinate:
+/// body 0 is the base body (fixed; its frame is link_frames()[0], the robot's base frame before
+/// joint 1) and body i = 1..L (L = links().size()) the body that link i moves (frame
+/// link_frames()[i]); the tool and whatever rides past the last joint belong to body L.
+struct CollisionGeometry {
+  /// One name per body (L + 1; unique, non-empty): URDF link names, or "base", "link1", ...
+  std::vector<std::string> body_names;
+  /// One list per body (L + 1) of shapes in that body's frame (no HalfSpace: a body is bounded).
+  std::vector<std::vector<Shape>> shapes;
+  /// Body pairs excluded from self-collision besides the adjacent ones (i, i + 1), which never
+  /// count; any order, duplicates allowed.
+  std::vector<std::pair<int, int>> disabled;
+  /// One entry per body (L + 1): why its geometry is incomplete (a URDF mesh that could not be
+  /// read as STL, ...), "" when it is complete. Queries on a robot with a problem throw MissingData.
+  std::vector<std::string> problems;
+};
+
 struct DynamicsWorkspace;
 namespace detail {
+struct CollisionData;  // validated geometry with its broad-phase data (internal)
+/// The geometry of a robot built without any: links + 1 bodies, no shapes (robot_collision.cpp).
+std::shared_ptr<const CollisionData> default_collision_data(std::size_t links);
 struct LinkForm;     // the cached DH form of a link (internal)
 struct RobotAccess;  // the kernels' access to it (internal)
 }  // namespace detail
@@ -139,8 +162,30 @@ class Robot {
   /// kinematics and IK; its dynamics throw MissingData naming the link). A URDF link with a
   /// negative mass makes the body it merges into unusable (its Inertia keeps that mass), whatever
   /// positive masses it is merged with.
+  ///
+  /// Collision geometry (CollisionGeometry; bodies as there): each chain link's <collision>
+  /// elements, each with its <origin>, into the body that link rides on (links attached by fixed
+  /// joints, on the chain or beside it, keep theirs in that body's frame). <sphere>, <box> (size =
+  /// 2 half extents), <cylinder> (z axis) and <capsule radius length> (not in the URDF spec, as
+  /// some tools write it: a cylinder of that length with hemispherical ends, z axis) are exact. An
+  /// STL <mesh> (binary or ASCII; `scale` applied) becomes the smallest of a sphere, an oriented box
+  /// and a capsule that contains every vertex (hence the mesh; never smaller), with one warning
+  /// listing those links. Mesh files: a relative filename is resolved against the URDF file's folder
+  /// (the current folder for URDF text), file:// is a path, package://pkg/rest is searched for in
+  /// the URDF's folder and its parents (a folder pkg, or one that is itself named pkg). A mesh that
+  /// cannot be used (another format such as .dae or .obj, a file or package not found, malformed
+  /// STL) does not stop the load: its body's CollisionGeometry::problems entry says which link,
+  /// which file and what to do (convert to STL, give primitives, or set shapes with
+  /// with_collision_shapes), and collision queries throw MissingData with it. A negative, NaN or
+  /// infinite size, a zero or non-finite scale, or a <collision> without one known geometry throws
+  /// InvalidArgument naming the link.
+  /// @param srdf  empty, a file path or the SRDF XML text: its <disable_collisions link1= link2=>
+  ///              pairs (MoveIt's convention) are excluded from self-collision; pairs naming links
+  ///              not on the robot, or two links of one body, are ignored. Adjacent bodies are
+  ///              never checked.
   static Robot from_urdf(const std::string& path_or_xml, const std::string& base_link = "",
-                         const std::string& tip_link = "", std::vector<std::string>* warnings = nullptr);
+                         const std::string& tip_link = "", std::vector<std::string>* warnings = nullptr,
+                         const std::string& srdf = "");
   /// Robot from a directik model file (JSON): read_model_file(path).robot() (model_file.hpp).
   /// @throws InvalidArgument as read_model_file and ModelFile::robot
   static Robot from_file(const std::string& path);
@@ -197,6 +242,51 @@ class Robot {
   /// at q̈ = 0, world frame, rows [a; alpha].
   Vector6 jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q, const Eigen::Ref<const Eigen::VectorXd>& qd) const;
 
+  // Collision geometry and distance queries (cpp/src/collision/robot_collision.cpp). The geometry is
+  // part of the immutable robot: with_* return a new Robot and leave this one (and every Solver or
+  // workspace built from it) as it is.
+
+  /// Number of bodies, links().size() + 1 (CollisionGeometry).
+  int body_count() const { return static_cast<int>(links_.size()) + 1; }
+  /// The robot's collision geometry (a robot built without any: no shapes, bodies named "base",
+  /// "link1", ..., "linkL").
+  const CollisionGeometry& collision_geometry() const;
+  /// Index of the body with that name.
+  /// @throws InvalidArgument naming the bodies when there is none
+  int body_index(const std::string& name) const;
+  /// The body pairs (i < j) that self-collision checks: both bodies have shapes, they are not
+  /// adjacent (j != i + 1) and not disabled; sorted.
+  const std::vector<std::pair<int, int>>& self_collision_pairs() const;
+  /// The first non-empty CollisionGeometry::problems entry ("" when the geometry is complete).
+  const std::string& collision_problem() const;
+  /// A copy of this robot with the given geometry.
+  /// @throws InvalidArgument on sizes other than body_count(), an empty or repeated body name, a
+  ///         HalfSpace among the shapes, or a disabled pair out of range
+  Robot with_collision_geometry(CollisionGeometry geometry) const;
+  /// A copy with body `body`'s shapes replaced (in that body's frame); clears that body's problem.
+  /// @throws InvalidArgument on a body outside 0..L or a HalfSpace
+  Robot with_collision_shapes(int body, std::vector<Shape> shapes) const;
+  /// A copy with the disabled pairs replaced.
+  /// @throws InvalidArgument on a body outside 0..L
+  Robot with_disabled_collisions(std::vector<std::pair<int, int>> pairs) const;
+
+  /// Signed minimum distance (m; negative when penetrating) over the self-collision pairs (when
+  /// self_collision) and over every robot shape against every obstacle of scene (when not null),
+  /// in the world frame fk() reports (scene shapes are given in it); +inf when nothing is checked.
+  /// @param cap  exact when the distance is below cap; otherwise some value >= cap (pairs whose
+  ///             bounding spheres are cap apart are not computed exactly: this is what makes a far
+  ///             scene nearly free)
+  /// Broad phase: one sphere per body, then one per shape, against the smallest distance so far.
+  /// Allocation-free.
+  /// @throws InvalidArgument on a wrong-size or non-finite q or a workspace built for other
+  ///         geometry; MissingData when collision_problem() is not empty and anything is checked
+  double distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* scene, bool self_collision,
+                  CollisionWorkspace& ws, double cap = std::numeric_limits<double>::infinity()) const;
+  /// distance(q, scene, self_collision, ws, clearance) < clearance (clearance in m, finite).
+  /// @throws as distance, and InvalidArgument on a non-finite clearance
+  bool in_collision(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* scene, bool self_collision,
+                    double clearance, CollisionWorkspace& ws) const;
+
   // Dynamics (dynamics.hpp for DynamicsWorkspace and the conventions). Inputs are validated
   // (size, finiteness); nothing allocates: every buffer lives in the workspace, one per thread.
   // Each throws InvalidArgument on a wrong size or non-finite input or a workspace of the wrong
@@ -245,6 +335,8 @@ class Robot {
   bool base_identity_ = false, tool_identity_ = false;
   Vector3 reach_center_ = Vector3::Zero();
   double reach_radius_ = 0.0;
+  // Collision geometry (robot_collision.cpp); null: none given (the default geometry).
+  std::shared_ptr<const detail::CollisionData> collision_;
 };
 
 

@@ -10,6 +10,8 @@
 #include <type_traits>
 #include <utility>
 
+#include <Eigen/Eigenvalues>
+
 #include "directik/error.hpp"
 
 namespace directik {
@@ -67,24 +69,28 @@ HalfSpace::HalfSpace(const Vector3& normal, double offset) {
   offset_ = offset / norm;
 }
 
-Shape transformed(const Transform& T, const Shape& shape) {
-  // The constructors check the moved shape again (finite, rotation orthonormal); for a valid T
-  // that costs a few comparisons and never throws.
+Shape transformed(const Transform& T, const Shape& shape) noexcept {
+  // T is rigid (the caller's contract), so the moved shape is valid as it stands: built field by
+  // field, without the constructors' checks (which could only throw on round-off).
   return std::visit(
       [&T](const auto& s) -> Shape {
         using S = std::decay_t<decltype(s)>;
+        S out = s;
         if constexpr (std::is_same_v<S, Sphere>) {
-          return Sphere(T.R * s.center() + T.p, s.radius());
+          out.center_.noalias() = T.R * s.center_;
+          out.center_ += T.p;
         } else if constexpr (std::is_same_v<S, Capsule>) {
-          return Capsule(T.R * s.a() + T.p, T.R * s.b() + T.p, s.radius());
-        } else if constexpr (std::is_same_v<S, Cylinder>) {
-          return Cylinder(T * s.pose(), s.radius(), s.half_length());
-        } else if constexpr (std::is_same_v<S, Box>) {
-          return Box(T * s.pose(), s.half_extents());
+          out.a_.noalias() = T.R * s.a_;
+          out.a_ += T.p;
+          out.b_.noalias() = T.R * s.b_;
+          out.b_ += T.p;
+        } else if constexpr (std::is_same_v<S, Cylinder> || std::is_same_v<S, Box>) {
+          out.pose_ = T * s.pose_;
         } else {
-          const Vector3 n = T.R * s.normal();
-          return HalfSpace(n, s.offset() + n.dot(T.p));
+          out.normal_.noalias() = T.R * s.normal_;
+          out.offset_ = s.offset_ + out.normal_.dot(T.p);
         }
+        return out;
       },
       shape);
 }
@@ -620,6 +626,97 @@ double Scene::distance(const Shape& shape) const noexcept {
     best = std::min(best, signed_distance(shape, shapes_[i]));
   }
   return best;
+}
+
+namespace {
+
+struct Candidate {
+  Shape shape;
+  double volume = kInf;
+};
+
+Candidate sphere_about_box(const std::vector<Vector3>& points, double margin) {
+  Vector3 lo = points.front(), hi = lo;
+  for (const Vector3& p : points) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Vector3 c = 0.5 * (lo + hi);
+  double r = 0.0;
+  for (const Vector3& p : points) r = std::max(r, (p - c).norm());
+  r += margin;
+  return {Sphere(c, r), 4.0 / 3.0 * M_PI * r * r * r};
+}
+
+/// Principal axes of the points (columns, major axis first) and their mean.
+std::pair<Matrix3, Vector3> principal_axes(const std::vector<Vector3>& points) {
+  Vector3 mean = Vector3::Zero();
+  for (const Vector3& p : points) mean += p;
+  mean /= static_cast<double>(points.size());
+  Matrix3 cov = Matrix3::Zero();
+  for (const Vector3& p : points) cov += (p - mean) * (p - mean).transpose();
+  const Eigen::SelfAdjointEigenSolver<Matrix3> eig(cov);
+  Matrix3 R = eig.eigenvectors().rowwise().reverse();  // ascending eigenvalues: major axis last
+  if (!R.allFinite()) R.setIdentity();
+  R = nearest_rotation(R.determinant() < 0 ? Matrix3(R * Vector3(1, 1, -1).asDiagonal()) : R);
+  return {R, mean};
+}
+
+Candidate oriented_box(const std::vector<Vector3>& points, const Matrix3& R, double margin) {
+  Vector3 lo = R.transpose() * points.front(), hi = lo;
+  for (const Vector3& p : points) {
+    const Vector3 l = R.transpose() * p;
+    lo = lo.cwiseMin(l);
+    hi = hi.cwiseMax(l);
+  }
+  Transform pose;
+  pose.R = R;
+  pose.p = R * (0.5 * (lo + hi));
+  const Vector3 e = 0.5 * (hi - lo) + Vector3::Constant(margin);
+  return {Box(pose, e), 8.0 * e.x() * e.y() * e.z()};
+}
+
+/// The capsule on the line through mean along axis: the radius is the largest distance from the
+/// line, the segment the shortest that keeps every point within that radius of it.
+Candidate axis_capsule(const std::vector<Vector3>& points, const Vector3& axis, const Vector3& mean, double margin) {
+  double r = 0.0;
+  for (const Vector3& p : points) {
+    const Vector3 d = p - mean;
+    r = std::max(r, (d - d.dot(axis) * axis).norm());
+  }
+  // The segment is fitted to radius r + margin / 2 and the capsule gets r + margin: the half margin
+  // left covers round-off at the points the fit makes tight.
+  const double fit = r + 0.5 * margin;
+  r += margin;
+  double t_lo = kInf, t_hi = -kInf;
+  for (const Vector3& p : points) {
+    const Vector3 d = p - mean;
+    const double t = d.dot(axis);
+    const double perp2 = (d - t * axis).squaredNorm();
+    const double s = std::sqrt(std::max(fit * fit - perp2, 0.0));
+    t_lo = std::min(t_lo, t + s);  // the segment must start at or before this
+    t_hi = std::max(t_hi, t - s);  // and end at or after this
+  }
+  double a = t_lo, b = t_hi;
+  if (a > b) a = b = 0.5 * (t_lo + t_hi);  // one point of the line is within r of every point
+  const double length = b - a;
+  return {Capsule(mean + a * axis, mean + b * axis, r), M_PI * r * r * length + 4.0 / 3.0 * M_PI * r * r * r};
+}
+
+}  // namespace
+
+Shape bounding_shape(const std::vector<Vector3>& points) {
+  if (points.empty()) throw InvalidArgument("bounding_shape points: expected at least 1 point, got 0");
+  for (const Vector3& p : points) check_point("bounding_shape point", p);
+  double extent = 0.0;
+  for (const Vector3& p : points) extent = std::max(extent, (p - points.front()).cwiseAbs().maxCoeff());
+  const double margin = std::max(1e-9 * extent, 1e-12) + 1e-12 * points.front().cwiseAbs().maxCoeff();
+  const auto [R, mean] = principal_axes(points);
+  Candidate best = sphere_about_box(points, margin);
+  for (Candidate c : {oriented_box(points, R, margin), axis_capsule(points, R.col(0), mean, margin)}) {
+    if (c.volume < best.volume) best = std::move(c);
+  }
+  return best.shape;
 }
 
 }  // namespace directik

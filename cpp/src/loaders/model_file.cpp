@@ -250,6 +250,61 @@ void parse_name(const json& data, const std::string& source, ModelFile& out) {
   }
 }
 
+// One collision shape: {"type": ..., fields}.
+Shape parse_shape(const json& e, const std::string& where) {
+  const json& type = require(e, "type", where);
+  const std::string t = type.is_string() ? type.get<std::string>() : std::string();
+  auto length = [&](const char* key) { return numbers(require(e, key, where), {}, where + "." + key)[0]; };
+  try {
+    if (t == "sphere") return Sphere(vector3(require(e, "center", where), where + ".center"), length("radius"));
+    if (t == "capsule") {
+      return Capsule(vector3(require(e, "a", where), where + ".a"), vector3(require(e, "b", where), where + ".b"),
+                     length("radius"));
+    }
+    if (t == "cylinder" || t == "box") {
+      const Transform pose = Transform::from_matrix(matrix4(require(e, "pose", where), where + ".pose"),
+                                                    (where + ".pose").c_str());
+      if (t == "box") return Box(pose, vector3(require(e, "half_extents", where), where + ".half_extents"));
+      const double l = length("length");
+      if (!(l >= 0.0)) throw InvalidArgument("length: expected a finite value >= 0, got " + dump(e["length"]));
+      return Cylinder(pose, length("radius"), 0.5 * l);
+    }
+  } catch (const InvalidArgument& err) {
+    const std::string msg = err.what();
+    if (msg.rfind(where, 0) == 0) throw;
+    throw InvalidArgument(where + ": " + msg);
+  }
+  throw InvalidArgument(where + " 'type': expected one of ['box', 'capsule', 'cylinder', 'sphere'], got " + dump(type));
+}
+
+// "collision": {"shapes": {body: [shapes]}, "disabled": [[body, body], ...]}, optional.
+void parse_collision(const json& data, const std::string& source, ModelFile& out) {
+  const json& collision = optional_key(data, "collision");
+  if (collision.is_null()) return;
+  const std::string where = source + " 'collision'";
+  if (!collision.is_object()) throw InvalidArgument(where + ": expected an object, got " + dump(collision));
+  const json& shapes = optional_key(collision, "shapes");
+  if (!shapes.is_null()) {
+    if (!shapes.is_object()) throw InvalidArgument(where + " 'shapes': expected an object {body: [shapes]}, got " + dump(shapes));
+    for (const auto& [body, list] : shapes.items()) {
+      const std::string at = where + " shapes['" + body + "']";
+      if (!list.is_array()) throw InvalidArgument(at + ": expected a list of shapes, got " + dump(list));
+      std::vector<Shape> parsed;
+      for (std::size_t i = 0; i < list.size(); ++i) parsed.push_back(parse_shape(list[i], at + "[" + std::to_string(i) + "]"));
+      out.collision_shapes.emplace_back(body, std::move(parsed));
+    }
+  }
+  const json& disabled = optional_key(collision, "disabled");
+  if (disabled.is_null()) return;
+  if (!disabled.is_array()) throw InvalidArgument(where + " 'disabled': expected a list of [body, body], got " + dump(disabled));
+  for (const json& pair : disabled) {
+    if (!pair.is_array() || pair.size() != 2 || !pair[0].is_string() || !pair[1].is_string()) {
+      throw InvalidArgument(where + " 'disabled': expected pairs of body names [\"a\", \"b\"], got " + dump(pair));
+    }
+    out.disabled_collisions.emplace_back(pair[0].get<std::string>(), pair[1].get<std::string>());
+  }
+}
+
 ModelFile parse(const std::string& json_text, const std::string& source) {
   const json data = parse_json(json_text, source);
   ModelFile out;
@@ -259,6 +314,7 @@ ModelFile parse(const std::string& json_text, const std::string& source) {
   parse_frames(data, source, out);
   parse_inertias(data, source, out);
   parse_name(data, source, out);
+  parse_collision(data, source, out);
   return out;
 }
 
@@ -282,14 +338,46 @@ ModelFile read_model_file(const std::string& path) {
   return parse_model_file(text, "model file '" + path + "'");
 }
 
+namespace {
+
+// The file's collision geometry on the robot: shapes moved from the convention's frame i into the
+// robot's body frame (standard DH: distal frame i = link frame i * TransX(a_i) RotX(alpha_i)).
+Robot with_file_collision(const ModelFile& f, Robot robot) {
+  if (f.collision_shapes.empty() && f.disabled_collisions.empty()) return robot;
+  CollisionGeometry g = robot.collision_geometry();
+  auto body = [&robot](const std::string& name) {
+    try {
+      return robot.body_index(name);
+    } catch (const InvalidArgument& e) {
+      throw InvalidArgument(std::string("model file 'collision': ") + e.what());
+    }
+  };
+  for (const auto& [name, shapes] : f.collision_shapes) {
+    const int b = body(name);
+    for (const Shape& s : shapes) {
+      if (f.convention == DHConvention::Standard && b > 0) {
+        const DHRow& r = f.rows[static_cast<std::size_t>(b - 1)];
+        g.shapes[static_cast<std::size_t>(b)].push_back(
+            transformed(Transform::translation(r.a, 0, 0) * Transform::rot_x(r.alpha), s));
+      } else {
+        g.shapes[static_cast<std::size_t>(b)].push_back(s);
+      }
+    }
+  }
+  for (const auto& [a, b] : f.disabled_collisions) g.disabled.emplace_back(body(a), body(b));
+  return robot.with_collision_geometry(std::move(g));
+}
+
+}  // namespace
+
 Robot ModelFile::robot() const {
   const long n = static_cast<long>(rows.size());
   auto rigid = [](const std::optional<Matrix4>& M, const char* what) {
     return M ? Transform::from_matrix(*M, what) : Transform::identity();
   };
-  return detail::robot_from_dh(rows, convention, lower ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
+  return with_file_collision(*this, detail::robot_from_dh(rows, convention, lower ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
                        upper ? *upper : Eigen::VectorXd::Constant(n, INFINITY), rigid(base, "base transform"),
-                       rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name);
+                       rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name));
 }
 
 Robot Robot::from_file(const std::string& path) { return read_model_file(path).robot(); }

@@ -28,6 +28,7 @@
 #include "directik/error.hpp"
 #include "directik/robot.hpp"
 #include "loaders/read_file.hpp"
+#include "loaders/urdf_geometry.hpp"
 #include "loaders/utf8.hpp"
 
 namespace directik {
@@ -173,6 +174,7 @@ struct Source {
   std::string text;
   std::string where;  // "URDF 'path'" or "URDF text"
   bool from_file = false;
+  std::string path;  // the file, when from_file
 };
 
 // Refuses a <robot>, <link> or <joint> whose name is not valid UTF-8, on the chain or not: the
@@ -190,13 +192,13 @@ void check_utf8_names(const Source& src, const XMLElement* root) {
 
 Source read_source(const std::string& path_or_xml) {
   const std::size_t first = path_or_xml.find_first_not_of(" \t\r\n");
-  if (first != std::string::npos && path_or_xml[first] == '<') return {path_or_xml, "URDF text", false};
+  if (first != std::string::npos && path_or_xml[first] == '<') return {path_or_xml, "URDF text", false, ""};
   struct stat info {};
   if (::stat(path_or_xml.c_str(), &info) != 0) {
     throw InvalidArgument("URDF: expected a readable file or XML text, got " + quoted(path_or_xml) + " (" +
                           std::strerror(errno) + ")");
   }
-  return {detail::read_bounded_file(path_or_xml, "URDF"), "URDF " + quoted(path_or_xml), true};
+  return {detail::read_bounded_file(path_or_xml, "URDF"), "URDF " + quoted(path_or_xml), true, path_or_xml};
 }
 
 // Refuses DTD declarations before parsing: entity declarations (expansion bombs, external
@@ -446,12 +448,95 @@ bool is_moving(const std::string& kind) {
   return kind == "revolute" || kind == "continuous" || kind == "prismatic";
 }
 
+// The collision geometry of the chain's bodies (step 5, beside the kinematics): each link's
+// <collision> shapes in the frame of the body it rides on, with the links that fixed joints attach
+// beside the chain; the SRDF's disabled pairs mapped onto bodies.
+class GeometryBuilder {
+ public:
+  GeometryBuilder(const Source& src, const LinkMap& links, const XMLElement* root,
+                  const std::vector<const XMLElement*>& chain)
+      : src_(src), links_(links), chain_(chain.begin(), chain.end()) {
+    context_.where = src.where;
+    if (src.from_file) {
+      const std::size_t slash = src.path.find_last_of('/');
+      context_.base_dir = slash == std::string::npos ? "." : src.path.substr(0, slash + 1);
+    }
+    for (const XMLElement* j = root->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+      children_.emplace(j->FirstChildElement("parent")->Attribute("link"), j);
+    }
+  }
+
+  /// A new body (the base first, then one per moving joint), named after its first link.
+  void add_body(const std::string& name) {
+    names_.push_back(name);
+    shapes_.emplace_back();
+    problems_.emplace_back();
+  }
+
+  /// The geometry of URDF link `name` (pose T_body_link in the current body), and of the links
+  /// fixed joints attach to it beside the chain.
+  void add_link(const std::string& name, const Transform& T_body_link, std::size_t depth = 0) {
+    const XMLElement* link = links_.at(name);
+    detail::LinkCollisions got;
+    detail::read_link_collisions(link, T_body_link, context_, got);
+    auto& shapes = shapes_.back();
+    shapes.insert(shapes.end(), got.shapes.begin(), got.shapes.end());
+    if (problems_.back().empty()) problems_.back() = got.problem;
+    if (got.used_stl) stl_links_.push_back(quoted(name));
+    link_body_[name] = static_cast<int>(names_.size()) - 1;
+    if (depth > links_.size()) return;  // a cycle beside the chain
+    const auto range = children_.equal_range(name);
+    for (auto it = range.first; it != range.second; ++it) {
+      const XMLElement* j = it->second;
+      if (chain_.count(j) || attr(j, "type") != "fixed") continue;
+      const Transform T = origin(j->FirstChildElement("origin"), src_.where + " joint " + quoted(attr(j, "name")));
+      add_link(j->FirstChildElement("child")->Attribute("link"), T_body_link * T, depth + 1);
+    }
+  }
+
+  /// The geometry, with the SRDF pairs (link names) that name two bodies of the robot.
+  CollisionGeometry geometry(const std::vector<std::pair<std::string, std::string>>& srdf,
+                             std::vector<std::string>* warnings) const {
+    CollisionGeometry g;
+    g.body_names = names_;
+    g.shapes = shapes_;
+    g.problems = problems_;
+    for (const auto& [a, b] : srdf) {
+      const auto ia = link_body_.find(a), ib = link_body_.find(b);
+      if (ia != link_body_.end() && ib != link_body_.end() && ia->second != ib->second) {
+        g.disabled.emplace_back(ia->second, ib->second);
+      }
+    }
+    if (!stl_links_.empty() && warnings) {
+      std::string list;
+      for (const std::string& l : stl_links_) list += (list.empty() ? "" : ", ") + l;
+      warnings->push_back(src_.where + ": the STL collision meshes of links " + list +
+                          " are each replaced by a bounding shape that contains every vertex (a sphere, oriented "
+                          "box or capsule, whichever is smallest): distances to it are conservative, never larger "
+                          "than to the mesh; give primitive <collision> shapes for exact distances");
+    }
+    return g;
+  }
+
+ private:
+  const Source& src_;
+  const LinkMap& links_;
+  std::set<const XMLElement*> chain_;
+  std::multimap<std::string, const XMLElement*> children_;  // parent link -> joints
+  detail::UrdfMeshContext context_;
+  std::vector<std::string> names_, problems_;
+  std::vector<std::vector<Shape>> shapes_;
+  std::map<std::string, int> link_body_;
+  std::vector<std::string> stl_links_;
+};
+
 // Steps 5 and 6: the chain's joints folded into Links (fixed joints into the neighbouring
 // transforms), their limits, and the bodies they move (link inertials merged), with warnings.
 class ChainBuilder {
  public:
-  ChainBuilder(const Source& src, const LinkMap& links, std::vector<std::string>* warnings)
-      : src_(src), links_(links), warnings_(warnings) {}
+  ChainBuilder(const Source& src, const LinkMap& links, std::vector<std::string>* warnings,
+               GeometryBuilder& geometry)
+      : src_(src), links_(links), warnings_(warnings), geometry_(geometry) {}
 
   void add_joint(const XMLElement* j) {
     const std::string kind = attr(j, "type");
@@ -466,6 +551,7 @@ class ChainBuilder {
                             quoted(kind));
     }
     add_inertial(links_.at(j->FirstChildElement("child")->Attribute("link")));
+    geometry_.add_link(j->FirstChildElement("child")->Attribute("link"), T_acc_);
   }
 
   Robot robot(const std::string& base_link, const std::string& tip_link, const std::string& name) {
@@ -490,6 +576,7 @@ class ChainBuilder {
     T_acc_ = R_axis.inverse();
     bodies_.emplace_back();
     body_links_.emplace_back();
+    geometry_.add_body(j->FirstChildElement("child")->Attribute("link"));
   }
 
   // Continuous joints and joints without <limit> are unlimited; a missing attribute is 0.
@@ -541,6 +628,7 @@ class ChainBuilder {
   const Source& src_;
   const LinkMap& links_;
   std::vector<std::string>* warnings_;
+  GeometryBuilder& geometry_;
   std::vector<Link> links_out_;
   std::vector<double> lower_, upper_;
   std::vector<Body> bodies_;
@@ -550,7 +638,7 @@ class ChainBuilder {
 };
 
 Robot load_chain(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                 std::vector<std::string>* warnings) {
+                 std::vector<std::string>* warnings, const std::string& srdf) {
   const Source src = read_source(path_or_xml);
   tinyxml2::XMLDocument doc;
   const XMLElement* root = parse_document(src, doc);
@@ -560,18 +648,24 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
   }
   const LinkMap joint_to_child = collect_parent_joints(src, root, links);
   const auto [base, tip] = chain_ends(src, links, joint_to_child, base_link, tip_link);
-  ChainBuilder chain(src, links, warnings);
-  for (const XMLElement* j : chain_joints(src, joint_to_child, base, tip)) chain.add_joint(j);
-  return chain.robot(base, tip, attr(root, "name", "robot"));
+  const std::vector<const XMLElement*> joints = chain_joints(src, joint_to_child, base, tip);
+  GeometryBuilder geometry(src, links, root, joints);
+  geometry.add_body(base);
+  geometry.add_link(base, Transform::identity());
+  ChainBuilder chain(src, links, warnings, geometry);
+  for (const XMLElement* j : joints) chain.add_joint(j);
+  const Robot robot = chain.robot(base, tip, attr(root, "name", "robot"));
+  const auto disabled = srdf.empty() ? std::vector<std::pair<std::string, std::string>>() : detail::read_srdf_disabled(srdf);
+  return robot.with_collision_geometry(geometry.geometry(disabled, warnings));
 }
 
 }  // namespace
 
 Robot Robot::from_urdf(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
-                       std::vector<std::string>* warnings) {
+                       std::vector<std::string>* warnings, const std::string& srdf) {
   std::vector<std::string> found;
   try {
-    Robot robot = load_chain(path_or_xml, base_link, tip_link, &found);
+    Robot robot = load_chain(path_or_xml, base_link, tip_link, &found, srdf);
     if (warnings) {
       for (const std::string& w : found) warnings->push_back(detail::valid_utf8(w));
     }

@@ -153,6 +153,7 @@ Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
   tool_identity_ = tool_.R == Matrix3::Identity() && tool_.p == Vector3::Zero();
   detail::check_finite("gravity", gravity_.data(), 3);
   set_reach();
+  collision_ = detail::default_collision_data(links_.size());
   if (inertias_) {
     detail::check_size("inertias", n, static_cast<long>(inertias_->size()));
     for (long i = 0; i < n; ++i) {

@@ -1,0 +1,286 @@
+// A robot's collision geometry (CollisionGeometry, validated once into CollisionData with its
+// broad-phase spheres and the self-collision pairs) and the distance queries
+// Robot::distance / Robot::in_collision (robot.hpp documents them).
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+#include <type_traits>
+#include <utility>
+
+#include "directik/error.hpp"
+#include "directik/robot.hpp"
+
+namespace directik {
+
+namespace detail {
+
+/// The validated geometry and what the queries precompute from it. Shapes are flattened in body
+/// order: body b owns shapes[first[b] .. first[b + 1]).
+struct CollisionData {
+  CollisionGeometry geometry;
+  std::vector<Shape> shapes;                // body frames
+  std::vector<BoundingSphere> bounds;       // per shape, body frame
+  std::vector<int> owner;                   // body of each shape
+  std::vector<int> first;                   // body_count + 1 offsets
+  std::vector<BoundingSphere> body_bounds;  // per body, body frame (radius -1: no shapes)
+  std::vector<std::pair<int, int>> pairs;   // checked self pairs
+  std::string problem;                      // first problem, with its body
+};
+
+}  // namespace detail
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string body_list(const std::vector<std::string>& names) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", '" : "'") + names[i] + "'";
+  return out + "]";
+}
+
+void check_body(int body, int count, const char* what) {
+  if (body < 0 || body >= count) {
+    throw InvalidArgument(std::string(what) + ": expected a body index in [0, " + std::to_string(count - 1) +
+                          "], got " + std::to_string(body));
+  }
+}
+
+/// The smallest sphere about the centre of the shapes' spheres' box that holds them all.
+BoundingSphere enclosing(const std::vector<BoundingSphere>& spheres, int begin, int end) {
+  if (begin == end) return {Vector3::Zero(), -1.0};
+  Vector3 lo = spheres[static_cast<std::size_t>(begin)].center, hi = lo;
+  for (int k = begin; k < end; ++k) {
+    const BoundingSphere& s = spheres[static_cast<std::size_t>(k)];
+    lo = lo.cwiseMin(s.center - Vector3::Constant(s.radius));
+    hi = hi.cwiseMax(s.center + Vector3::Constant(s.radius));
+  }
+  BoundingSphere out{0.5 * (lo + hi), 0.0};
+  for (int k = begin; k < end; ++k) {
+    const BoundingSphere& s = spheres[static_cast<std::size_t>(k)];
+    out.radius = std::max(out.radius, (s.center - out.center).norm() + s.radius);
+  }
+  // Round-off in the norm must not let a shape poke out of its body's sphere.
+  out.radius *= 1.0 + 1e-12;
+  return out;
+}
+
+void check_geometry(const CollisionGeometry& g, std::size_t count) {
+  detail::check_size("collision geometry body_names", static_cast<long>(count), static_cast<long>(g.body_names.size()));
+  detail::check_size("collision geometry shapes", static_cast<long>(count), static_cast<long>(g.shapes.size()));
+  detail::check_size("collision geometry problems", static_cast<long>(count), static_cast<long>(g.problems.size()));
+  std::set<std::string> seen;
+  for (std::size_t b = 0; b < count; ++b) {
+    const std::string& name = g.body_names[b];
+    if (name.empty() || !seen.insert(name).second) {
+      throw InvalidArgument("collision geometry body " + std::to_string(b) + ": expected a unique non-empty name, got '" +
+                            name + "' (names " + body_list(g.body_names) + ")");
+    }
+    for (const Shape& s : g.shapes[b]) {
+      if (std::holds_alternative<HalfSpace>(s)) {
+        throw InvalidArgument("collision shapes of body '" + name +
+                              "': expected bounded shapes (Sphere, Capsule, Cylinder, Box), got a HalfSpace "
+                              "(a half-space is an obstacle: put it in a Scene)");
+      }
+    }
+  }
+  for (const auto& [i, j] : g.disabled) {
+    check_body(i, static_cast<int>(count), "disabled collision pair");
+    check_body(j, static_cast<int>(count), "disabled collision pair");
+  }
+}
+
+std::shared_ptr<const detail::CollisionData> make_data(CollisionGeometry g, std::size_t links) {
+  const std::size_t count = links + 1;
+  if (g.problems.empty()) g.problems.assign(count, "");
+  check_geometry(g, count);
+  auto d = std::make_shared<detail::CollisionData>();
+  d->first.push_back(0);
+  for (std::size_t b = 0; b < count; ++b) {
+    for (const Shape& s : g.shapes[b]) {
+      d->shapes.push_back(s);
+      d->bounds.push_back(bounding_sphere(s));
+      d->owner.push_back(static_cast<int>(b));
+    }
+    d->first.push_back(static_cast<int>(d->shapes.size()));
+    d->body_bounds.push_back(enclosing(d->bounds, d->first[b], d->first[b + 1]));
+    if (d->problem.empty() && !g.problems[b].empty()) {
+      d->problem = "body " + std::to_string(b) + " ('" + g.body_names[b] + "'): " + g.problems[b];
+    }
+  }
+  std::set<std::pair<int, int>> disabled;
+  for (const auto& [i, j] : g.disabled) disabled.insert({std::min(i, j), std::max(i, j)});
+  for (int i = 0; i < static_cast<int>(count); ++i) {
+    for (int j = i + 2; j < static_cast<int>(count); ++j) {
+      if (g.shapes[static_cast<std::size_t>(i)].empty() || g.shapes[static_cast<std::size_t>(j)].empty()) continue;
+      if (!disabled.count({i, j})) d->pairs.emplace_back(i, j);
+    }
+  }
+  d->geometry = std::move(g);
+  return d;
+}
+
+BoundingSphere moved(const BoundingSphere& s, const Transform& T) {
+  BoundingSphere out;
+  out.center.noalias() = T.R * s.center;
+  out.center += T.p;
+  out.radius = s.radius;
+  return out;
+}
+
+/// Robot shape k in the world frame, transformed on first use in this query.
+const Shape& world_shape(const detail::CollisionData& d, CollisionWorkspace& ws, std::size_t k) {
+  if (!ws.fresh[k]) {
+    ws.shapes[k] = transformed(ws.frames[static_cast<std::size_t>(d.owner[k])], d.shapes[k]);
+    ws.fresh[k] = 1;
+  }
+  return ws.shapes[k];
+}
+
+/// The body and shape spheres in the world frame, every shape marked stale.
+void place_bounds(const detail::CollisionData& d, CollisionWorkspace& ws) {
+  const std::size_t count = d.body_bounds.size();
+  for (std::size_t b = 0; b < count; ++b) {
+    if (d.first[b] == d.first[b + 1]) continue;
+    const Transform& T = ws.frames[b];
+    ws.body_bounds[b] = moved(d.body_bounds[b], T);
+    for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
+      ws.bounds[static_cast<std::size_t>(k)] = moved(d.bounds[static_cast<std::size_t>(k)], T);
+      ws.fresh[static_cast<std::size_t>(k)] = 0;
+    }
+  }
+}
+
+/// min(best, distance of body b's shapes to obstacle o), skipping what the spheres rule out.
+double body_obstacle(const detail::CollisionData& d, CollisionWorkspace& ws, const Scene& scene, std::size_t b,
+                     std::size_t o, double best) {
+  const BoundingSphere& ob = scene.bounds(o);
+  if (distance_lower_bound(ws.body_bounds[b], ob) >= best) return best;
+  for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    if (distance_lower_bound(ws.bounds[sk], ob) >= best) continue;
+    best = std::min(best, signed_distance(world_shape(d, ws, sk), scene[o]));
+  }
+  return best;
+}
+
+/// min(best, distance between bodies i and j), skipping what the spheres rule out.
+double body_body(const detail::CollisionData& d, CollisionWorkspace& ws, int i, int j, double best) {
+  const auto bi = static_cast<std::size_t>(i), bj = static_cast<std::size_t>(j);
+  if (distance_lower_bound(ws.body_bounds[bi], ws.body_bounds[bj]) >= best) return best;
+  for (int k = d.first[bi]; k < d.first[bi + 1]; ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    if (distance_lower_bound(ws.bounds[sk], ws.body_bounds[bj]) >= best) continue;
+    for (int l = d.first[bj]; l < d.first[bj + 1]; ++l) {
+      const auto sl = static_cast<std::size_t>(l);
+      if (distance_lower_bound(ws.bounds[sk], ws.bounds[sl]) >= best) continue;
+      best = std::min(best, signed_distance(world_shape(d, ws, sk), world_shape(d, ws, sl)));
+    }
+  }
+  return best;
+}
+
+}  // namespace
+
+std::shared_ptr<const detail::CollisionData> detail::default_collision_data(std::size_t links) {
+  CollisionGeometry g;
+  g.body_names.push_back("base");
+  for (std::size_t i = 1; i <= links; ++i) g.body_names.push_back("link" + std::to_string(i));
+  g.shapes.resize(links + 1);
+  g.problems.resize(links + 1);
+  return make_data(std::move(g), links);
+}
+
+CollisionWorkspace::CollisionWorkspace(const Robot& robot)
+    : frames(robot.links().size() + 2),
+      shapes(robot.collision_geometry().shapes.size()),  // resized below to the flat count
+      bounds(),
+      body_bounds(static_cast<std::size_t>(robot.body_count())),
+      fresh() {
+  std::size_t total = 0;
+  for (const auto& body : robot.collision_geometry().shapes) total += body.size();
+  shapes.assign(total, Shape());
+  bounds.assign(total, BoundingSphere());
+  fresh.assign(total, 0);
+}
+
+const CollisionGeometry& Robot::collision_geometry() const { return collision_->geometry; }
+
+const std::vector<std::pair<int, int>>& Robot::self_collision_pairs() const { return collision_->pairs; }
+
+const std::string& Robot::collision_problem() const { return collision_->problem; }
+
+int Robot::body_index(const std::string& name) const {
+  const auto& names = collision_->geometry.body_names;
+  const auto it = std::find(names.begin(), names.end(), name);
+  if (it == names.end()) {
+    throw InvalidArgument("body: expected one of " + body_list(names) + ", got '" + name + "'");
+  }
+  return static_cast<int>(it - names.begin());
+}
+
+Robot Robot::with_collision_geometry(CollisionGeometry geometry) const {
+  Robot out(*this);
+  out.collision_ = make_data(std::move(geometry), links_.size());
+  return out;
+}
+
+Robot Robot::with_collision_shapes(int body, std::vector<Shape> shapes) const {
+  check_body(body, body_count(), "collision shapes");
+  CollisionGeometry g = collision_->geometry;
+  g.shapes[static_cast<std::size_t>(body)] = std::move(shapes);
+  g.problems[static_cast<std::size_t>(body)].clear();
+  return with_collision_geometry(std::move(g));
+}
+
+Robot Robot::with_disabled_collisions(std::vector<std::pair<int, int>> pairs) const {
+  CollisionGeometry g = collision_->geometry;
+  g.disabled = std::move(pairs);
+  return with_collision_geometry(std::move(g));
+}
+
+double Robot::distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* scene, bool self_collision,
+                       CollisionWorkspace& ws, double cap) const {
+  check_configuration(q);
+  const detail::CollisionData& d = *collision_;
+  if (ws.frames.size() != links_.size() + 2 || ws.shapes.size() != d.shapes.size() ||
+      ws.body_bounds.size() != d.body_bounds.size()) {
+    throw InvalidArgument("collision workspace: expected one built for this robot's geometry (" +
+                          std::to_string(d.shapes.size()) + " shapes on " + std::to_string(body_count()) +
+                          " bodies), got one for " + std::to_string(ws.shapes.size()) + " shapes on " +
+                          std::to_string(ws.body_bounds.size()) + " bodies");
+  }
+  const bool with_scene = scene != nullptr && !scene->empty() && !d.shapes.empty();
+  const bool with_self = self_collision && !d.pairs.empty();
+  if (!with_scene && !with_self) return kInf;
+  if (!d.problem.empty()) {
+    throw MissingData("robot '" + name_ + "' has incomplete collision geometry: " + d.problem);
+  }
+  link_frames(q, ws.frames.data());
+  place_bounds(d, ws);
+  double best = cap;
+  if (with_scene) {
+    for (std::size_t b = 0; b + 1 < d.first.size(); ++b) {
+      if (d.first[b] == d.first[b + 1]) continue;
+      for (std::size_t o = 0; o < scene->size(); ++o) best = body_obstacle(d, ws, *scene, b, o, best);
+    }
+  }
+  if (with_self) {
+    for (const auto& [i, j] : d.pairs) best = body_body(d, ws, i, j, best);
+  }
+  return best;
+}
+
+bool Robot::in_collision(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* scene, bool self_collision,
+                         double clearance, CollisionWorkspace& ws) const {
+  if (!std::isfinite(clearance)) {
+    throw InvalidArgument("clearance: expected a finite distance (m), got " +
+                          detail::format_number(clearance, detail::NumberFormat::Exact));
+  }
+  return distance(q, scene, self_collision, ws, clearance) < clearance;
+}
+
+}  // namespace directik
