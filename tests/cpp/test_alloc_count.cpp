@@ -135,6 +135,39 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   CHECK(allocations > 0);
 }
 
+namespace {
+/// arm7() with a capsule per body along its link, two spheres on the base and a box on the
+/// flange body: every shape kind, several bodies, self pairs and a scene.
+Robot collision_arm(const Robot& arm) {
+  Robot r = arm;
+  r = r.with_collision_shapes(0, {Sphere(Vector3(0, 0, 0.05), 0.1), Sphere(Vector3(-0.1, 0, 0.05), 0.1)});
+  for (int b = 1; b < r.body_count(); ++b) {
+    r = r.with_collision_shapes(b, {Capsule(Vector3(0, 0, -0.1), Vector3(0, 0, 0.1), 0.05),
+                                    Cylinder(Transform::rot_x(0.3), 0.04, 0.05)});
+  }
+  return r.with_collision_shapes(r.body_count() - 1, {Box(Transform::translation(0, 0, 0.1), Vector3(0.05, 0.04, 0.03))});
+}
+}  // namespace
+
+TEST_CASE("Robot::distance and in_collision make no heap allocation once the workspace exists") {
+  const Robot robot = collision_arm(arm7());
+  CollisionWorkspace ws(robot);
+  const Scene scene({Sphere(Vector3(0.3, 0.1, 0.4), 0.1), Box(Transform::translation(0.5, 0, 0.2), Vector3(0.1, 0.3, 0.2)),
+                     HalfSpace(Vector3(0, 0, 1), -0.1)});
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, -1.0, 1.0);
+  double sum = 0.0;
+  {
+    CountAllocations guard;
+    for (int k = 0; k < 20; ++k) {
+      q[k % 7] += 0.3;
+      sum += robot.distance(q, &scene, true, ws) + robot.distance(q, nullptr, true, ws, 0.01);
+      sum += robot.in_collision(q, &scene, true, 0.02, ws) ? 1.0 : 0.0;
+    }
+  }
+  CHECK(allocations == 0);
+  CHECK(std::isfinite(sum));
+}
+
 TEST_CASE("signed distances of every pair make no heap allocation") {
   const std::vector<Shape> shapes = {
       Sphere(Vector3(0.1, 0.2, 0.9), 0.3), Capsule(Vector3(-0.5, 0, 0.2), Vector3(0.4, 0.3, 0.6), 0.15),

@@ -149,3 +149,129 @@ TEST_CASE("bad shapes are refused, naming the field and the value") {
           HalfSpace(Vector3(0, 0, 1e-12), 0);
         }).empty());
 }
+
+// ---------------------------------------------------------------------------------------------
+// Robot::distance: against brute force (every checked shape pair with signed_distance, no broad
+// phase), the cap contract, and its errors.
+
+#include <random>
+
+#include "directik/dh.hpp"
+#include "directik/robot.hpp"
+
+namespace {
+Robot geometry_arm() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0}, {0, -h, 0, 0}, {0, h, 0.316, 0}, {0.0825, h, 0, 0},
+                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0, 0}};
+  Robot r = Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8));
+  r = r.with_collision_shapes(0, {Sphere(Vector3(0, 0, 0.05), 0.1)});
+  for (int b = 1; b < r.body_count(); ++b) {
+    r = r.with_collision_shapes(b, {Capsule(Vector3(0, 0, -0.12), Vector3(0, 0, 0.05), 0.06),
+                                    Box(Transform::rot_z(0.2), Vector3(0.04, 0.05, 0.03))});
+  }
+  return r.with_disabled_collisions({{0, 2}});
+}
+
+double brute_force(const Robot& r, const Eigen::VectorXd& q, const Scene* scene, bool self) {
+  std::vector<Transform> frames(r.links().size() + 2);
+  r.link_frames(q, frames.data());
+  const CollisionGeometry& g = r.collision_geometry();
+  double best = std::numeric_limits<double>::infinity();
+  if (self) {
+    for (const auto& [i, j] : r.self_collision_pairs()) {
+      for (const Shape& a : g.shapes[i]) {
+        for (const Shape& b : g.shapes[j]) {
+          best = std::min(best, signed_distance(transformed(frames[i], a), transformed(frames[j], b)));
+        }
+      }
+    }
+  }
+  for (std::size_t b = 0; scene && b < g.shapes.size(); ++b) {
+    for (const Shape& s : g.shapes[b]) {
+      for (const Shape& o : scene->shapes()) best = std::min(best, signed_distance(transformed(frames[b], s), o));
+    }
+  }
+  return best;
+}
+}  // namespace
+
+TEST_CASE("Robot::distance equals brute force over the checked pairs, and honours cap") {
+  const Robot r = geometry_arm();
+  // Pairs: non-adjacent, minus the disabled (0, 2): 7 * 8 / 2 - 7 - 1.
+  CHECK(r.self_collision_pairs().size() == 28u - 7u - 1u);
+  const Scene scene({Sphere(Vector3(0.4, 0.1, 0.5), 0.1), Box(Transform::translation(0.5, -0.3, 0.2), Vector3(0.1, 0.1, 0.3)),
+                     HalfSpace(Vector3(0, 0, 1), -0.05)});
+  CollisionWorkspace ws(r);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-2.8, 2.8), cap_u(-0.05, 0.3);
+  int below = 0, above = 0;
+  for (int k = 0; k < 300; ++k) {
+    Eigen::VectorXd q(7);
+    for (int i = 0; i < 7; ++i) q[i] = u(rng);
+    for (const Scene* s : {static_cast<const Scene*>(nullptr), &scene}) {
+      for (bool self : {true, false}) {
+        const double exact = brute_force(r, q, s, self);
+        const double d = r.distance(q, s, self, ws);
+        CHECK((std::isinf(exact) ? d == exact : std::abs(d - exact) <= 1e-12));
+        const double cap = cap_u(rng);
+        const double capped = r.distance(q, s, self, ws, cap);
+        if (exact < cap) {
+          CHECK(std::abs(capped - exact) <= 1e-12);
+          ++below;
+        } else {
+          CHECK(capped >= cap);
+          ++above;
+        }
+        CHECK(r.in_collision(q, s, self, cap, ws) == (exact < cap));
+      }
+    }
+  }
+  CHECK(below > 100);
+  CHECK(above > 100);
+  CHECK(std::isinf(r.distance(Eigen::VectorXd::Zero(7), nullptr, false, ws)));
+}
+
+TEST_CASE("Robot::distance errors: workspace of other geometry, incomplete geometry, bad geometry") {
+  const Robot r = geometry_arm();
+  const Robot bare = Robot::from_modified_dh({{0, 0, 0.3, 0}, {0.2, 0, 0, 0}}, Eigen::VectorXd::Constant(2, -1),
+                                             Eigen::VectorXd::Constant(2, 1));
+  CollisionWorkspace other(bare);
+  CHECK_THROWS_WITH_AS(r.distance(Eigen::VectorXd::Zero(7), nullptr, true, other),
+                       doctest::Contains("collision workspace: expected one built for this robot's geometry"),
+                       InvalidArgument);
+  CollisionGeometry g = bare.collision_geometry();
+  g.shapes[1] = {Sphere(Vector3::Zero(), 0.1)};
+  g.problems[2] = "mesh 'x.dae' is not STL";
+  const Robot incomplete = bare.with_collision_geometry(g);
+  CollisionWorkspace ws(incomplete);
+  CHECK(incomplete.collision_problem() == "body 2 ('link2'): mesh 'x.dae' is not STL");
+  CHECK_THROWS_WITH_AS(incomplete.distance(Eigen::VectorXd::Zero(2), nullptr, true, ws),
+                       doctest::Contains("incomplete collision geometry: body 2 ('link2'): mesh 'x.dae'"), MissingData);
+  CHECK(std::isinf(incomplete.distance(Eigen::VectorXd::Zero(2), nullptr, false, ws)));  // nothing asked
+  g.body_names[1] = "base";
+  CHECK_THROWS_WITH_AS(bare.with_collision_geometry(g), doctest::Contains("expected a unique non-empty name"),
+                       InvalidArgument);
+  CHECK_THROWS_WITH_AS(bare.with_collision_shapes(1, {HalfSpace()}), doctest::Contains("got a HalfSpace"),
+                       InvalidArgument);
+  CHECK_THROWS_WITH_AS(bare.with_disabled_collisions({{0, 3}}), doctest::Contains("expected a body index in [0, 2], got 3"),
+                       InvalidArgument);
+  // with_* leave the robot they copy as it was.
+  CHECK(bare.collision_geometry().shapes[1].empty());
+}
+
+TEST_CASE("bounding_shape holds every point and is the smallest candidate") {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (const Vector3 scale : {Vector3(1, 1, 1), Vector3(3, 0.2, 0.2), Vector3(2, 1.5, 0.01)}) {
+    std::vector<Vector3> points;
+    for (int k = 0; k < 400; ++k) points.emplace_back(n(rng) * scale.x(), n(rng) * scale.y(), n(rng) * scale.z());
+    const Shape s = bounding_shape(points);
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const Vector3& p : points) worst = std::max(worst, signed_distance(Sphere(p, 0.0), s));
+    CHECK(worst <= 0.0);
+    CHECK(worst > -1e-6);  // some point on the surface: not padded
+  }
+  CHECK(std::holds_alternative<Capsule>(bounding_shape({Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0.5, 0.01, 0)})));
+  CHECK_THROWS_AS(bounding_shape({}), InvalidArgument);
+}

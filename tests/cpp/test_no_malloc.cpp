@@ -128,6 +128,40 @@ TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate no
   }
 }
 
+
+/// panda_like() with a capsule per body along its link, two spheres on the base and a box on the
+/// flange body: every shape kind, several bodies, self pairs and a scene.
+Robot collision_arm(const Robot& arm) {
+  Robot r = arm;
+  r = r.with_collision_shapes(0, {Sphere(Vector3(0, 0, 0.05), 0.1), Sphere(Vector3(-0.1, 0, 0.05), 0.1)});
+  for (int b = 1; b < r.body_count(); ++b) {
+    r = r.with_collision_shapes(b, {Capsule(Vector3(0, 0, -0.1), Vector3(0, 0, 0.1), 0.05),
+                                    Cylinder(Transform::rot_x(0.3), 0.04, 0.05)});
+  }
+  return r.with_collision_shapes(r.body_count() - 1, {Box(Transform::translation(0, 0, 0.1), Vector3(0.05, 0.04, 0.03))});
+}
+}  // namespace
+
+TEST_CASE("Robot::distance and in_collision (self and scene, any cap) allocate nothing") {
+  const Robot robot = collision_arm(panda_like());
+  CollisionWorkspace ws(robot);
+  const Scene scene({Sphere(Vector3(0.3, 0.1, 0.4), 0.1), Box(Transform::translation(0.5, 0, 0.2), Vector3(0.1, 0.3, 0.2)),
+                     HalfSpace(Vector3(0, 0, 1), -0.1)});
+  Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, -1.0, 1.0);
+  double sum = 0.0;
+  bool hit = false;
+  CHECK(forbidden_allocation_message([&] {
+          for (int k = 0; k < 20; ++k) {
+            q[k % 7] += 0.3;
+            sum += robot.distance(q, &scene, true, ws);
+            sum += robot.distance(q, nullptr, true, ws, 0.01);
+            hit = hit || robot.in_collision(q, &scene, false, 0.02, ws);
+          }
+        }) == "");
+  CHECK(std::isfinite(sum));
+  (void)hit;
+}
+
 TEST_CASE("signed distances (closed forms, GJK, EPA, separating axes) allocate nothing") {
   // Apart and overlapping placements of every pair, so that each algorithm runs.
   std::vector<Shape> shapes;

@@ -279,7 +279,8 @@ class Robot {
   /// Broad phase: one sphere per body, then one per shape, against the smallest distance so far.
   /// Allocation-free.
   /// @throws InvalidArgument on a wrong-size or non-finite q or a workspace built for other
-  ///         geometry; MissingData when collision_problem() is not empty and anything is checked
+  ///         geometry; MissingData when collision_problem() is not empty (and self_collision is
+  ///         true or a scene is given)
   double distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* scene, bool self_collision,
                   CollisionWorkspace& ws, double cap = std::numeric_limits<double>::infinity()) const;
   /// distance(q, scene, self_collision, ws, clearance) < clearance (clearance in m, finite).

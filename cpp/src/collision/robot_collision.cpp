@@ -253,12 +253,12 @@ double Robot::distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* 
                           " bodies), got one for " + std::to_string(ws.shapes.size()) + " shapes on " +
                           std::to_string(ws.body_bounds.size()) + " bodies");
   }
+  if (!d.problem.empty() && (self_collision || scene != nullptr)) {
+    throw MissingData("robot '" + name_ + "' has incomplete collision geometry: " + d.problem);
+  }
   const bool with_scene = scene != nullptr && !scene->empty() && !d.shapes.empty();
   const bool with_self = self_collision && !d.pairs.empty();
   if (!with_scene && !with_self) return kInf;
-  if (!d.problem.empty()) {
-    throw MissingData("robot '" + name_ + "' has incomplete collision geometry: " + d.problem);
-  }
   link_frames(q, ws.frames.data());
   place_bounds(d, ws);
   double best = cap;
