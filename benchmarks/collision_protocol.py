@@ -46,7 +46,7 @@ def capsule_robot(name: str) -> directik.Robot:
     for i in range(robot.dof):
         nxt = links[i + 1].fixed[:3, 3] if i + 1 < robot.dof else robot.tool[:3, 3]
         if np.linalg.norm(nxt) > 1e-6:
-            robot.set_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, RADIUS)])
+            robot = robot.with_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, RADIUS)])
     return robot
 
 

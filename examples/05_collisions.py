@@ -21,7 +21,7 @@ robot = directik.robots.load("ur5")
 for i in range(robot.dof):
     nxt = robot.links[i + 1].fixed[:3, 3] if i + 1 < robot.dof else robot.tool[:3, 3]
     if np.linalg.norm(nxt) > 1e-6:
-        robot.set_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, 0.04)])
+        robot = robot.with_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, 0.04)])
 
 q_goal = np.array([0.4, -2.2, -1.6, -0.9, 1.2, 0.3])  # the configuration the target comes from
 T = robot.fk(q_goal)
@@ -67,7 +67,13 @@ if args.plot:
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
-    ax.set_box_aspect((1, 1, 1))
+    every = np.vstack([np.array([F[:3, 3] for F in robot.link_frames(q)]) for q in (first.q, clear.q)] +
+                      [c - r, c + r])
+    middle, half = 0.5 * (every.max(0) + every.min(0)), 0.5 * np.max(every.max(0) - every.min(0)) + 0.05
+    ax.set_xlim(middle[0] - half, middle[0] + half)
+    ax.set_ylim(middle[1] - half, middle[1] + half)
+    ax.set_zlim(middle[2] - half, middle[2] + half)
+    ax.set_box_aspect((1, 1, 1))  # equal axes: the sphere looks round
     ax.legend(loc="upper left")
     ax.set_title("UR5: one target, two solutions; capsules of 4 cm radius")
     fig.tight_layout()

@@ -77,9 +77,13 @@ void check_starts_and_objective(const SolverOptions& o, int n) {
           "objective_starts: expected a value in [0, 100000], got " + count(o.objective_starts));
 }
 
-void check_value_goals(const SolverOptions& o) {
+void check_value_goals(const SolverOptions& o, const Robot& robot) {
   require(std::isfinite(o.clearance) && o.clearance >= 0,
           "clearance: expected a finite distance >= 0 (m), got " + number(o.clearance));
+  const bool collisions = o.self_collision || (o.scene && !o.scene->empty());
+  if (collisions && !robot.collision_problem().empty()) {
+    throw MissingData("scene / self_collision: the robot's collision geometry is incomplete: " + robot.collision_problem());
+  }
   for (std::size_t k = 0; k < o.constraints.size(); ++k) {
     require(static_cast<bool>(o.constraints[k]), "constraints[" + count(static_cast<long>(k)) + "]: expected a function, got none");
   }
@@ -140,7 +144,7 @@ Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
   check_tolerance_and_steps(options_);
   check_progress_and_budget(options_);
   check_starts_and_objective(options_, n);
-  check_value_goals(options_);
+  check_value_goals(options_, *robot_);
   check_pattern(options_, n);
   impl_ = std::make_unique<Impl>(*robot_, options_);
   c_ = options_.orientation_scale > 0 ? options_.orientation_scale : auto_c_factor * impl_->length;

@@ -19,21 +19,6 @@ constexpr double kSmallestMove = 1e-2;
 constexpr int kProjectionsPerJoint = 12;
 }  // namespace
 
-// MERGE-SHIM-BEGIN (replaced by Robot::distance when the robot geometry lands; never on main)
-}  // namespace directik::detail
-namespace directik {
-struct CollisionWorkspace {
-  explicit CollisionWorkspace(const Robot&) {}
-};
-}  // namespace directik
-namespace directik::detail {
-namespace {
-double robot_distance(const Robot&, const Eigen::Ref<const Eigen::VectorXd>&, const Scene*, bool, CollisionWorkspace&,
-                      double = kInf) {
-  return kInf;
-}
-}  // namespace
-// MERGE-SHIM-END
 
 int task_dimension(const Task& task) {
   switch (task.kind()) {
@@ -77,7 +62,7 @@ ValueGoals::~ValueGoals() = default;
 
 double ValueGoals::clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (!collisions_) return kInf;
-  return robot_distance(robot_, q, scene_.get(), self_collision_, *collision_ws_);
+  return robot_.distance(q, scene_.get(), self_collision_, *collision_ws_);
 }
 
 double ValueGoals::constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const {
@@ -92,7 +77,7 @@ double ValueGoals::violation(const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (collisions_) {
     // Exact below the clearance only: above it the value is not needed, and the pairs whose
     // bounding spheres are farther apart than the clearance are never measured.
-    const double d = robot_distance(robot_, q, scene_.get(), self_collision_, *collision_ws_, clearance_);
+    const double d = robot_.distance(q, scene_.get(), self_collision_, *collision_ws_, clearance_);
     if (d < clearance_) {
       v += clearance_ - d;
       last_collides_ = true;

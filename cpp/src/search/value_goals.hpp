@@ -17,10 +17,6 @@
 #include "directik/robot.hpp"
 #include "directik/solver_options.hpp"
 
-namespace directik {
-struct CollisionWorkspace;
-}
-
 namespace directik::detail {
 
 /// The value-only goals of one Solver: evaluates them at q and says how far q is from feasible.
