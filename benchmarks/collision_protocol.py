@@ -7,7 +7,7 @@
 radius 4 cm): per target, a configuration q_gen uniform within the limits gives T = fk(q_gen);
 the free solve (mid-point seed) returns q_free. Targets where q_free is another branch than q_gen
 are kept, and a sphere obstacle is placed on q_free's elbow or forearm (the centre on the link
-segment nearest the middle of the arm), its radius the largest up to 10 cm that keeps q_gen at
+elbow or forearm point of q_free farthest from q_gen's links), its radius the largest up to 10 cm that keeps q_gen at
 least 5 cm clear. The collision-aware solve (`scene=`, `clearance=0.02`, the same seed, `budget`
 s) must return a q that meets the task (pose error components below 1e-5) and is at least 2 cm
 from the sphere. Both are checked here, from q: the pose by FK, and the clearance by a numpy
@@ -90,10 +90,14 @@ def scene_cases(robot, count, rng):
         free = directik.solve(robot, T, tolerance=TOL, max_time=0.005)
         if not free.success or np.max(np.abs(free.q - q_gen)) < 1e-3:
             continue
+        # On the elbow or forearm of q_free (the segments between the first and the last), the
+        # point farthest from q_gen's links.
         segs = segments(robot, free.q)
-        a, b = segs[len(segs) // 2]  # the forearm / elbow segment
-        center = 0.5 * (a + b)
-        room = sphere_clearance(robot, q_gen, center, 0.0) - 0.05
+        inner = segs[1:-1] if len(segs) > 2 else segs
+        points = [a + t * (b - a) for a, b in inner for t in np.linspace(0.0, 1.0, 11)]
+        rooms = [sphere_clearance(robot, q_gen, p, 0.0) for p in points]
+        center = points[int(np.argmax(rooms))]
+        room = max(rooms) - 0.05
         radius = min(0.10, room)
         if radius < 0.02:
             continue

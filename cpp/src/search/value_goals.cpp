@@ -13,10 +13,12 @@ namespace directik::detail {
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// restore(): the move length at which it gives up (rad or m), and the projections it may spend
-/// per joint. Feasibility needs no precision; a set on which the goals cannot be met is left
-/// early for the next start, which may reach another branch.
+/// per joint. Feasibility needs no precision, and a restart costs about as much as a few
+/// projections: on the scene protocol (benchmarks/collision_protocol.py, 150 targets on the iiwa
+/// and the Panda) 12 per joint gave 3.5x the free solve's median, 2 per joint 1.9-2.0x, 1 per joint
+/// 1.8x (all 100% solved), none at all 1.4-1.9x with 98.3% solved on the Panda.
 constexpr double kSmallestMove = 1e-2;
-constexpr int kProjectionsPerJoint = 12;
+constexpr int kProjectionsPerJoint = 1;
 }  // namespace
 
 

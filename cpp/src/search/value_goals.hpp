@@ -49,7 +49,7 @@ class ValueGoals {
   /// Moves the task-satisfying run.q (violation `violation` > 0) along the task-satisfying set to
   /// a feasible configuration if it can: value-only coordinate moves of length h (from 0.25,
   /// doubled up to 0.5 after a move that lowers the violation, halved after a round without one,
-  /// down to 1e-2; at most 12 n moves), each projected back onto the task by a short local search
+  /// down to 1e-2; at most n moves: a restart costs about as much as a few), each projected back onto the task by a short local search
   /// and kept when it meets the task and lowers the violation. Returns the violation left at run.q
   /// (0: feasible). Runs only when the task leaves the robot freedom (more joints than constrained
   /// task components); otherwise returns `violation` at once.
