@@ -69,6 +69,10 @@ def _json_value(value: Any) -> Any:
         return str(value)
     if value is None or isinstance(value, (str, int, float, dict)):
         return value
+    if isinstance(value, _core.Scene):  # recorded by its shapes' reprs (not rebuilt by load)
+        return {"scene": [repr(shape) for shape in value]}
+    if callable(value):  # a constraint or objective: recorded by name (not rebuilt by load)
+        return f"<callable {getattr(value, '__module__', '?')}.{getattr(value, '__qualname__', repr(value))}>"
     raise TypeError(f"{value!r} ({type(value).__name__}) is not JSON serializable")
 
 
