@@ -68,7 +68,7 @@ def test_callable_objective_is_no_worse_than_the_best_sampled_solution(iiwa):
     better_or_equal = 0
     for q in qs:
         T = iiwa.fk(q)
-        r = directik.solve(iiwa, T, objective=module_level_cost, objective_starts=16, **BUDGET)
+        r = directik.solve(iiwa, T, objective=module_level_cost, objective_starts=200, **BUDGET)
         assert r.success and within_tolerance(iiwa, T, r.q, 1e-6)
         assert r.objective_value == pytest.approx(module_level_cost(r.q), rel=1e-12, abs=1e-15)
         sample = directik.solve_all(iiwa, T, max_time=60.0, max_starts=200, patience=200)

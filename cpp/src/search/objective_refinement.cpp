@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 
+#include "search/error_target.hpp"
 #include "search/exploration.hpp"
 #include "search/local_search.hpp"
 #include "search/start_strategy.hpp"
@@ -49,7 +50,31 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
       function_(options.objective_function),
       extra_starts_(options.objective == Objective::Function ? options.objective_starts : 0),
       jacobian_(6, robot.dof()),
-      start_q_(robot.dof()) {}
+      task_rows_t_(robot.dof(), 6),
+      null_(robot.dof(), robot.dof()),
+      qr_(robot.dof(), 6),
+      qr_work_(robot.dof())
+       {}
+
+void ObjectiveRefinement::null_directions(const SearchRun& run, const Eigen::VectorXd& q) {
+  // The task's rows: all six for a pose, the position rows for a position, and for a pointing goal
+  // the angular rows less their component about the direction (rotation about it is free).
+  run.robot.jacobian(q, jacobian_);
+  const ErrorTarget& et = run.error_target;
+  if (et.goal == Goal::Position) jacobian_.bottomRows(3).setZero();
+  if (et.goal == Goal::Pointing) {
+    const Vector3 d = et.direction;
+    for (int j = 0; j < jacobian_.cols(); ++j) {
+      const Vector3 w = jacobian_.col(j).tail<3>();
+      jacobian_.col(j).tail<3>() = w - d * d.dot(w);
+    }
+  }
+  task_rows_t_ = jacobian_.transpose();
+  qr_.compute(task_rows_t_);
+  qr_.householderQ().evalTo(null_, qr_work_);
+  null_first_ = static_cast<int>(qr_.rank());  // columns beyond the rank: orthogonal to every task row
+  null_count_ = static_cast<int>(null_.cols()) - null_first_;
+}
 
 double ObjectiveRefinement::cost(const Robot& robot, const Eigen::VectorXd& q,
                                  const Eigen::Ref<const Eigen::VectorXd>& seed) {
@@ -115,8 +140,11 @@ void ObjectiveRefinement::trial_point(SearchRun& run, int t, double h, const Eig
 
 double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                                    Eigen::VectorXd& best_q, std::mt19937_64& rng) {
-  double best = refine_one(run, goals, seed, best_q, rng);
-  // Function: further starts, each refined, the best kept.
+  // Function: first a screen of objective_starts further solutions (each start solved to the task
+  // and made feasible, f evaluated once), then the refinement from the lowest. Nothing tells the
+  // search which branch of the self-motion f is lowest on; a screen is cheap (a solve and one
+  // call each), a refinement is not.
+  double best = cost(run.robot, best_q, seed);
   for (int k = 0; k < extra_starts_; ++k) {
     run.begin_start();
     if (run.budget_spent()) break;
@@ -127,14 +155,13 @@ double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eige
     if (local_search(run) != Status::Converged) continue;
     double violation = 0.0;
     if (goals.active() && StartStrategy::feasible_end(run, goals, violation) != Status::Converged) continue;
-    start_q_ = run.q;
-    const double c = refine_one(run, goals, seed, start_q_, rng);
+    const double c = cost(run.robot, run.q, seed);
     if (c < best) {
       best = c;
-      best_q = start_q_;
+      best_q = run.q;
     }
   }
-  return best;
+  return refine_one(run, goals, seed, best_q, rng);
 }
 
 double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
@@ -147,14 +174,26 @@ double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const 
   // on the set; the built-in objectives keep the fixed schedule (0.25 halved down to 1e-3).
   const bool expand = objective_ == Objective::Function;
   const double smallest = expand ? 1e-4 : 1e-3;
-  const int trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
+  const int coordinate_trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
   double best = cost(run.robot, best_q, seed);
   for (double h = 0.25; h >= smallest;) {
     bool improved = false;
+    // Function: first +-h along each direction of the task-satisfying set at best_q (its tangent
+    // space), then the coordinate moves.
+    null_count_ = 0;
+    if (expand) null_directions(run, best_q);
+    const int trials = 2 * null_count_ + coordinate_trials;
     for (int t = 0; t < trials && !improved; ++t) {
       run.begin_start();  // uncapped while the budget is checked
       if (run.budget_spent()) return best;
-      trial_point(run, t, h, seed, best_q, rng);
+      if (t < 2 * null_count_) {
+        const double sign = t % 2 == 0 ? h : -h;
+        for (int i = 0; i < run.robot.dof(); ++i) {
+          run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q[i] + sign * null_(i, null_first_ + t / 2));
+        }
+      } else {
+        trial_point(run, t - 2 * null_count_, h, seed, best_q, rng);
+      }
       run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
       run.begin_start(20);  // a short projection back onto the task
       if (local_search(run) != Status::Converged) continue;

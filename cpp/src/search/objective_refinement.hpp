@@ -5,6 +5,7 @@
 /// by a short local search, kept when the objective improves. Not part of the API.
 
 #include <Eigen/Core>
+#include <Eigen/QR>
 #include <random>
 
 #include "search/search_run.hpp"
@@ -29,7 +30,8 @@ class ObjectiveRefinement {
 
   /// Moves best_q (meeting the task, and the value-only goals when goals.active()) to a
   /// task-satisfying, feasible configuration of lower cost, until the move length falls below 1e-3
-  /// or the budget is spent; for Function, then from objective_starts further starts as well.
+  /// or the budget is spent; for Function, from the lowest of objective_starts further screened
+  /// solutions (SolverOptions::objective_starts).
   /// Returns the cost at best_q.
   double refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                 Eigen::VectorXd& best_q, std::mt19937_64& rng);
@@ -50,8 +52,16 @@ class ObjectiveRefinement {
   ValueFunction function_;  ///< Function: a copy of the options' objective_function
   int extra_starts_ = 0;           ///< Function: objective_starts
   int extra_starts_run_ = 0;
-  Matrix6Xd jacobian_;  ///< Manipulability scoring only
-  Eigen::VectorXd start_q_;  ///< a further start's configuration
+  Matrix6Xd jacobian_;  ///< Manipulability scoring; Function: the task rows of the null-space moves
+  // Function: directions along the task-satisfying set at the current point, the null space of the
+  // task's rows of the pose Jacobian (a pose derivative, as the lever arms are; never of f).
+  Eigen::MatrixXd task_rows_t_, null_;  ///< (n x 6) transposed task rows, (n x n) Q of their QR
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
+  Eigen::VectorXd qr_work_;
+  int null_count_ = 0;  ///< usable columns of null_ (from null_first_)
+  int null_first_ = 0;
+  /// Fills null_ with a basis of the directions that keep the task to first order at q.
+  void null_directions(const SearchRun& run, const Eigen::VectorXd& q);
 };
 
 }  // namespace directik::detail
