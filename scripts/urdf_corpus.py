@@ -7,8 +7,11 @@ joint has as child) to a leaf link (a link no joint has as parent) with 1-12 mov
 (non-fixed) joints is loaded with directik.Robot.from_urdf, and its forward kinematics is
 compared with Pinocchio's (pinocchio.buildModelFromUrdf of the whole file, kinematics only, no
 geometry) at 20 random configurations within the joint limits (unlimited and continuous joints
-in [-pi, pi]; Pinocchio's continuous joints take (cos q, sin q)). Chains directik refuses are
-counted by reason; each refusal must be one a user can act on (see REFUSAL_REASONS).
+in [-pi, pi], or one turn from a one-sided limit; Pinocchio's continuous joints take (cos q, sin q)). A chain with `<mimic>` joints
+(coupled joints) is compared with Pinocchio's mimic model of the file
+(buildModelFromUrdf(path, mimic=True)), whose coordinates are the master joints, as directik's
+are. Chains directik refuses are counted by reason; each refusal must be one a user can act on
+(see REFUSAL_REASONS).
 
     python3 scripts/urdf_corpus.py                          # summary on stdout
     python3 scripts/urdf_corpus.py --write docs/urdf_corpus.md
@@ -39,13 +42,14 @@ SEED = 20261215
 #: Why directik may refuse a corpus chain: (label, pattern of the loader's message). A refusal
 #: whose message matches none of these is a loader error, and the corpus test fails on it.
 REFUSAL_REASONS = (
-    ("`<mimic>` joint in the chain (coupled joints are not supported)", r"got a <mimic> joint"),
+    ("`<mimic>` joint whose master joint is not in the file", r"<mimic>: expected a master joint named"),
     ("floating or planar joint in the chain", r"expected joint type revolute, continuous, prismatic or fixed, "
                                               r"got '(floating|planar)'"),
 )
 
 WARNING_KINDS = (
     ("joint with lower == upper (kept, held by its limits)", r"lower == upper"),
+    ("coupled coordinate held at one value (its joints' limits overlap in a point)", r"the single value"),
     ("link inertia unusable for dynamics (kinematics unaffected)", r"unusable for dynamics"),
 )
 
@@ -105,9 +109,12 @@ def chains(path: pathlib.Path) -> list[Chain]:
 
 
 def random_configurations(robot, count: int, rng: np.random.Generator) -> np.ndarray:
-    lo = np.where(np.isfinite(robot.lower), robot.lower, -math.pi)
-    hi = np.where(np.isfinite(robot.upper), robot.upper, math.pi)
-    return rng.uniform(lo, hi, size=(count, robot.dof))
+    lo_f, hi_f = np.isfinite(robot.lower), np.isfinite(robot.upper)
+    # An unlimited side: one turn from the finite limit ([-pi, pi] with neither; a coupled
+    # coordinate's mapped limits may be one-sided anywhere).
+    lo = np.where(lo_f, robot.lower, np.where(hi_f, robot.upper - 2 * math.pi, -math.pi))
+    hi = np.where(hi_f, robot.upper, np.where(lo_f, robot.lower + 2 * math.pi, math.pi))
+    return rng.uniform(lo, np.maximum(hi, lo), size=(count, robot.dof))  # hi = -0.0 at lo = 0.0
 
 
 def pinocchio_fk(pin, model, data, joint_names, tip_frame, Q) -> np.ndarray:
@@ -127,11 +134,34 @@ def pinocchio_fk(pin, model, data, joint_names, tip_frame, Q) -> np.ndarray:
     return out
 
 
+def file_mimics(path: pathlib.Path) -> dict:
+    """joint name -> (master, multiplier, offset) for every <mimic> joint of the file (URDF defaults 1, 0)."""
+    out = {}
+    for j in ET.parse(path).getroot().findall("joint"):
+        m = j.find("mimic")
+        if m is not None:
+            out[j.get("name")] = (m.get("joint"), float(m.get("multiplier", "1")), float(m.get("offset", "0")))
+    return out
+
+
+def link_values(robot, chain: Chain, mimics: dict, Q: np.ndarray):
+    """The chain's moving joints and their values at each row of Q (the robot's coordinates, named
+    after the independent joints and masters): a mimic joint at multiplier * q_master + offset."""
+    names = [l.joint_name for l in robot.links]
+    theta = np.empty((len(Q), len(names)))
+    for k, name in enumerate(names):
+        master, m, b = mimics.get(name, (name, 1.0, 0.0))
+        theta[:, k] = m * Q[:, robot.joint_names.index(master)] + b
+    return names, theta
+
+
 @dataclasses.dataclass
 class FileResult:
     name: str
     chains: int = 0
     compared: int = 0
+    coupled: int = 0  # chains with <mimic> joints, compared with Pinocchio's mimic model
+    coupled_plain: int = 0  # the same where Pinocchio's mimic model refuses the file (see survey_file)
     worst: float = 0.0
     refusals: collections.Counter = dataclasses.field(default_factory=collections.Counter)
     warnings: collections.Counter = dataclasses.field(default_factory=collections.Counter)
@@ -157,6 +187,14 @@ def survey_file(path: pathlib.Path, root: pathlib.Path, rng: np.random.Generator
         return result
     model = pin.buildModelFromUrdf(str(path))
     data = model.createData()
+    mimics = file_mimics(path)
+    mimic_model = mimic_data = None
+    if mimics:
+        try:
+            mimic_model = pin.buildModelFromUrdf(str(path), mimic=True)
+            mimic_data = mimic_model.createData()
+        except ValueError:  # Pinocchio 4.1 refuses a file whose master comes after its mimic in its joint order
+            pass
     for c in found:
         with warnings.catch_warnings(record=True) as caught:
             warnings.simplefilter("always", directik.ModelWarning)
@@ -173,7 +211,17 @@ def survey_file(path: pathlib.Path, root: pathlib.Path, rng: np.random.Generator
             label = _label(str(w.message), WARNING_KINDS)
             result.warnings[label or f"other: {w.message}"] += 1
         Q = random_configurations(robot, CONFIGURATIONS, rng)
-        T_pin = pinocchio_fk(pin, model, data, robot.joint_names, model.getFrameId(c.tip, pin.FrameType.BODY), Q)
+        tip = model.getFrameId(c.tip, pin.FrameType.BODY)
+        if not robot.coupled:
+            T_pin = pinocchio_fk(pin, model, data, robot.joint_names, tip, Q)
+        elif mimic_model is not None:
+            result.coupled += 1
+            T_pin = pinocchio_fk(pin, mimic_model, mimic_data, robot.joint_names,
+                                 mimic_model.getFrameId(c.tip, pin.FrameType.BODY), Q)
+        else:  # the plain model, each chain joint at the value its <mimic> (read here) gives it
+            result.coupled_plain += 1
+            names, Theta = link_values(robot, c, mimics, Q)
+            T_pin = pinocchio_fk(pin, model, data, names, tip, Theta)
         result.worst = max(result.worst, float(np.max(np.abs(robot.fk(Q) - T_pin))))
         result.compared += 1
     return result
@@ -195,7 +243,8 @@ def report(results: list[FileResult], elapsed_s: float, version: str) -> str:
         "`tests/python/test_urdf_corpus.py` runs the same survey and checks it). Corpus: the URDFs of",
         f"`example-robot-data` {version}. Every chain from a root link to a leaf link with 1–{MAX_MOVABLE}",
         "movable joints is loaded with `Robot.from_urdf`; its FK is compared with Pinocchio's",
-        f"(`buildModelFromUrdf`, kinematics only) at {CONFIGURATIONS} random configurations within the limits",
+        "(`buildModelFromUrdf`, kinematics only; `mimic=True` for a chain with `<mimic>` joints)",
+        f"at {CONFIGURATIONS} random configurations within the limits",
         "(unlimited and continuous joints in [−π, π]); the figure is the largest entry of |T_directik − T_pinocchio|.",
         "",
         "| | |",
@@ -203,6 +252,9 @@ def report(results: list[FileResult], elapsed_s: float, version: str) -> str:
         f"| URDF files | {len(results)} |",
         f"| chains (root → leaf, 1–{MAX_MOVABLE} movable joints) | {sum(r.chains for r in results)} |",
         f"| chains loaded and compared | {sum(r.compared for r in results)} |",
+        f"| of which with `<mimic>` joints, against Pinocchio's mimic model | {sum(r.coupled for r in results)} |",
+        f"| of which with `<mimic>` joints, against Pinocchio's plain model at the mimic values (its mimic model "
+        f"refuses the file) | {sum(r.coupled_plain for r in results)} |",
         f"| worst FK difference | {worst:.2e} |",
         f"| loader errors (refusals for no documented reason) | {sum(len(r.errors) for r in results)} |",
         f"| survey time | {elapsed_s:.1f} s |",
@@ -222,9 +274,14 @@ def report(results: list[FileResult], elapsed_s: float, version: str) -> str:
                      f"{(f'{r.worst:.1e}' if r.compared else '–')} |")
     lines += [
         "",
-        "Notes: a chain with a `<mimic>` joint is refused (a directik Robot has one independent",
-        "coordinate per joint; coupling would need a change of the Robot) with a message naming the joint,",
-        "so a user can choose a chain without it. A joint with lower == upper stays a joint of the robot",
+        "Notes: a chain with `<mimic>` joints loads as a coupled robot: each mimic joint moves by",
+        "multiplier · q_master + offset, and its master joint is the robot's coordinate (named after it),",
+        "whether the master is on the chain (PR2's finger tip follows its finger) or not (the Panda's second",
+        "finger follows the first); its FK is compared with Pinocchio's mimic model",
+        "(`buildModelFromUrdf(path, mimic=True)`) at the masters' values. Pinocchio 4.1 builds no mimic model",
+        "of a file in which a master comes after its mimic joint in its joint order; those chains are compared",
+        "with its plain model, each chain joint set to the value its `<mimic>` (read by the survey) gives it.",
+        "A joint with lower == upper stays a joint of the robot",
         "(one q entry per URDF joint, as ROS joint states have it), held still by its limits. Link",
         "inertias that are unusable for dynamics (negative on the scale of the body, not round-off:",
         "see `detail::inertia_problem` in `cpp/include/directik/robot.hpp`) do not block loading;",

@@ -13,7 +13,7 @@ namespace {
 
 DynamicsWorkspace& workspace(const Robot& robot) {
   thread_local DynamicsWorkspace ws;
-  ws.resize(robot.dof());
+  ws.resize(robot);
   return ws;
 }
 

@@ -52,7 +52,7 @@ void bind_kinematics(py::module_& m) {
       "link_frames",
       [](const Robot& robot, const DoubleArg& q) -> Shaped<shape::Frames> {
         Eigen::Map<const Eigen::VectorXd> qv = to_vector(q, robot.dof(), "q");
-        const std::size_t count = static_cast<std::size_t>(robot.dof()) + 2;
+        const std::size_t count = robot.links().size() + 2;  // one frame per link (links >= dof with couplings)
         // Frames on the stack for common chain lengths; longer chains take the heap.
         std::array<Transform, 34> local;
         std::vector<Transform> heap(count > local.size() ? count : 0);
@@ -65,9 +65,9 @@ void bind_kinematics(py::module_& m) {
         return out;
       },
       py::arg("q"),
-      "All frames in the world frame.\n\nReturns\n-------\n(n + 2, 4, 4) array\n"
-      "    [0] the base frame, [i] the frame of link i after joint i (z = joint axis i; for modified DH\n"
-      "    this is Craig's frame i), [n + 1] the flange.");
+      "All frames in the world frame, one per link.\n\nReturns\n-------\n(L + 2, 4, 4) array\n"
+      "    L = len(robot.links) (= n unless joints are coupled). [0] the base frame, [i] the frame of link i\n"
+      "    after joint i (z = joint axis i; for modified DH this is Craig's frame i), [L + 1] the flange.");
   cls.def(
       "jacobian",
       [](const Robot& robot, const DoubleArg& q) {

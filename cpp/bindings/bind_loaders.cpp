@@ -79,6 +79,13 @@ void bind_loaders(py::module_& m) {
       .def_readonly("gravity", &ModelFile::gravity, "(3,) gravity, or None (default).")
       .def_readonly("inertias", &ModelFile::inertias, "Link inertias in the convention's frames, or None.")
       .def_readonly("name", &ModelFile::name, "Display name ('key', else 'name', else 'robot').")
+      .def_property_readonly("couplings", [](const ModelFile& f) -> py::object {
+        if (f.couplings.empty()) return py::none();
+        std::vector<std::tuple<int, double, double>> t;
+        for (const Coupling& k : f.couplings) t.emplace_back(k.coordinate, k.multiplier, k.offset);
+        return py::cast(t);
+      }, "Per row (coordinate, multiplier, offset) of coupled (mimic) joints, or None.")
+      .def_readonly("joint_names", &ModelFile::joint_names, "Coordinate names given with couplings (may be empty).")
       .def(
           "robot",
           [](const ModelFile& f) {

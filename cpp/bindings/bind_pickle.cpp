@@ -19,7 +19,7 @@ namespace directik::bindings {
 namespace {
 
 /// Version of the Robot state tuple; bump it when the layout changes.
-constexpr int kModelStateVersion = 1;
+constexpr int kModelStateVersion = 2;  // 2: the couplings (mimic joints) entry
 
 /// The py::class_ that another binding file registered for T (to add methods to it).
 template <typename T, typename... Options>
@@ -49,6 +49,32 @@ Inertia inertia_from_state(const py::object& state) {
   return I;
 }
 
+// Couplings (mimic joints): None for an uncoupled robot, else ([(coordinate, multiplier, offset)
+// per link], [name per coordinate]).
+py::object couplings_state(const Robot& mo) {
+  if (!mo.coupled()) return py::none();
+  py::list per_link;
+  for (const Coupling& k : mo.couplings()) per_link.append(py::make_tuple(k.coordinate, k.multiplier, k.offset));
+  return py::make_tuple(per_link, mo.coordinate_names());
+}
+
+/// The couplings and coordinate names of a state (empty for None), checked against the link count.
+std::pair<std::vector<Coupling>, std::vector<std::string>> couplings_from_state(const py::object& state,
+                                                                                std::size_t links) {
+  if (state.is_none()) return {};
+  py::tuple t = check_tuple(state, 2, "Robot couplings");
+  std::vector<Coupling> couplings;
+  for (py::handle h : t[0].cast<py::list>()) {
+    py::tuple k = check_tuple(py::reinterpret_borrow<py::object>(h), 3, "Robot coupling");
+    couplings.push_back(Coupling{k[0].cast<int>(), k[1].cast<double>(), k[2].cast<double>()});
+  }
+  if (couplings.size() != links) {
+    throw InvalidArgument("Robot pickle state: expected " + std::to_string(links) + " couplings (one per link), got " +
+                          std::to_string(couplings.size()));
+  }
+  return {std::move(couplings), t[1].cast<std::vector<std::string>>()};
+}
+
 }  // namespace
 
 void bind_pickle(py::module_& m) {
@@ -65,7 +91,8 @@ void bind_pickle(py::module_& m) {
                      t[4].cast<JointType>()};
       })));
 
-  // State: (version, (links, lower, upper, base, tool, gravity, inertias or None, name), __dict__).
+  // State: (version, (links, lower, upper, base, tool, gravity, inertias or None, name), __dict__,
+  // couplings or None).
   // The instance dict carries attributes of Python subclasses (directik.Robot and users' own).
   registered_class<Robot, std::shared_ptr<Robot>>().def(py::pickle(
       [](const py::object& self) {
@@ -85,10 +112,10 @@ void bind_pickle(py::module_& m) {
                                         inertias, mo.name());
         py::dict extra;
         if (py::hasattr(self, "__dict__")) extra = self.attr("__dict__");
-        return py::make_tuple(kModelStateVersion, core, extra);
+        return py::make_tuple(kModelStateVersion, core, extra, couplings_state(mo));
       },
       typed_state("Robot", [](const py::object& state) {
-        py::tuple t = check_tuple(state, 3, "Robot");
+        py::tuple t = check_tuple(state, 4, "Robot");
         const int version = t[0].cast<int>();
         if (version != kModelStateVersion) {
           throw InvalidArgument("Robot pickle state: expected version " + std::to_string(kModelStateVersion) +
@@ -104,9 +131,11 @@ void bind_pickle(py::module_& m) {
             inertias->push_back(inertia_from_state(py::reinterpret_borrow<py::object>(I)));
           }
         }
-        const auto n = static_cast<py::ssize_t>(links.size());
+        auto [couplings, names] = couplings_from_state(t[3], links.size());
+        const auto n = static_cast<py::ssize_t>(couplings.empty() ? links.size() : names.size());
         const DoubleArray lower = state_array(c[1], "Robot.lower", {n}), upper = state_array(c[2], "Robot.upper", {n});
-        auto robot = std::make_shared<Robot>(std::move(links), Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
+        auto robot = std::make_shared<Robot>(std::move(links), std::move(couplings), std::move(names),
+                                             Eigen::Map<const Eigen::VectorXd>(lower.data(), n),
                                              Eigen::Map<const Eigen::VectorXd>(upper.data(), n),
                                              to_transform(state_array(c[3], "Robot.base", {4, 4}), "Robot.base"),
                                              to_transform(state_array(c[4], "Robot.tool", {4, 4}), "Robot.tool"),

@@ -16,7 +16,7 @@ namespace {
 
 RateWorkspace& workspace(const Robot& robot) {
   thread_local RateWorkspace ws;
-  ws.resize(robot.dof());
+  ws.resize(robot);
   return ws;
 }
 

@@ -11,6 +11,23 @@ namespace directik::bindings {
 
 namespace {
 
+/// The constructor's couplings and joint_names (coordinate names): empty lists for none.
+std::pair<std::vector<Coupling>, std::vector<std::string>> couplings_arg(
+    const std::optional<std::vector<std::tuple<int, double, double>>>& couplings,
+    const std::optional<std::vector<std::string>>& joint_names, const std::vector<Link>& links) {
+  if (!couplings) {
+    if (joint_names) throw InvalidArgument("joint_names: expected None without couplings (a link's name is its joint_name)");
+    return {};
+  }
+  if (couplings->size() != links.size()) {
+    throw InvalidArgument("couplings: expected one per link (" + std::to_string(links.size()) + "), got " +
+                          std::to_string(couplings->size()));
+  }
+  std::vector<Coupling> out;
+  for (const auto& [c, m, b] : *couplings) out.push_back(Coupling{c, m, b});
+  return {std::move(out), joint_names ? *joint_names : std::vector<std::string>{}};
+}
+
 Eigen::VectorXd limits_or(const py::object& obj, long n, double fill, const char* what) {
   if (obj.is_none()) return Eigen::VectorXd::Constant(n, fill);
   const DoubleArray a = to_double_array(obj, what, ("a (" + std::to_string(n) + ",) array").c_str());
@@ -105,13 +122,19 @@ void bind_robot(py::module_& m) {
       "Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.")
       .def(py::init([](std::vector<Link> links, const py::object& lower, const py::object& upper,
                        const py::object& base, const py::object& tool, const py::object& gravity,
-                       std::optional<std::vector<Inertia>> inertias, std::string name) {
-             const long n = static_cast<long>(links.size());
+                       std::optional<std::vector<Inertia>> inertias, std::string name,
+                       std::optional<std::vector<std::tuple<int, double, double>>> couplings,
+                       std::optional<std::vector<std::string>> joint_names) {
+             auto [coupling_list, names] = couplings_arg(couplings, joint_names, links);
+             long n = static_cast<long>(names.size());  // coordinates: the names given, else the largest index + 1
+             if (coupling_list.empty()) n = static_cast<long>(links.size());
+             for (const Coupling& k : coupling_list) n = names.empty() ? std::max(n, k.coordinate + 1L) : n;
              Vector3 g(0.0, 0.0, -9.81);
              if (!gravity.is_none()) {
                g = to_vector(to_double_array(gravity, "gravity", "a (3,) array"), 3, "gravity");
              }
-             auto robot = std::make_shared<Robot>(std::move(links), limits_or(lower, n, -INFINITY, "lower limits"),
+             auto robot = std::make_shared<Robot>(std::move(links), std::move(coupling_list), std::move(names),
+                                                  limits_or(lower, n, -INFINITY, "lower limits"),
                                                   limits_or(upper, n, INFINITY, "upper limits"),
                                                   transform_or_identity(base, "base transform"),
                                                   transform_or_identity(tool, "tool transform"), g,
@@ -121,17 +144,25 @@ void bind_robot(py::module_& m) {
            }),
            py::arg("links"), py::arg("lower") = py::none(), py::arg("upper") = py::none(),
            py::arg("base") = py::none(), py::arg("tool") = py::none(), py::arg("gravity") = py::none(),
-           py::arg("inertias") = py::none(), py::arg("name") = "robot",
+           py::arg("inertias") = py::none(), py::arg("name") = "robot", py::arg("couplings") = py::none(),
+           py::arg("joint_names") = py::none(),
            "Parameters\n----------\nlinks : list[Link]\n    The chain, at least one link.\n"
            "lower, upper : (n,) arrays or None\n    Joint limits (rad or m); None or +-inf means unlimited.\n"
            "base, tool : (4, 4) arrays or None\n    world_T_frame0 and frame_n_T_flange.\n"
            "gravity : (3,) array or None\n    m/s^2 in the world frame, default (0, 0, -9.81).\n"
-           "inertias : list[Inertia] or None\n    One per link, in the link frames.\nname : str\n\n"
-           "Raises\n------\nInvalidArgumentError\n    Empty chain, size mismatch, NaN, lower > upper, non-rigid transform.\n\n"
+           "inertias : list[Inertia] or None\n    One per link, in the link frames.\nname : str\n"
+           "couplings : list[tuple[int, float, float]] or None\n    Coupled (mimic) joints: per link, (coordinate, "
+           "multiplier, offset):\n    link i moves by multiplier * q[coordinate] + offset. None: each link its own "
+           "coordinate.\n"
+           "joint_names : list[str] or None\n    With couplings: one name per coordinate (default: the joint name of "
+           "its first link).\n    lower and upper are then per coordinate.\n\n"
+           "Raises\n------\nInvalidArgumentError\n    Empty chain, size mismatch, NaN, lower > upper, non-rigid transform, "
+           "a coupling\n    with a zero or non-finite multiplier, a coordinate out of range or driving no link.\n\n"
            "Warns\n-----\nModelWarning\n    Link inertias unusable for dynamics (the robot still serves kinematics and IK).")
       .def(py::init([](const Robot& robot) { return std::make_shared<Robot>(robot); }), py::arg("robot"),
            "A copy of a robot (Robot(robot) wraps what the loaders return).")
-      .def_property_readonly("dof", &Robot::dof, "Number of joints n.")
+      .def_property_readonly("dof", &Robot::dof,
+                             "Number of independent coordinates n (the size of q); len(links) unless joints are coupled.")
       .def_property_readonly("name", &Robot::name, "Display name.")
       .def_property_readonly("lower", [](const Robot& mo) { return Eigen::VectorXd(mo.lower()); },
                              "(n,) lower joint limits (-inf for unlimited).")
@@ -150,14 +181,19 @@ void bind_robot(py::module_& m) {
                              "(inf for an unlimited prismatic joint). A target beyond it is Status.OutOfReach.")
       .def_property_readonly("joint_types", [](const Robot& mo) {
         std::vector<JointType> t;
-        for (const Link& l : mo.links()) t.push_back(l.type);
+        for (int i = 0; i < mo.dof(); ++i) t.push_back(mo.coordinate_type(i));
         return t;
-      }, "Joint type per joint.")
-      .def_property_readonly("joint_names", [](const Robot& mo) {
-        std::vector<std::string> t;
-        for (const Link& l : mo.links()) t.push_back(l.joint_name);
+      }, "Joint type per coordinate (n entries).")
+      .def_property_readonly("joint_names", &Robot::coordinate_names,
+                             "Name per coordinate (n entries): the joint's name; a mimic joint's master's for a "
+                             "coupled coordinate.")
+      .def_property_readonly("couplings", [](const Robot& mo) {
+        std::vector<std::tuple<int, double, double>> t;
+        for (const Coupling& k : mo.couplings()) t.emplace_back(k.coordinate, k.multiplier, k.offset);
         return t;
-      }, "Joint name per joint.")
+      }, "Per link, (coordinate, multiplier, offset): link i moves by multiplier * q[coordinate] + offset\n"
+         "((i, 1.0, 0.0) for every link of a robot without coupled (mimic) joints).")
+      .def_property_readonly("coupled", &Robot::coupled, "True when some link follows a coupled (mimic) joint.")
       .def_property_readonly("has_inertias", &Robot::has_inertias, "True when usable link inertias are present.")
       .def_property_readonly("inertia_problem", &Robot::inertia_problem,
                              "Why the given link inertias are unusable for dynamics ('' when usable or absent).")

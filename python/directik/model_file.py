@@ -19,7 +19,9 @@ def read_model_file(path: Union[str, "os.PathLike[str]"]) -> tuple:
 
     convention is "modified" or "standard"; the kwargs (rows as (a, alpha, d, theta_offset,
     "R"|"P") tuples, lower, upper, base, tool, name, gravity, inertias; None where the file
-    leaves a key out) are those of `Robot.from_modified_dh` / `from_standard_dh`.
+    leaves a key out) are those of `Robot.from_modified_dh` / `from_standard_dh`. A file with
+    coupled (mimic) joints ("couplings") has no such loader call: `Robot.from_file` loads it, and
+    this function refuses it.
 
     Raises
     ------
@@ -27,6 +29,11 @@ def read_model_file(path: Union[str, "os.PathLike[str]"]) -> tuple:
         Unreadable file, malformed JSON or a schema violation (the message names the key).
     """
     f = _read_model_file(os.fspath(path))
+    if f.couplings is not None:
+        from ._core import InvalidArgumentError
+
+        raise InvalidArgumentError(f"model file {os.fspath(path)!r}: expected no 'couplings' (the DH loaders take "
+                                   f"no coupled joints), got {len(f.couplings)}; load it with Robot.from_file")
     rows = [(r.a, r.alpha, r.d, r.theta_offset, "R" if r.type.name == "Revolute" else "P") for r in f.rows]
     convention = "standard" if f.convention == DHConvention.Standard else "modified"
     kwargs = dict(rows=rows, lower=f.lower, upper=f.upper, base=f.base, tool=f.tool, name=f.name,

@@ -179,8 +179,16 @@ class Robot(_CoreRobot):
             Malformed XML, entity declarations or an external DTD, xacro input (expand it
             first: ``xacro robot.urdf.xacro > robot.urdf``), a missing link, a default that is
             ambiguous (several roots; no or several leaves: the message lists them), no chain between
-            the links, a ``<mimic>`` joint in the chain (coupled joints are not supported), or
-            an unsupported joint type (floating, planar).
+            the links, a ``<mimic>`` joint whose master joint is missing, is itself a mimic
+            joint or has multiplier 0, or an unsupported joint type (floating, planar).
+
+        Notes
+        -----
+        ``<mimic>`` joints (coupled joints) are supported: a chain joint that mimics joint J
+        moves by ``multiplier * q_J + offset``; J is one coordinate of the robot (named J, in
+        ``joint_names``) whether it lies on the chain or not, and its limits are J's own
+        intersected with each mimic joint's limits mapped back. ``robot.couplings`` lists,
+        per link, the coordinate it follows (see ``Robot.couplings``).
 
         Warns
         -----

@@ -110,7 +110,12 @@ class _Joints:
         self.upper = np.asarray(robot.upper, dtype=float)
         revolute = np.array([t == JointType.Revolute for t in robot.joint_types])
         lo_f, hi_f = np.isfinite(self.lower), np.isfinite(self.upper)
-        self.continuous = revolute & ~lo_f & ~hi_f
+        # q_j + 2π is the same pose only if every link coordinate j drives turns by a whole
+        # multiple of it (coupled, mimic, joints with a fractional multiplier do not).
+        whole = np.ones(n, dtype=bool)
+        for c, m, _ in robot.couplings:
+            whole[c] &= float(m).is_integer()
+        self.continuous = revolute & ~lo_f & ~hi_f & whole
         self.any_continuous = bool(self.continuous.any())
         # The solver's own sampling interval (Robot::sample_interval): the limits; one turn (one
         # metre for a prismatic joint) next to a missing limit, centred on 0 with none.
@@ -119,7 +124,7 @@ class _Joints:
         hi = np.where(hi_f, self.upper, np.where(lo_f, self.lower + span, 0.5 * span))
         self.lo, self.hi = lo, hi
         # Twins q_j ± 2πk: limited (both sides) revolute joints whose range exceeds one turn.
-        self.twin = revolute & lo_f & hi_f & (0.5 * self.upper - 0.5 * self.lower > math.pi)  # no overflow at ±1e308
+        self.twin = revolute & whole & lo_f & hi_f & (0.5 * self.upper - 0.5 * self.lower > math.pi)  # no overflow at ±1e308
         self.n = n
 
     def wrap(self, q: np.ndarray) -> np.ndarray:

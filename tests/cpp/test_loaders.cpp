@@ -144,8 +144,7 @@ TEST_CASE("URDF: refusals name the file, the joint and what was expected") {
 
   msg = message_of([] { Robot::from_urdf(one_joint("<mimic joint=\"j0\" multiplier=\"2\" offset=\"0.1\"/>"), "a", "b"); });
   CHECK(contains(msg, "joint 'j1'"));
-  CHECK(contains(msg, "<mimic> joint"));
-  CHECK(contains(msg, "'j0' with multiplier 2, offset 0.1"));
+  CHECK(contains(msg, "<mimic>: expected a master joint named 'j0' in the file, got no joint of that name"));
 
   msg = message_of([] {
     Robot::from_urdf("<robot name=\"x\" xmlns:xacro=\"http://www.ros.org/wiki/xacro\"><xacro:include filename=\"arm.xacro\"/>"

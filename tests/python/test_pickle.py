@@ -116,21 +116,22 @@ def test_robot_copy_deepcopy_and_python_attributes():
 
 def test_model_state_guards():
     robot = directik.robots.load("ur5")
-    version, core, extra = robot.__getstate__()
+    version, core, extra, couplings = robot.__getstate__()
+    assert couplings is None  # an uncoupled robot
     fresh = directik.Robot.__new__(directik.Robot)
-    with pytest.raises(InvalidArgumentError, match="expected version 1, got 99"):
-        fresh.__setstate__((99, core, extra))
-    with pytest.raises(InvalidArgumentError, match="expected 3 entries, got 2"):
-        fresh.__setstate__((version, core))
+    with pytest.raises(InvalidArgumentError, match="expected version 2, got 99"):
+        fresh.__setstate__((99, core, extra, couplings))
+    with pytest.raises(InvalidArgumentError, match="expected 4 entries, got 3"):
+        fresh.__setstate__((version, core, extra))
     with pytest.raises(TypeError, match="expected a tuple, got list"):
-        fresh.__setstate__([version, core, extra])
+        fresh.__setstate__([version, core, extra, couplings])
     # The restored robot goes through the Robot constructor's checks: a non-rigid link is refused.
     links = list(core[0])
     bad = np.array(links[0][0])
     bad[0, 0] = 2.0
     links[0] = (bad, links[0][1], links[0][2])
     with pytest.raises(InvalidArgumentError, match="orthonormal"):
-        fresh.__setstate__((version, (links,) + tuple(core[1:]), extra))
+        fresh.__setstate__((version, (links,) + tuple(core[1:]), extra, couplings))
 
 
 def _non_default(value):

@@ -48,7 +48,7 @@ def test_every_chain_loads_or_is_refused_for_a_documented_reason(results):
     compared = sum(r.compared for r in results)
     refused = sum(sum(r.refusals.values()) for r in results)
     assert compared + refused == chains
-    assert compared >= 0.85 * chains  # only mimic / floating chains may be refused
+    assert compared >= 0.95 * chains  # refused: floating / planar joints, mimic joints of a missing master
     # no loader error from inertia round-off: icub's files load
     icub = [r for r in results if r.name.endswith(("icub.urdf", "icub_reduced.urdf"))]
     assert icub and all(r.compared == r.chains for r in icub)
@@ -59,10 +59,21 @@ def test_fk_matches_pinocchio_on_every_loaded_chain(results):
     assert worst and max(worst.values()) <= 1e-12, sorted(worst.items(), key=lambda kv: -kv[1])[:5]
 
 
-def test_mimic_chains_are_refused_not_loaded_independent(results):
-    # Files with <mimic> joints (talos, pr2, baxter, ...) have their mimic chains refused by name.
-    label = corpus.REFUSAL_REASONS[0][0]
-    assert sum(r.refusals[label] for r in results) > 0
+def test_mimic_chains_load_and_match_pinocchio_mimic_models(results):
+    # Files with <mimic> joints (talos, pr2, baxter, panda, hands, ...): every chain with one loads as a
+    # coupled robot and is compared with Pinocchio's mimic model, or where Pinocchio 4.1 builds none (a
+    # master after its mimic in its joint order) with its plain model at the mimic values (the FK test
+    # above bounds them all).
+    coupled = sum(r.coupled + r.coupled_plain for r in results)
+    # 50 chains were refused for <mimic> before couplings existed; 8 of them name a missing master.
+    assert coupled == 42, coupled
+    assert sum(r.coupled for r in results) >= 15  # against Pinocchio's own mimic model
+    assert all(r.compared == r.chains - sum(r.refusals.values()) for r in results)
+    mimic_files = [r for r in results if r.coupled or r.coupled_plain]
+    assert any(r.name.endswith("panda.urdf") for r in mimic_files)
+    assert max(r.worst for r in mimic_files) <= 1e-12
+    # alex_psyonic_hands.urdf names masters that it lacks ('index_q1' for 'Left_index_q1'): refused by name.
+    assert sum(r.refusals[corpus.REFUSAL_REASONS[0][0]] for r in results) == 8
 
 
 def test_the_comparison_detects_a_one_nanometre_error(tmp_path):

@@ -91,10 +91,9 @@ def test_xacro_input_says_to_expand_it_first(tmp_path):
     assert directik.Robot.from_urdf(DATA / "urdf" / "panda.urdf", "panda_link0", "panda_link8").dof == 7
 
 
-def test_mimic_joints_are_refused_naming_the_joint():
+def test_a_mimic_joint_of_a_missing_master_is_refused_naming_both():
     with pytest.raises(directik.InvalidArgumentError,
-                       match=r"joint 'j1': expected independent joints, got a <mimic> joint \(it follows joint "
-                             r"'j0' with multiplier -1, offset 0\)"):
+                       match=r"joint 'j1' <mimic>: expected a master joint named 'j0' in the file, got no joint"):
         directik.Robot.from_urdf(one_joint(extra='<mimic joint="j0" multiplier="-1"/>'), "a", "b")
 
 

@@ -29,15 +29,18 @@ namespace directik {
 struct DynamicsWorkspace {
   /// Empty workspace; call resize() (or the constructor taking a Robot) before use.
   DynamicsWorkspace() = default;
-  /// Workspace sized for robot.dof() joints.
-  explicit DynamicsWorkspace(const Robot& robot) { resize(robot.dof()); }
-  /// Sizes every buffer for n joints; a no-op when already sized for n.
-  void resize(int n);
+  /// Workspace sized for robot: dof() coordinates and links().size() links.
+  explicit DynamicsWorkspace(const Robot& robot) { resize(robot); }
+  /// Sizes every buffer for robot (its coordinates, links and couplings); a no-op when already so.
+  void resize(const Robot& robot);
+  /// Sizes every buffer for n coordinates of an uncoupled robot (links < 0), or of a coupled one
+  /// with `links` links; a no-op when already sized so.
+  void resize(int n, int links = -1);
   /// Number of joints this workspace is sized for.
   int dof() const { return n; }
 
-  int n = 0;
-  std::vector<Transform> X;     ///< X[i]: frame i in frame i−1 (fixed · Motion(q_i))
+  int n = 0;                    ///< coordinates (Robot::dof()); the per-link buffers below hold links().size()
+  std::vector<Transform> X;     ///< X[i]: frame i in frame i−1 (fixed · Motion(theta_i))
   Eigen::Matrix3Xd omega;       ///< angular velocity of link i, frame i (rad/s)
   Eigen::Matrix3Xd omega_dot;   ///< angular acceleration of link i, frame i (rad/s²)
   Eigen::Matrix3Xd acc;         ///< classical linear acceleration of origin i, frame i (m/s²)
@@ -49,6 +52,11 @@ struct DynamicsWorkspace {
   Eigen::VectorXd rhs;          ///< scratch right-hand side (n)
   Eigen::MatrixXd M;            ///< joint-space inertia matrix of the last mass_matrix/forward_dynamics (n x n)
   Eigen::LLT<Eigen::MatrixXd> llt;  ///< Cholesky factor of M, kept for repeated solves
+  // Coupled robots only (mimic joints; empty otherwise): the link-space quantities the
+  // coordinate-space results are folded from.
+  Eigen::VectorXd theta, theta_d, theta_dd;  ///< link values and rates (links)
+  Eigen::VectorXd tau_links;                 ///< link torques / forces (links)
+  Eigen::MatrixXd M_links;                   ///< link-space inertia matrix (links x links)
 };
 
 }  // namespace directik

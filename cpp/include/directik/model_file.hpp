@@ -14,6 +14,11 @@
 ///   inertial           list of n {"mass", "com": [3], "inertia_com": [[3] x 3]} in the
 ///                      convention's link frame i (Craig's frame i; distal frame i for standard DH)
 ///   key / name         display name (key wins; default "robot")
+///   couplings          coupled (mimic) joints, optional: one {"coordinate": int, "multiplier",
+///                      "offset"} per dh row (link i moves by multiplier * q[coordinate] + offset;
+///                      multiplier default 1, offset default 0); the coordinates are 0..k-1 and
+///                      joint_limits then holds k values each (Robot's coupled constructor)
+///   joint_names        optional with couplings: one name per coordinate
 ///
 /// Unknown keys are ignored; a key whose value is null counts as absent. Numbers are JSON
 /// numbers (booleans are not numbers). The parser is nlohmann/json.
@@ -36,6 +41,8 @@ struct ModelFile {
   std::optional<Vector3> gravity;                ///< absent = (0, 0, -9.81)
   std::optional<std::vector<Inertia>> inertias;  ///< in the convention's link frames
   std::string name = "robot";
+  std::vector<Coupling> couplings;       ///< one per row, or empty (uncoupled)
+  std::vector<std::string> joint_names;  ///< one per coordinate with couplings, or empty
 
   /// The robot this file describes (Robot::from_modified_dh / from_standard_dh with the file's values).
   /// @throws InvalidArgument as those

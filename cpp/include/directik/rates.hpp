@@ -73,8 +73,10 @@ struct RateInfo {
 struct RateWorkspace {
   RateWorkspace() = default;
   /// Workspace sized for robot.dof() joints.
-  explicit RateWorkspace(const Robot& robot) { resize(robot.dof()); }
-  /// Sizes every buffer for n joints; a no-op when already sized for n.
+  explicit RateWorkspace(const Robot& robot) { resize(robot); }
+  /// Sizes every buffer for robot (dyn for its links and couplings too); a no-op when already so.
+  void resize(const Robot& robot);
+  /// Sizes every buffer for n joints of an uncoupled robot; a no-op when already sized for n.
   void resize(int n);
   int dof() const { return dyn.n; }
 

@@ -26,6 +26,14 @@ struct Link {
   std::string joint_name;                  ///< optional name (URDF joint name, "q1", ...)
 };
 
+/// Which coordinate of q moves a link (a coupled, URDF `<mimic>`, joint): the link's joint value is
+/// theta = multiplier * q[coordinate] + offset (rad | m). An ordinary joint is {its own index, 1, 0}.
+struct Coupling {
+  int coordinate = 0;       ///< index into q, 0 <= coordinate < Robot::dof()
+  double multiplier = 1.0;  ///< finite, non-zero
+  double offset = 0.0;      ///< finite (rad | m)
+};
+
 /// Rigid-body inertia of one link, expressed in that link's frame (frame i, after joint i).
 struct Inertia {
   double mass = 0.0;                              ///< kg
@@ -61,8 +69,18 @@ struct DHRow;
 /// A serial robot: immutable, shareable across threads (the one robot representation; Python
 /// `directik.Robot`).
 ///
-/// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(q_i)) * tool.
+/// Flange pose: T_base_flange(q) = base * prod_i (links[i].fixed * Motion_i(theta_i)) * tool.
 /// Joint limits: lower <= q <= upper; a continuous joint has lower = -inf, upper = +inf.
+///
+/// Links and coordinates. A robot has links() (one per moving joint of the chain, each with its
+/// own frame, inertia and link_frames() entry) and dof() independent coordinates q (what every
+/// solve, limit, Jacobian column, torque and rate is about). Without couplings they are the same:
+/// theta_i = q_i. With couplings (URDF `<mimic>` joints), link i moves by theta_i =
+/// m_i q[c_i] + b_i (couplings()[i] = {c_i, m_i, b_i}), so one coordinate may drive several links
+/// and dof() <= links().size(); the Jacobian, torques and inertia matrix are those of q
+/// (J_q = J_theta A, tau_q = A^T tau_theta, M_q = A^T M_theta A with A = d theta / d q). The
+/// limits are those of the coordinates: a loader intersects the limits of every link a
+/// coordinate drives, mapped back through (theta - b) / m.
 class Robot {
  public:
   /// Builds and validates a robot.
@@ -82,6 +100,17 @@ class Robot {
   Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper,
         Transform base = Transform::identity(), Transform tool = Transform::identity(),
         Vector3 gravity = Vector3(0.0, 0.0, -9.81),
+        std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
+  /// A robot whose links follow coupled coordinates (see the class comment).
+  /// @param couplings         one per link: the coordinate it follows, multiplier and offset
+  /// @param coordinate_names  one per coordinate (size dof()); lower, upper are per coordinate
+  /// @throws InvalidArgument as above, and on a coupling list of the wrong size, a coordinate index
+  ///         out of range, a coordinate that drives no link, a zero or non-finite multiplier, a
+  ///         non-finite offset, or a coordinate driving both revolute and prismatic links.
+  /// Couplings that are the identity ({i, 1, 0} for every link i) give the uncoupled robot.
+  Robot(std::vector<Link> links, std::vector<Coupling> couplings, std::vector<std::string> coordinate_names,
+        Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base = Transform::identity(),
+        Transform tool = Transform::identity(), Vector3 gravity = Vector3(0.0, 0.0, -9.81),
         std::optional<std::vector<Inertia>> inertias = std::nullopt, std::string name = "robot");
   Robot(const Robot& other);
   Robot(Robot&& other) noexcept;
@@ -129,12 +158,21 @@ class Robot {
   /// base_link with several root links, or an empty tip_link with no or several leaves below the
   /// base (the message lists the roots and the leaves); two
   /// parents for one link or a cycle; no serial chain from base_link down to tip_link; floating or
-  /// planar joints; <mimic> joints in the chain (coupled joints are not part of a Robot: one
-  /// independent coordinate per joint); malformed numbers or a zero axis; a <robot>, <link> or
+  /// planar joints; a <mimic> joint whose master joint is not in the file, is itself a mimic joint
+  /// (chained mimics), or has multiplier 0; malformed numbers or a zero axis; a <robot>, <link> or
   /// <joint> whose name is not valid UTF-8 (anywhere in the file, on the chain or not).
   ///
+  /// <mimic> joints (coupled joints): a chain joint that mimics a joint J moves by
+  /// multiplier * q_J + offset (URDF defaults 1 and 0). When J is in the chain, the two share J's
+  /// coordinate; when J is not (the Panda's second finger, whose master is the first finger), J
+  /// becomes a coordinate of its own, named after J, placed where the first of its links is. A
+  /// coordinate's limits are its own (J's, for an outside master) intersected with each mimic
+  /// joint's limits mapped back through (theta - offset) / multiplier.
+  ///
   /// Warnings (appended to *warnings when given, never thrown): a moving joint with lower == upper
-  /// (kept as a joint that its limits hold still, so q keeps one entry per URDF joint), and link
+  /// (kept as a joint that its limits hold still, so q keeps one entry per URDF joint), a coupled
+  /// coordinate whose joints' limits overlap in a single value (PR2's parallel-link joints mimic
+  /// the finger with multiplier -1 but carry the finger's own limits: kept, held there), and link
   /// inertias unusable for dynamics (see detail::inertia_problem: the robot still loads for
   /// kinematics and IK; its dynamics throw MissingData naming the link). A URDF link with a
   /// negative mass makes the body it merges into unusable (its Inertia keeps that mass), whatever
@@ -145,9 +183,24 @@ class Robot {
   /// @throws InvalidArgument as read_model_file and ModelFile::robot
   static Robot from_file(const std::string& path);
 
-  /// Number of joints n.
-  int dof() const { return static_cast<int>(links_.size()); }
+  /// Number of independent coordinates n (the size of q): links().size() without couplings.
+  int dof() const { return static_cast<int>(lower_.size()); }
   const std::vector<Link>& links() const { return links_; }
+  /// True when some link follows a coupling other than the identity (a mimic joint).
+  bool coupled() const { return !couplings_.empty(); }
+  /// One coupling per link ({i, 1, 0} for every link of an uncoupled robot).
+  std::vector<Coupling> couplings() const;
+  /// Name of each coordinate (size dof()): the joint name of an uncoupled link, the master joint's
+  /// name for a coupled coordinate.
+  const std::vector<std::string>& coordinate_names() const { return coordinate_names_; }
+  /// Joint type of coordinate i: that of the links it drives.
+  JointType coordinate_type(int i) const;
+  /// theta = A q + b: the joint value of every link (links().size() entries) at q (dof() entries).
+  void link_values(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> theta) const;
+  /// theta_dot = A q_dot (link rates from coordinate rates; no offset).
+  void link_rates(const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> theta_d) const;
+  /// f_q = A^T f_theta: generalised forces of the coordinates from those of the links.
+  void fold_link_forces(const Eigen::Ref<const Eigen::VectorXd>& f_theta, Eigen::Ref<Eigen::VectorXd> f_q) const;
   const Eigen::VectorXd& lower() const { return lower_; }
   const Eigen::VectorXd& upper() const { return upper_; }
   const Transform& base() const { return base_; }
@@ -161,7 +214,9 @@ class Robot {
   /// Link inertias; throws MissingData (naming the link when they were unusable) when the robot has none.
   const std::vector<Inertia>& inertias() const;
   const std::string& name() const { return name_; }
-  /// True when joint i is revolute with no finite limits (it wraps to (-pi, pi]).
+  /// True when coordinate i is revolute with no finite limits (it wraps to (-pi, pi]) and every
+  /// link it drives turns by a whole multiple of it (an integer multiplier), so that q_i + 2 pi
+  /// is the same pose.
   bool is_continuous(int i) const;
   /// Finite interval that random restarts draw joint i from: its limits where both are
   /// finite, otherwise one turn (revolute) or one metre (prismatic) next to the finite limit,
@@ -187,11 +242,13 @@ class Robot {
 
   /// Flange pose T_base_flange(q) (world frame = the frame base is expressed in).
   Transform fk(const Eigen::Ref<const Eigen::VectorXd>& q) const;
-  /// All frames: frames[0] = base, frames[i] = frame of link i after joint i (i = 1..n),
-  /// frames[n+1] = flange. frames must hold n + 2 entries.
+  /// All frames: frames[0] = base, frames[i] = frame of link i after joint i (i = 1..L),
+  /// frames[L+1] = flange, with L = links().size() (= dof() without couplings). frames must hold
+  /// L + 2 entries.
   void link_frames(const Eigen::Ref<const Eigen::VectorXd>& q, Transform* frames) const;
   /// Geometric Jacobian of the flange origin in the world frame, rows [v; omega], 6 x n (see
-  /// docs/architecture.md): revolute column [z_i x (p_e - p_i); z_i], prismatic [z_i; 0].
+  /// docs/architecture.md): revolute column [z_i x (p_e - p_i); z_i], prismatic [z_i; 0]; with
+  /// couplings, column c is the sum over the links i of coordinate c of m_i times link i's column.
   void jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const;
   /// J̇(q, q̇)·q̇: classical linear acceleration of the flange origin and angular acceleration
   /// at q̈ = 0, world frame, rows [a; alpha].
@@ -233,6 +290,17 @@ class Robot {
  private:
   friend struct detail::RobotAccess;
   void set_reach();  ///< computes reach_center_ and reach_radius_ (robot.cpp, with the proof)
+  void set_couplings(std::vector<Coupling> couplings, std::vector<std::string> names);  ///< checks them
+  /// Link i's joint value at q: q[i], or m q[c] + b when coupled.
+  double link_value(const Eigen::Ref<const Eigen::VectorXd>& q, std::size_t i) const {
+    if (couplings_.empty()) return q[static_cast<Eigen::Index>(i)];
+    const Coupling& k = couplings_[i];
+    return k.multiplier * q[k.coordinate] + k.offset;
+  }
+  Transform fk_coupled(const Eigen::Ref<const Eigen::VectorXd>& q) const;
+  void jacobian_coupled(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const;
+  std::vector<Coupling> couplings_;          // one per link; empty when uncoupled (the identity)
+  std::vector<std::string> coordinate_names_;  // one per coordinate
   std::vector<Link> links_;
   Eigen::VectorXd lower_, upper_;
   Transform base_, tool_;

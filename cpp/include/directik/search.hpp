@@ -74,7 +74,17 @@ class Solver {
  public:
   /// @throws InvalidArgument on invalid options (non-positive tolerance, contraction outside (0, 1),
   ///         expansion < 1, a tree pattern above its joint count limit, ExactCoordinate without the
-  ///         squared error, negative budgets, ...).
+  ///         squared error, negative budgets, ...), and on an objective other than First for a
+  ///         coupled robot with a coordinate that drives several links.
+  /// Coupled robots (docs/search.md, "Coupled joints"). One whose coordinates each drive one link
+  /// (a mimic joint whose master is not on the chain) is searched in link coordinates
+  /// theta = m q + b, an affine change of variable per coordinate with the limits mapped: the
+  /// same problem, so every mode works unchanged and q is mapped back at the end; the steps and
+  /// the resolution are then in link units (|m| times those of q), and Objective::Distance and
+  /// Manipulability are measured in link coordinates. One with a coordinate that drives several
+  /// links (a mimic joint whose master is on the chain) is searched by a value-only Hooke–Jeeves
+  /// search in q over full forward passes, with random restarts (pattern, decision, search_step
+  /// and strategy do not apply to it).
   Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options = SolverOptions());
   /// The same for a Robot held by value: the Solver keeps its own copy.
   Solver(const Robot& robot, const SolverOptions& options = SolverOptions());
@@ -123,6 +133,9 @@ class Solver {
   /// Fills result for a task beyond the robot's reach (Status::OutOfReach) without searching.
   void report_out_of_reach(const detail::SearchRun& run, const Task& task, SolveResult& result) const;
   std::shared_ptr<const Robot> robot_;
+  /// The robot the search runs on: robot_ itself, or for a coupled robot whose coordinates each
+  /// drive one link the same chain in link coordinates theta = m q + b, limits mapped (search.cpp).
+  std::shared_ptr<const Robot> search_robot_;
   SolverOptions options_;
   double c_ = 0.2;
   std::unique_ptr<Impl> impl_;

@@ -11,17 +11,28 @@
 
 namespace directik {
 
-void DynamicsWorkspace::resize(int dof) {
-  if (dof == n && static_cast<int>(X.size()) == dof) return;
+void DynamicsWorkspace::resize(const Robot& robot) {
+  resize(robot.dof(), robot.coupled() ? static_cast<int>(robot.links().size()) : -1);
+}
+
+void DynamicsWorkspace::resize(int dof, int links) {
+  const int L = links < 0 ? dof : links;
+  const int coupled = links < 0 ? 0 : links;  // link-space buffers: coupled robots only
+  if (dof == n && static_cast<int>(X.size()) == L && theta.size() == coupled) return;
   n = dof;
-  X.assign(static_cast<std::size_t>(n), Transform::identity());
-  omega.setZero(3, n);
-  omega_dot.setZero(3, n);
-  acc.setZero(3, n);
-  force.setZero(3, n);
-  moment.setZero(3, n);
-  mass.assign(static_cast<std::size_t>(n), 0.0);
-  inertia_o.assign(static_cast<std::size_t>(n), Matrix3::Zero());
+  X.assign(static_cast<std::size_t>(L), Transform::identity());
+  omega.setZero(3, L);
+  omega_dot.setZero(3, L);
+  acc.setZero(3, L);
+  force.setZero(3, L);
+  moment.setZero(3, L);
+  mass.assign(static_cast<std::size_t>(L), 0.0);
+  inertia_o.assign(static_cast<std::size_t>(L), Matrix3::Zero());
+  theta.setZero(coupled);
+  theta_d.setZero(coupled);
+  theta_dd.setZero(coupled);
+  tau_links.setZero(coupled);
+  M_links.setZero(coupled, coupled);
   tau.setZero(n);
   rhs.setZero(n);
   M.setZero(n, n);
@@ -34,9 +45,13 @@ namespace detail {
 
 void check_dynamics(const Robot& robot, const DynamicsWorkspace& ws) {
   if (!robot.has_inertias()) throw_missing_inertias(robot);
-  if (ws.n != robot.dof() || static_cast<int>(ws.X.size()) != robot.dof()) {
-    throw InvalidArgument("dynamics workspace: expected " + std::to_string(robot.dof()) + " joints, got " +
-                          std::to_string(ws.n));
+  const long L = static_cast<long>(robot.links().size());
+  const long coupled = robot.coupled() ? L : 0;
+  if (ws.n != robot.dof() || static_cast<long>(ws.X.size()) != L || ws.theta.size() != coupled ||
+      ws.M_links.rows() != coupled) {
+    throw InvalidArgument("dynamics workspace: expected " + std::to_string(robot.dof()) + " joints and " +
+                          std::to_string(L) + " links, got " + std::to_string(ws.n) + " and " +
+                          std::to_string(ws.X.size()) + " (build it from the robot: DynamicsWorkspace(robot))");
   }
 }
 
@@ -46,19 +61,19 @@ namespace {
 void joint_transforms(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q) {
   const auto& links = robot.links();
   const auto& forms = detail::link_forms(robot);
-  for (int i = 0; i < ws.n; ++i) {
+  for (int i = 0; i < static_cast<int>(ws.X.size()); ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
     link_transform(ws.X[k], links[k], forms[k], q[i]);
   }
 }
 
-}  // namespace
 
-void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
-          const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau) {
+// The link-space cores: q, qd, qdd, tau and M are per link (theta), X per link.
+void rnea_links(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                const double* qd, const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau) {
   const auto& links = robot.links();
   const auto& inertias = robot.inertias();
-  const int n = ws.n;
+  const int n = static_cast<int>(ws.X.size());
   joint_transforms(robot, ws, q);
 
   // Forward pass (Craig, Introduction to Robotics, eqs. 6.45–6.53, with a general fixed
@@ -111,11 +126,11 @@ void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
   }
 }
 
-void crba(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
-          Eigen::Ref<Eigen::MatrixXd> M) {
+void crba_links(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+                Eigen::Ref<Eigen::MatrixXd> M) {
   const auto& links = robot.links();
   const auto& inertias = robot.inertias();
-  const int n = ws.n;
+  const int n = static_cast<int>(ws.X.size());
   joint_transforms(robot, ws, q);
 
   // Composite bodies, from the tip: mass m, first moment h = m·c and rotational inertia I_o
@@ -180,6 +195,43 @@ void crba(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eige
       const double value = links[static_cast<std::size_t>(j - 1)].type == JointType::Revolute ? N.z() : F.z();
       M(j - 1, i) = value;
       M(i, j - 1) = value;
+    }
+  }
+}
+
+}  // namespace
+
+// Coordinate space. Uncoupled: the link cores as they are. Coupled (theta = A q + b, A constant):
+// theta_dot = A qd, theta_ddot = A qdd, tau_q = A^T tau_theta (virtual work), M_q = A^T M_theta A.
+void rnea(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q, const double* qd,
+          const double* qdd, bool with_gravity, Eigen::Ref<Eigen::VectorXd> tau) {
+  if (!robot.coupled()) {
+    rnea_links(robot, ws, q, qd, qdd, with_gravity, tau);
+    return;
+  }
+  const Eigen::Index n = robot.dof();
+  robot.link_values(q, ws.theta);
+  if (qd) robot.link_rates(Eigen::Map<const Eigen::VectorXd>(qd, n), ws.theta_d);
+  if (qdd) robot.link_rates(Eigen::Map<const Eigen::VectorXd>(qdd, n), ws.theta_dd);
+  rnea_links(robot, ws, ws.theta, qd ? ws.theta_d.data() : nullptr, qdd ? ws.theta_dd.data() : nullptr, with_gravity,
+             ws.tau_links);
+  robot.fold_link_forces(ws.tau_links, tau);
+}
+
+void crba(const Robot& robot, DynamicsWorkspace& ws, const Eigen::Ref<const Eigen::VectorXd>& q,
+          Eigen::Ref<Eigen::MatrixXd> M) {
+  if (!robot.coupled()) {
+    crba_links(robot, ws, q, M);
+    return;
+  }
+  robot.link_values(q, ws.theta);
+  crba_links(robot, ws, ws.theta, ws.M_links);
+  const std::vector<Coupling>& k = RobotAccess::link_couplings(robot);
+  M.setZero();
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    for (std::size_t j = 0; j < k.size(); ++j) {
+      M(k[i].coordinate, k[j].coordinate) += k[i].multiplier * k[j].multiplier *
+                                             ws.M_links(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
     }
   }
 }

@@ -10,6 +10,11 @@
 
 namespace directik {
 
+void RateWorkspace::resize(const Robot& robot) {
+  resize(robot.dof());
+  dyn.resize(robot);
+}
+
 void RateWorkspace::resize(int n) {
   if (dyn.n == n && J.cols() == n && task6.A.cols() == n) return;
   dyn.resize(n);

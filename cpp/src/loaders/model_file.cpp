@@ -13,6 +13,7 @@
 #include "directik/error.hpp"
 #include "loaders/read_file.hpp"
 #include "loaders/utf8.hpp"
+#include "robot/kinematics_kernels.hpp"
 
 namespace directik {
 
@@ -192,11 +193,13 @@ void parse_dh(const json& data, const std::string& source, ModelFile& out) {
   }
 }
 
-// "joint_limits": {"lower": [n], "upper": [n]}, optional.
+std::size_t coordinate_count(const ModelFile& f);
+
+// "joint_limits": {"lower": [n], "upper": [n]}, optional (n: the coordinates).
 void parse_limits(const json& data, const std::string& source, ModelFile& out) {
   const json& limits = optional_key(data, "joint_limits");
   if (limits.is_null()) return;
-  const std::size_t n = out.rows.size();
+  const std::size_t n = coordinate_count(out);
   const std::string where = source + " 'joint_limits'";
   const auto lo = numbers(require(limits, "lower", where), {n}, source + " joint_limits.lower");
   const auto hi = numbers(require(limits, "upper", where), {n}, source + " joint_limits.upper");
@@ -250,11 +253,58 @@ void parse_name(const json& data, const std::string& source, ModelFile& out) {
   }
 }
 
+// ---- couplings (mimic joints) ----
+
+// One "couplings" entry: coordinate (a non-negative integer), multiplier and offset.
+Coupling parse_coupling(const json& entry, const std::string& where) {
+  const json& c = require(entry, "coordinate", where);
+  if (!c.is_number_integer() || c.get<long long>() < 0 || c.get<long long>() > 1000000) {
+    throw InvalidArgument(where + ".coordinate: expected an integer in [0, 1000000], got " + dump(c));
+  }
+  Coupling k;
+  k.coordinate = static_cast<int>(c.get<long long>());
+  if (!optional_key(entry, "multiplier").is_null()) k.multiplier = numbers(entry["multiplier"], {}, where + ".multiplier")[0];
+  if (!optional_key(entry, "offset").is_null()) k.offset = numbers(entry["offset"], {}, where + ".offset")[0];
+  return k;
+}
+
+// "couplings" (one per dh row) and "joint_names" (one per coordinate), optional; read before the
+// limits, whose size is the number of coordinates.
+void parse_couplings(const json& data, const std::string& source, ModelFile& out) {
+  const json& couplings = optional_key(data, "couplings");
+  if (couplings.is_null()) return;
+  const std::size_t n = out.rows.size();
+  if (!couplings.is_array() || couplings.size() != n) {
+    throw InvalidArgument(source + " 'couplings': expected a list of " + std::to_string(n) + " entries (one per dh row), got " +
+                          (couplings.is_array() ? std::to_string(couplings.size()) : couplings.type_name()));
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    out.couplings.push_back(parse_coupling(couplings[i], source + " couplings[" + std::to_string(i) + "]"));
+  }
+  const json& names = optional_key(data, "joint_names");
+  if (names.is_null()) return;
+  if (!names.is_array()) throw InvalidArgument(source + " 'joint_names': expected a list of strings, got " + dump(names));
+  for (const json& v : names) {
+    if (!v.is_string()) throw InvalidArgument(source + " 'joint_names': expected strings, got " + dump(v));
+    out.joint_names.push_back(v.get<std::string>());
+  }
+}
+
+// Number of coordinates: the rows without couplings, else the joint names' or the largest index + 1.
+std::size_t coordinate_count(const ModelFile& f) {
+  if (f.couplings.empty()) return f.rows.size();
+  if (!f.joint_names.empty()) return f.joint_names.size();
+  int count = 0;
+  for (const Coupling& k : f.couplings) count = std::max(count, k.coordinate + 1);
+  return static_cast<std::size_t>(count);
+}
+
 ModelFile parse(const std::string& json_text, const std::string& source) {
   const json data = parse_json(json_text, source);
   ModelFile out;
   parse_convention(data, source, out);
   parse_dh(data, source, out);
+  parse_couplings(data, source, out);
   parse_limits(data, source, out);
   parse_frames(data, source, out);
   parse_inertias(data, source, out);
@@ -287,9 +337,17 @@ Robot ModelFile::robot() const {
   auto rigid = [](const std::optional<Matrix4>& M, const char* what) {
     return M ? Transform::from_matrix(*M, what) : Transform::identity();
   };
-  return detail::robot_from_dh(rows, convention, lower ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
-                       upper ? *upper : Eigen::VectorXd::Constant(n, INFINITY), rigid(base, "base transform"),
-                       rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name);
+  const bool coupled = !couplings.empty();
+  Robot chain = detail::robot_from_dh(
+      rows, convention, lower && !coupled ? *lower : Eigen::VectorXd::Constant(n, -INFINITY),
+      upper && !coupled ? *upper : Eigen::VectorXd::Constant(n, INFINITY), rigid(base, "base transform"),
+      rigid(tool, "tool transform"), gravity ? *gravity : Vector3(0.0, 0.0, -9.81), inertias, name);
+  if (!coupled) return chain;
+  // The DH chain's links and link-frame inertias, on the file's coordinates.
+  const auto k = static_cast<long>(coordinate_count(*this));
+  return Robot(chain.links(), couplings, joint_names, lower ? *lower : Eigen::VectorXd::Constant(k, -INFINITY),
+               upper ? *upper : Eigen::VectorXd::Constant(k, INFINITY), chain.base(), chain.tool(), chain.gravity(),
+               detail::RobotAccess::given_inertias(chain), chain.name());
 }
 
 Robot Robot::from_file(const std::string& path) { return read_model_file(path).robot(); }

@@ -403,17 +403,158 @@ std::pair<std::string, std::string> chain_ends(const Source& src, const LinkMap&
   return {base_link, tip_link};
 }
 
-void refuse_mimic(const XMLElement* j, const std::string& where) {
-  const XMLElement* mimic = j->FirstChildElement("mimic");
-  if (!mimic) return;
-  std::ostringstream msg;
-  msg << where << ": expected independent joints, got a <mimic> joint (it follows joint "
-      << quoted(attr(mimic, "joint")) << " with multiplier " << attr(mimic, "multiplier", "1") << ", offset "
-      << attr(mimic, "offset", "0")
-      << "); coupled joints are not supported: choose a chain without it, or remove <mimic> to make the joint "
-         "independent";
-  throw InvalidArgument(msg.str());
+// ---- <mimic> joints (coupled joints) ----
+
+// A chain joint's <mimic>: it moves by multiplier * q_master + offset.
+struct Mimic {
+  std::string master;       // empty: an independent joint
+  double multiplier = 1.0;  // URDF default
+  double offset = 0.0;      // URDF default
+};
+
+Mimic read_mimic(const XMLElement* j, const std::string& where) {
+  Mimic m;
+  const XMLElement* e = j->FirstChildElement("mimic");
+  if (!e) return m;
+  m.master = attr(e, "joint");
+  if (m.master.empty()) throw InvalidArgument(where + " <mimic>: expected a joint attribute naming the master joint, got none");
+  m.multiplier = numbers(e, "multiplier", 1, where + " mimic multiplier", {1.0})[0];
+  m.offset = numbers(e, "offset", 1, where + " mimic offset", {0.0})[0];
+  if (m.multiplier == 0.0) {
+    throw InvalidArgument(where + " <mimic>: expected a non-zero multiplier, got 0 (the joint would not follow " +
+                          quoted(m.master) + "; make it a fixed joint instead)");
+  }
+  return m;
 }
+
+// The joint's limits: continuous joints and joints without <limit> are unlimited; a missing
+// attribute is 0 (the URDF default).
+std::pair<double, double> joint_limits(const XMLElement* j, const std::string& where) {
+  const XMLElement* limit = j->FirstChildElement("limit");
+  if (attr(j, "type") == "continuous" || !limit) {
+    return {-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  }
+  return {numbers(limit, "lower", 1, where + " limit lower", {0.0})[0],
+          numbers(limit, "upper", 1, where + " limit upper", {0.0})[0]};
+}
+
+// The robot's coordinates from the chain's links and their <mimic> elements: one per independent
+// chain joint, one per master joint (in the chain or not) shared by the joints that mimic it, in
+// the order of their first link. A coordinate's limits: its own joint's (the master's), intersected
+// with each mimic link's limits mapped back through (theta - offset) / multiplier.
+class MimicCoordinates {
+ public:
+  MimicCoordinates(const Source& src, const XMLElement* root, std::vector<std::string>* warnings)
+      : src_(src), root_(root), warnings_(warnings) {}
+
+  // Link i of the chain (its joint element, limits and mimic), in chain order.
+  void add_link(const XMLElement* j, const Mimic& mimic, double lower, double upper) {
+    const std::string name = attr(j, "name");
+    const std::string where = src_.where + " joint " + quoted(name);
+    if (mimic.master.empty()) {
+      couplings_.push_back(Coupling{coordinate(name), 1.0, 0.0});
+      own_limits_[static_cast<std::size_t>(couplings_.back().coordinate)] = true;
+      intersect(couplings_.back().coordinate, lower, upper, where);
+      return;
+    }
+    any_ = true;
+    check_master(mimic, where);
+    const int c = coordinate(mimic.master);
+    couplings_.push_back(Coupling{c, mimic.multiplier, mimic.offset});
+    // + 0.0: no -0 limit ((0 - 0) / -1 is -0).
+    const double a = (lower - mimic.offset) / mimic.multiplier + 0.0, b = (upper - mimic.offset) / mimic.multiplier + 0.0;
+    intersect(c, std::min(a, b), std::max(a, b), where + " (mimic of " + quoted(mimic.master) + ")");
+  }
+
+  bool any() const { return any_; }
+
+  // The coordinates whose joints are not on the chain (outside masters) take their own limits.
+  Robot robot(std::vector<Link> links, Transform tool, std::optional<std::vector<Inertia>> inertias,
+              const std::string& name) {
+    for (std::size_t c = 0; c < names_.size(); ++c) {
+      if (own_limits_[c]) continue;
+      const std::string where = src_.where + " joint " + quoted(names_[c]);
+      const auto [lo, hi] = joint_limits(find_joint(names_[c]), where);
+      intersect(static_cast<int>(c), lo, hi, where + " (master, not in the chain)");
+    }
+    const auto n = static_cast<Eigen::Index>(names_.size());
+    return Robot(std::move(links), couplings_, names_, Eigen::Map<const Eigen::VectorXd>(lower_.data(), n),
+                 Eigen::Map<const Eigen::VectorXd>(upper_.data(), n), Transform::identity(), tool,
+                 Vector3(0.0, 0.0, -9.81), std::move(inertias), name);
+  }
+
+ private:
+  int coordinate(const std::string& joint) {
+    for (std::size_t c = 0; c < names_.size(); ++c) {
+      if (names_[c] == joint) return static_cast<int>(c);
+    }
+    names_.push_back(joint);
+    lower_.push_back(-std::numeric_limits<double>::infinity());
+    upper_.push_back(std::numeric_limits<double>::infinity());
+    own_limits_.push_back(false);
+    return static_cast<int>(names_.size()) - 1;
+  }
+
+  void intersect(int c, double lo, double hi, const std::string& where) {
+    const auto k = static_cast<std::size_t>(c);
+    const bool moved = lower_[k] < upper_[k];
+    lower_[k] = std::max(lower_[k], lo);
+    upper_[k] = std::min(upper_[k], hi);
+    if (moved && lower_[k] == upper_[k] && lo < hi && warnings_) {
+      std::ostringstream msg;
+      msg << where << ": its limits [" << lo << ", " << hi << "] leave coordinate " << quoted(names_[k])
+          << " the single value " << lower_[k]
+          << " (the limits of the joints that share it do not overlap otherwise); it stays a coordinate, held there";
+      warnings_->push_back(msg.str());
+    }
+    if (lower_[k] > upper_[k]) {
+      std::ostringstream msg;
+      msg << where << ": expected limits that overlap those of the other joints on coordinate " << quoted(names_[k])
+          << ", got an empty range [" << lower_[k] << ", " << upper_[k] << "] after intersecting [" << lo << ", " << hi
+          << "]";
+      throw InvalidArgument(msg.str());
+    }
+  }
+
+  const XMLElement* find_joint(const std::string& name) const {
+    for (const XMLElement* j = root_->FirstChildElement("joint"); j; j = j->NextSiblingElement("joint")) {
+      if (attr(j, "name") == name) return j;
+    }
+    return nullptr;
+  }
+
+  // The master exists, moves, and is no mimic joint itself.
+  void check_master(const Mimic& mimic, const std::string& where) const {
+    const XMLElement* m = find_joint(mimic.master);
+    if (!m) {
+      throw InvalidArgument(where + " <mimic>: expected a master joint named " + quoted(mimic.master) +
+                            " in the file, got no joint of that name");
+    }
+    if (!is_moving_type(attr(m, "type"))) {
+      throw InvalidArgument(where + " <mimic>: expected master joint " + quoted(mimic.master) +
+                            " of type revolute, continuous or prismatic, got " + quoted(attr(m, "type")));
+    }
+    if (const XMLElement* e = m->FirstChildElement("mimic")) {
+      throw InvalidArgument(where + " <mimic>: expected a master joint that is independent, got " +
+                            quoted(mimic.master) + ", itself a mimic of " + quoted(attr(e, "joint")) +
+                            " (chained mimic joints are not supported: make the joint mimic " +
+                            quoted(attr(e, "joint")) + " directly)");
+    }
+  }
+
+  static bool is_moving_type(const std::string& kind) {
+    return kind == "revolute" || kind == "continuous" || kind == "prismatic";
+  }
+
+  const Source& src_;
+  const XMLElement* root_;
+  std::vector<std::string>* warnings_;
+  std::vector<Coupling> couplings_;
+  std::vector<std::string> names_;
+  std::vector<double> lower_, upper_;
+  std::vector<bool> own_limits_;  // a chain joint of that name set them (else: an outside master)
+  bool any_ = false;
+};
 
 // The joint axis, unit length (URDF default x).
 Vector3 joint_axis(const XMLElement* j, const std::string& where) {
@@ -450,8 +591,8 @@ bool is_moving(const std::string& kind) {
 // transforms), their limits, and the bodies they move (link inertials merged), with warnings.
 class ChainBuilder {
  public:
-  ChainBuilder(const Source& src, const LinkMap& links, std::vector<std::string>* warnings)
-      : src_(src), links_(links), warnings_(warnings) {}
+  ChainBuilder(const Source& src, const XMLElement* root, const LinkMap& links, std::vector<std::string>* warnings)
+      : src_(src), links_(links), warnings_(warnings), mimics_(src, root, warnings) {}
 
   void add_joint(const XMLElement* j) {
     const std::string kind = attr(j, "type");
@@ -474,6 +615,7 @@ class ChainBuilder {
                             quoted(tip_link) + ", got 0");
     }
     auto inertias = body_inertias();
+    if (mimics_.any()) return mimics_.robot(std::move(links_out_), T_acc_, std::move(inertias), name);
     const long n = static_cast<long>(links_out_.size());
     return Robot(std::move(links_out_), Eigen::Map<const Eigen::VectorXd>(lower_.data(), n),
                  Eigen::Map<const Eigen::VectorXd>(upper_.data(), n), Transform::identity(), T_acc_,
@@ -482,11 +624,12 @@ class ChainBuilder {
 
  private:
   void add_moving(const XMLElement* j, const std::string& kind, const std::string& where, const Transform& T_origin) {
-    refuse_mimic(j, where);
+    const Mimic mimic = read_mimic(j, where);
     const Transform R_axis = z_to_axis(joint_axis(j, where));
     links_out_.push_back(Link{T_acc_ * T_origin * R_axis,
                               kind == "prismatic" ? JointType::Prismatic : JointType::Revolute, attr(j, "name")});
     add_limits(j->FirstChildElement("limit"), kind == "continuous", where);
+    mimics_.add_link(j, mimic, lower_.back(), upper_.back());
     T_acc_ = R_axis.inverse();
     bodies_.emplace_back();
     body_links_.emplace_back();
@@ -547,6 +690,7 @@ class ChainBuilder {
   std::vector<std::string> body_links_;  // URDF links merged into each body, for messages
   Transform T_acc_;                      // current moving frame (or base) _T_ current URDF link frame
   bool any_inertial_ = false;
+  MimicCoordinates mimics_;              // the coordinates, when a chain joint is a <mimic> joint
 };
 
 Robot load_chain(const std::string& path_or_xml, const std::string& base_link, const std::string& tip_link,
@@ -560,7 +704,7 @@ Robot load_chain(const std::string& path_or_xml, const std::string& base_link, c
   }
   const LinkMap joint_to_child = collect_parent_joints(src, root, links);
   const auto [base, tip] = chain_ends(src, links, joint_to_child, base_link, tip_link);
-  ChainBuilder chain(src, links, warnings);
+  ChainBuilder chain(src, root, links, warnings);
   for (const XMLElement* j : chain_joints(src, joint_to_child, base, tip)) chain.add_joint(j);
   return chain.robot(base, tip, attr(root, "name", "robot"));
 }

@@ -10,6 +10,7 @@ namespace directik {
 // each fixed transform (detail::link_forms) where there is one.
 
 Transform Robot::fk(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  if (coupled()) return fk_coupled(q);
   const Robot& robot = *this;
   const auto& links = robot.links();
   const auto& forms = detail::link_forms(robot);
@@ -33,12 +34,16 @@ void Robot::link_frames(const Eigen::Ref<const Eigen::VectorXd>& q, Transform* f
   frames[0] = robot.base();
   for (std::size_t i = 0; i < links.size(); ++i) {
     frames[i + 1] = frames[i];
-    detail::apply_link(frames[i + 1], links[i], forms[i], q[static_cast<Eigen::Index>(i)]);
+    detail::apply_link(frames[i + 1], links[i], forms[i], link_value(q, i));
   }
   frames[links.size() + 1] = frames[links.size()] * robot.tool();
 }
 
 void Robot::jacobian(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const {
+  if (coupled()) {
+    jacobian_coupled(q, J);
+    return;
+  }
   const Robot& robot = *this;
   const auto& links = robot.links();
   // First pass stores joint origins in the top rows and axes in the bottom rows; once the
@@ -82,7 +87,9 @@ Vector6 Robot::jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q,
     const Vector3 r = T.R * links[i].fixed.p;
     move_origin(r);
     T = T * links[i].fixed;
-    const double qi = q[static_cast<Eigen::Index>(i)], qdi = qd[static_cast<Eigen::Index>(i)];
+    // Coupled links: theta_i = m q_c + b, theta_dot_i = m qd_c (and theta_ddot_i = 0 at qdd = 0).
+    const double qi = link_value(q, i);
+    const double qdi = coupled() ? couplings_[i].multiplier * qd[couplings_[i].coordinate] : qd[static_cast<Eigen::Index>(i)];
     detail::apply_joint_motion(T, links[i].type, qi);
     const Vector3 z = T.R.col(2);
     if (links[i].type == JointType::Revolute) {
@@ -98,6 +105,35 @@ Vector6 Robot::jdot_qd(const Eigen::Ref<const Eigen::VectorXd>& q,
   Vector6 out;
   out << a, alpha;
   return out;
+}
+
+// Coupled robots (mimic joints): the link walk at theta = A q + b. Kept apart from the uncoupled
+// paths above, which stay as they were.
+Transform Robot::fk_coupled(const Eigen::Ref<const Eigen::VectorXd>& q) const {
+  const auto& forms = detail::link_forms(*this);
+  Transform T = base_;
+  for (std::size_t i = 0; i < links_.size(); ++i) detail::apply_link(T, links_[i], forms[i], link_value(q, i));
+  return T * tool_;
+}
+
+// Column c = sum over the links i of coordinate c of m_i * (link i's geometric column): two walks
+// (the flange origin first), no scratch storage.
+void Robot::jacobian_coupled(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Matrix6Xd> J) const {
+  const auto& forms = detail::link_forms(*this);
+  const Vector3 p_e = fk_coupled(q).p;
+  J.setZero();
+  Transform T = base_;
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    detail::apply_link(T, links_[i], forms[i], link_value(q, i));
+    const Coupling& k = couplings_[i];
+    const Vector3 z = T.R.col(2);
+    if (links_[i].type == JointType::Revolute) {
+      J.block<3, 1>(0, k.coordinate) += k.multiplier * z.cross(p_e - T.p);
+      J.block<3, 1>(3, k.coordinate) += k.multiplier * z;
+    } else {
+      J.block<3, 1>(0, k.coordinate) += k.multiplier * z;
+    }
+  }
 }
 
 double rotation_angle_between(const Matrix3& Ra, const Matrix3& Rb) {

@@ -16,6 +16,8 @@ namespace detail {
 
 struct RobotAccess {
   static const std::vector<LinkForm>& link_forms(const Robot& robot) { return robot.forms_; }
+  /// One coupling per link of a coupled robot; empty for an uncoupled one (no copy, unlike couplings()).
+  static const std::vector<Coupling>& link_couplings(const Robot& robot) { return robot.couplings_; }
   /// True when the base / tool transform is exactly the identity (FK skips the product).
   static bool base_is_identity(const Robot& robot) { return robot.base_identity_; }
   static bool tool_is_identity(const Robot& robot) { return robot.tool_identity_; }

@@ -52,6 +52,25 @@ detail::LinkForm link_form(const Transform& T) {
   return f;
 }
 
+/// Each coordinate's limits: lower in [-inf, finite], upper in [finite, +inf], lower <= upper.
+void check_limits(const Eigen::VectorXd& lower_, const Eigen::VectorXd& upper_) {
+  for (long i = 0; i < lower_.size(); ++i) {
+    if (std::isnan(lower_[i]) || std::isnan(upper_[i]) || lower_[i] == std::numeric_limits<double>::infinity() ||
+        upper_[i] == -std::numeric_limits<double>::infinity()) {
+      std::ostringstream msg;
+      msg << "joint " << i + 1 << " limits: expected lower in [-inf, finite] and upper in [finite, +inf], got ["
+          << lower_[i] << ", " << upper_[i] << "]";
+      throw InvalidArgument(msg.str());
+    }
+    if (lower_[i] > upper_[i]) {
+      std::ostringstream msg;
+      msg << "joint " << i + 1 << " limits: expected lower <= upper, got lower = " << lower_[i]
+          << " > upper = " << upper_[i];
+      throw InvalidArgument(msg.str());
+    }
+  }
+}
+
 }  // namespace
 
 namespace detail {
@@ -112,6 +131,12 @@ Robot::~Robot() = default;
 
 Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base,
              Transform tool, Vector3 gravity, std::optional<std::vector<Inertia>> inertias, std::string name)
+    : Robot(std::move(links), {}, {}, std::move(lower), std::move(upper), base, tool, gravity, std::move(inertias),
+            std::move(name)) {}
+
+Robot::Robot(std::vector<Link> links, std::vector<Coupling> couplings, std::vector<std::string> coordinate_names,
+             Eigen::VectorXd lower, Eigen::VectorXd upper, Transform base, Transform tool, Vector3 gravity,
+             std::optional<std::vector<Inertia>> inertias, std::string name)
     : links_(std::move(links)),
       lower_(std::move(lower)),
       upper_(std::move(upper)),
@@ -124,26 +149,16 @@ Robot::Robot(std::vector<Link> links, Eigen::VectorXd lower, Eigen::VectorXd upp
   if (n == 0) {
     throw InvalidArgument("chain: expected at least 1 joint, got 0");
   }
-  detail::check_size("lower limits", n, lower_.size());
-  detail::check_size("upper limits", n, upper_.size());
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    if (links_[i].joint_name.empty()) links_[i].joint_name = "q" + std::to_string(i + 1);
+  }
+  set_couplings(std::move(couplings), std::move(coordinate_names));
+  const long nq = static_cast<long>(coordinate_names_.size());
+  detail::check_size("lower limits", nq, lower_.size());
+  detail::check_size("upper limits", nq, upper_.size());
+  check_limits(lower_, upper_);
   for (long i = 0; i < n; ++i) {
-    if (std::isnan(lower_[i]) || std::isnan(upper_[i]) || lower_[i] == std::numeric_limits<double>::infinity() ||
-        upper_[i] == -std::numeric_limits<double>::infinity()) {
-      std::ostringstream msg;
-      msg << "joint " << i + 1 << " limits: expected lower in [-inf, finite] and upper in [finite, +inf], got ["
-          << lower_[i] << ", " << upper_[i] << "]";
-      throw InvalidArgument(msg.str());
-    }
-    if (lower_[i] > upper_[i]) {
-      std::ostringstream msg;
-      msg << "joint " << i + 1 << " limits: expected lower <= upper, got lower = " << lower_[i]
-          << " > upper = " << upper_[i];
-      throw InvalidArgument(msg.str());
-    }
     links_[i].fixed = rigid(links_[i].fixed, ("fixed transform of link " + std::to_string(i + 1)).c_str());
-    if (links_[i].joint_name.empty()) {
-      links_[i].joint_name = "q" + std::to_string(i + 1);
-    }
   }
   base_ = rigid(base_, "base transform");
   tool_ = rigid(tool_, "tool transform");
@@ -182,8 +197,13 @@ void Robot::set_reach() {
   double radius = tool_.p.norm();
   for (std::size_t i = 0; i < links_.size(); ++i) {
     if (i > 0) radius += links_[i].fixed.p.norm();
-    if (links_[i].type == JointType::Prismatic) {
+    if (links_[i].type != JointType::Prismatic) continue;
+    if (couplings_.empty()) {
       radius += std::max(std::abs(lower_[static_cast<long>(i)]), std::abs(upper_[static_cast<long>(i)]));
+    } else {  // the link's travel m q + b over the coordinate's limits (inf where q is unlimited)
+      const Coupling& k = couplings_[i];
+      const double lo = k.multiplier * lower_[k.coordinate] + k.offset, hi = k.multiplier * upper_[k.coordinate] + k.offset;
+      radius += std::max(std::abs(lo), std::abs(hi));
     }
   }
   reach_radius_ = radius;
@@ -195,15 +215,26 @@ const std::vector<Inertia>& Robot::inertias() const {
 }
 
 bool Robot::is_continuous(int i) const {
-  return links_[static_cast<std::size_t>(i)].type == JointType::Revolute && !std::isfinite(lower_[i]) &&
-         !std::isfinite(upper_[i]);
+  if (coordinate_type(i) != JointType::Revolute || std::isfinite(lower_[i]) || std::isfinite(upper_[i])) return false;
+  for (const Coupling& k : couplings_) {
+    if (k.coordinate == i && k.multiplier != std::round(k.multiplier)) return false;
+  }
+  return true;
+}
+
+JointType Robot::coordinate_type(int i) const {
+  if (couplings_.empty()) return links_[static_cast<std::size_t>(i)].type;
+  for (std::size_t k = 0; k < links_.size(); ++k) {
+    if (couplings_[k].coordinate == i) return links_[k].type;
+  }
+  return JointType::Revolute;  // unreachable: set_couplings requires a link per coordinate
 }
 
 std::pair<double, double> Robot::sample_interval(int i) const {
   const double lo = lower_[i], hi = upper_[i];
   if (std::isfinite(lo) && std::isfinite(hi)) return {lo, hi};
   // Unlimited sides: one turn for a revolute joint, one metre for a prismatic one.
-  const double span = links_[static_cast<std::size_t>(i)].type == JointType::Revolute ? 2.0 * M_PI : 1.0;
+  const double span = coordinate_type(i) == JointType::Revolute ? 2.0 * M_PI : 1.0;
   if (std::isfinite(lo)) return {lo, lo + span};
   if (std::isfinite(hi)) return {hi - span, hi};
   return {-0.5 * span, 0.5 * span};
@@ -229,6 +260,114 @@ bool Robot::within_limits(const Eigen::Ref<const Eigen::VectorXd>& q, double tol
     if (q[i] < lower_[i] - tol || q[i] > upper_[i] + tol) return false;
   }
   return true;
+}
+
+// ---- couplings (mimic joints) ----
+
+namespace {
+[[noreturn]] void coupling_error(std::size_t link, const Link& l, const std::string& what) {
+  throw InvalidArgument("coupling of link " + std::to_string(link + 1) + " (joint '" + l.joint_name + "'): " + what);
+}
+}  // namespace
+
+namespace {
+
+/// The number of coordinates: the names given, else the largest index + 1.
+int coordinate_count(const std::vector<Coupling>& couplings, const std::vector<std::string>& names) {
+  int count = 0;
+  for (const Coupling& k : couplings) count = std::max(count, k.coordinate + 1);
+  return names.empty() ? count : static_cast<int>(names.size());
+}
+
+/// Checks each link's coupling; returns the first link of each coordinate (throws for none).
+std::vector<int> check_couplings(const std::vector<Link>& links, const std::vector<Coupling>& couplings, int count) {
+  std::vector<int> first(static_cast<std::size_t>(count), -1);
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    const Coupling& k = couplings[i];
+    if (k.coordinate < 0 || k.coordinate >= count) {
+      coupling_error(i, links[i], "expected a coordinate index in [0, " + std::to_string(count) + "), got " +
+                                      std::to_string(k.coordinate));
+    }
+    if (!std::isfinite(k.multiplier) || k.multiplier == 0.0) {
+      coupling_error(i, links[i], "expected a finite non-zero multiplier, got " + detail::format_number(k.multiplier));
+    }
+    if (!std::isfinite(k.offset)) coupling_error(i, links[i], "expected a finite offset, got " + detail::format_number(k.offset));
+    int& f = first[static_cast<std::size_t>(k.coordinate)];
+    if (f < 0) {
+      f = static_cast<int>(i);
+    } else if (links[static_cast<std::size_t>(f)].type != links[i].type) {
+      coupling_error(i, links[i], "expected the joint type of link " + std::to_string(f + 1) +
+                                      " (same coordinate), got a revolute and a prismatic joint on one coordinate");
+    }
+  }
+  for (int c = 0; c < count; ++c) {
+    if (first[static_cast<std::size_t>(c)] < 0) {
+      throw InvalidArgument("couplings: expected every coordinate to drive a link, got none for coordinate " +
+                            std::to_string(c + 1) + " of " + std::to_string(count));
+    }
+  }
+  return first;
+}
+
+bool is_identity(const std::vector<Coupling>& couplings) {
+  for (std::size_t i = 0; i < couplings.size(); ++i) {
+    const Coupling& k = couplings[i];
+    if (k.coordinate != static_cast<int>(i) || k.multiplier != 1.0 || k.offset != 0.0) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+void Robot::set_couplings(std::vector<Coupling> couplings, std::vector<std::string> names) {
+  std::vector<std::string> link_names;
+  for (const Link& l : links_) link_names.push_back(l.joint_name);
+  if (couplings.empty()) {
+    if (!names.empty() && names != link_names) {
+      throw InvalidArgument("coordinate names: expected none (or the links' joint names) without couplings, got " +
+                            std::to_string(names.size()) + " other names");
+    }
+    coordinate_names_ = std::move(link_names);
+    return;
+  }
+  detail::check_size("couplings", static_cast<long>(links_.size()), static_cast<long>(couplings.size()));
+  const int count = coordinate_count(couplings, names);
+  const std::vector<int> first = check_couplings(links_, couplings, count);
+  if (names.empty()) {
+    for (const int f : first) names.push_back(links_[static_cast<std::size_t>(f)].joint_name);
+  }
+  coordinate_names_ = std::move(names);
+  const bool identity = static_cast<std::size_t>(count) == links_.size() && is_identity(couplings);
+  if (!(identity && coordinate_names_ == link_names)) couplings_ = std::move(couplings);  // else uncoupled, bit for bit
+}
+
+std::vector<Coupling> Robot::couplings() const {
+  if (!couplings_.empty()) return couplings_;
+  std::vector<Coupling> out(links_.size());
+  for (std::size_t i = 0; i < out.size(); ++i) out[i].coordinate = static_cast<int>(i);
+  return out;
+}
+
+void Robot::link_values(const Eigen::Ref<const Eigen::VectorXd>& q, Eigen::Ref<Eigen::VectorXd> theta) const {
+  for (std::size_t i = 0; i < links_.size(); ++i) theta[static_cast<Eigen::Index>(i)] = link_value(q, i);
+}
+
+void Robot::link_rates(const Eigen::Ref<const Eigen::VectorXd>& qd, Eigen::Ref<Eigen::VectorXd> theta_d) const {
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    theta_d[static_cast<Eigen::Index>(i)] =
+        couplings_.empty() ? qd[static_cast<Eigen::Index>(i)] : couplings_[i].multiplier * qd[couplings_[i].coordinate];
+  }
+}
+
+void Robot::fold_link_forces(const Eigen::Ref<const Eigen::VectorXd>& f_theta, Eigen::Ref<Eigen::VectorXd> f_q) const {
+  if (couplings_.empty()) {
+    f_q = f_theta;
+    return;
+  }
+  f_q.setZero();
+  for (std::size_t i = 0; i < links_.size(); ++i) {
+    f_q[couplings_[i].coordinate] += couplings_[i].multiplier * f_theta[static_cast<Eigen::Index>(i)];
+  }
 }
 
 }  // namespace directik

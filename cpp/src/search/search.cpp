@@ -9,12 +9,14 @@
 #include <string>
 #include <vector>
 
+#include "search/coupled_search.hpp"
 #include "search/exploration.hpp"
 #include "search/objective_refinement.hpp"
 #include "search/search_run.hpp"
 #include "search/search_workspace.hpp"
 #include "robot/checks.hpp"
 #include "search/start_strategy.hpp"
+#include "robot/kinematics_kernels.hpp"
 #include "directik/error.hpp"
 
 namespace directik {
@@ -95,6 +97,39 @@ double characteristic_length(const Robot& robot) {
   return length > 1e-6 ? length : 1.0;
 }
 
+/// The robot the search runs on (see Solver::search_robot_): robot itself when uncoupled or when
+/// a coordinate drives several links (coupled_search), else the chain in link coordinates.
+std::shared_ptr<const Robot> search_robot(const std::shared_ptr<const Robot>& robot) {
+  if (!robot->coupled()) return robot;
+  const std::vector<Coupling> k = robot->couplings();
+  const std::size_t L = robot->links().size();
+  if (static_cast<std::size_t>(robot->dof()) != L) return robot;
+  Eigen::VectorXd lower(static_cast<Eigen::Index>(L)), upper(static_cast<Eigen::Index>(L));
+  for (std::size_t i = 0; i < L; ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    const double a = k[i].multiplier * robot->lower()[k[i].coordinate] + k[i].offset;
+    const double b = k[i].multiplier * robot->upper()[k[i].coordinate] + k[i].offset;
+    lower[e] = std::min(a, b);
+    upper[e] = std::max(a, b);
+  }
+  return std::make_shared<const Robot>(robot->links(), lower, upper, robot->base(), robot->tool(), robot->gravity(),
+                                       detail::RobotAccess::given_inertias(*robot), robot->name());
+}
+
+/// q from the link values theta of a robot whose coordinates each drive one link (search_robot),
+/// clamped into the limits against the round-off of (theta - b) / m; steps likewise, in q units.
+void coordinates_from_links(const Robot& robot, const Eigen::VectorXd& theta, const Eigen::VectorXd& theta_step,
+                            Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> step) {
+  const std::vector<Coupling>& k = detail::RobotAccess::link_couplings(robot);
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    const int c = k[i].coordinate;
+    const double v = (theta[e] - k[i].offset) / k[i].multiplier;
+    q[c] = std::min(std::max(v, robot.lower()[c]), robot.upper()[c]);
+    step[c] = theta_step[e] / std::abs(k[i].multiplier);
+  }
+}
+
 }  // namespace
 
 /// The workspace and the parts of the search, allocated once by the Solver's constructor.
@@ -108,7 +143,8 @@ struct Solver::Impl {
         history(static_cast<std::size_t>(o.stall_iterations), 0.0),
         length(characteristic_length(robot)),
         starts(o, robot.dof()),
-        refinement(robot, o) {}
+        refinement(robot, o),
+        seed_links(robot.dof()) {}
 
   detail::SearchWorkspace ws;
   Eigen::VectorXd q, best_q, best_step, mid;
@@ -117,16 +153,22 @@ struct Solver::Impl {
   std::mt19937_64 rng;
   detail::StartStrategy starts;
   detail::ObjectiveRefinement refinement;
+  Eigen::VectorXd seed_links;  ///< the seed in the search robot's coordinates (coupled robots)
 };
 
 Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
     : robot_(std::move(robot)), options_(options) {
   const int n = checked_robot(robot_).dof();
+  search_robot_ = search_robot(robot_);
+  if (robot_->coupled() && search_robot_ == robot_ && options_.objective != Objective::First) {
+    throw InvalidArgument("objective: expected First for a robot with a coordinate that drives several links (its "
+                          "value-only search has no objective refinement), got another objective");
+  }
   check_tolerance_and_steps(options_);
   check_progress_and_budget(options_);
   check_starts_and_objective(options_, n);
   check_pattern(options_, n);
-  impl_ = std::make_unique<Impl>(*robot_, options_);
+  impl_ = std::make_unique<Impl>(*search_robot_, options_);
   c_ = options_.orientation_scale > 0 ? options_.orientation_scale : auto_c_factor * impl_->length;
 }
 
@@ -134,7 +176,11 @@ Solver::Solver(const Robot& robot, const SolverOptions& options)
     : Solver(std::make_shared<const Robot>(robot), options) {}
 
 Solver::Solver(const Solver& other)
-    : robot_(other.robot_), options_(other.options_), c_(other.c_), impl_(std::make_unique<Impl>(*other.impl_)) {}
+    : robot_(other.robot_),
+      search_robot_(other.search_robot_),
+      options_(other.options_),
+      c_(other.c_),
+      impl_(std::make_unique<Impl>(*other.impl_)) {}
 Solver::Solver(Solver&& other) noexcept = default;
 Solver& Solver::operator=(const Solver& other) {
   if (this != &other) *this = Solver(other);
@@ -201,14 +247,15 @@ bool out_of_reach(const Robot& robot, const Task& task, double tolerance) {
 
 void Solver::report_out_of_reach(const detail::SearchRun& run, const Task& task, SolveResult& result) const {
   const Impl& im = *impl_;
-  const PoseError pe = task.errors(robot_->fk(im.q));
+  const PoseError pe = task.errors(search_robot_->fk(im.q));
   result.q = im.q;  // the seed, continuous joints wrapped: no search ran
+  if (search_robot_ != robot_) coordinates_from_links(*robot_, im.q, im.q, result.q, result.step);
   result.step.setZero();
   result.status = Status::OutOfReach;
   result.success = false;
   result.position_error = pe.position;
   result.orientation_error = pe.orientation;
-  result.error = detail::point_error(run.error_target, robot_->fk(im.q)).error;
+  result.error = detail::point_error(run.error_target, search_robot_->fk(im.q)).error;
   result.iterations = 0;
   result.evaluations = 0;
   result.link_products = 0;
@@ -227,29 +274,38 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
     std::atomic<bool>& flag;
     ~Release() { flag.store(false, std::memory_order_release); }
   } release{busy_.value};
-  const Robot& robot = *robot_;
   Impl& im = *impl_;
-  check_solve_arguments(robot, options_, c_, task, seed, result);
+  check_solve_arguments(*robot_, options_, c_, task, seed, result);
+  const Robot& robot = *search_robot_;  // robot_ itself unless it is coupled
+  const bool coupled = search_robot_ != robot_;  // searched in link coordinates
+  const bool value_only = robot_->coupled() && !coupled;  // a coordinate drives several links
+  if (coupled) robot_->link_values(seed, im.seed_links);
+  const Eigen::Ref<const Eigen::VectorXd> search_seed = coupled ? Eigen::Ref<const Eigen::VectorXd>(im.seed_links) : seed;
 
   detail::SearchRun run(robot, options_, c_, im.length, control, task, im.ws, im.q, im.history);
   im.ws.reset_counters();
   im.rng.seed(options_.rng_seed);
-  for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, seed[i]);
+  for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, search_seed[i]);
   if (out_of_reach(robot, task, options_.tolerance)) {
     report_out_of_reach(run, task, result);
     return;
   }
-  const detail::StartsOutcome starts = im.starts.run(run, im.rng, im.best_q, im.best_step);
+  const detail::StartsOutcome starts = value_only ? detail::coupled_search(run, im.rng, im.best_q, im.best_step)
+                                                  : im.starts.run(run, im.rng, im.best_q, im.best_step);
 
   result.objective_value = std::numeric_limits<double>::quiet_NaN();
   if (starts.best_status == Status::Converged && options_.objective != Objective::First) {
-    im.refinement.refine(run, seed, im.best_q, im.rng);
-    result.objective_value = im.refinement.value(im.refinement.cost(robot, im.best_q, seed));
+    im.refinement.refine(run, search_seed, im.best_q, im.rng);
+    result.objective_value = im.refinement.value(im.refinement.cost(robot, im.best_q, search_seed));
   }
   // Converged was decided by the same per-component test (SearchRun::converged), on this q.
   const PoseError pe = task.errors(robot.fk(im.best_q));
-  result.q = im.best_q;
-  result.step = im.best_step;
+  if (coupled) {
+    coordinates_from_links(*robot_, im.best_q, im.best_step, result.q, result.step);
+  } else {
+    result.q = im.best_q;
+    result.step = im.best_step;
+  }
   result.status = starts.status;
   result.success = result.status == Status::Converged;
   result.position_error = pe.position;
