@@ -244,7 +244,8 @@ def _pickle_seeds():
     panda = directik.Robot.from_urdf(str(DATA / "urdf" / "panda.urdf"), "panda_link0", "panda_link8")
     T = puma.fk(np.full(6, 0.3))
     result = directik.solve(puma, T, max_evaluations=5000)
-    seeds = [puma, panda, directik.SolverOptions(), result, puma.links[0], directik.Task.pose(T),
+    fingers = directik.Robot.from_urdf(str(DATA / "urdf" / "panda.urdf"), "panda_link0", "panda_rightfinger")  # coupled
+    seeds = [puma, panda, fingers, directik.SolverOptions(), result, puma.links[0], directik.Task.pose(T),
              directik.Task.position(T[:3, 3]), directik.Task.pointing(T[:3, 3], T[:3, 2]),
              directik.Task.pose(T, np.array([0, 0, 0, 0, 0, 0.5]))]
     if panda.inertias:

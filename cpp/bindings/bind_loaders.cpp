@@ -55,9 +55,13 @@ void bind_loaders(py::module_& m) {
       "The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself). base_link "
       "defaults to the root link, tip_link to the one leaf below the base (an error lists the roots and "
       "leaves when that is ambiguous).\n\n"
-      "Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.\n\n"
+      "<mimic> joints couple: a mimic joint moves by multiplier * q_master + offset, and the master is the "
+      "robot's coordinate (on the chain or not; see Robot::from_urdf).\n\n"
+      "Warns (ModelWarning) for joints with lower == upper, coupled coordinates held at one value by their "
+      "joints' limits, and link inertias unusable for dynamics.\n\n"
       "Raises\n------\nInvalidArgumentError\n    Malformed or unsafe XML (entity declarations, external DTD), "
-      "xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.");
+      "xacro input, a missing link, no serial chain, an unsupported joint, a <mimic> joint whose master is "
+      "missing, itself a mimic or followed with multiplier 0, a malformed number.");
   robot_class.def_static(
       "from_file",
       [](const std::string& path) {

@@ -99,7 +99,7 @@ namespace shape {
   }
 DIRECTIK_SHAPE(Pose, "[4, 4]");
 DIRECTIK_SHAPE(PoseOrPoses, "[4, 4] or [N, 4, 4]");
-DIRECTIK_SHAPE(Frames, "[n + 2, 4, 4]");
+DIRECTIK_SHAPE(Frames, "[len(links) + 2, 4, 4]");
 DIRECTIK_SHAPE(Rotation, "[3, 3]");
 DIRECTIK_SHAPE(Joints, "[n]");
 DIRECTIK_SHAPE(JointMatrix, "[n, n]");

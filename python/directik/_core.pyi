@@ -161,10 +161,10 @@ class Robot:
         InvalidArgumentError
             Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.
         """
-    def __getstate__(self) -> tuple[int, tuple, dict]:
+    def __getstate__(self) -> tuple[int, tuple, dict, typing.Any]:
         ...
     @typing.overload
-    def __init__(self, links: collections.abc.Sequence[Link], lower: typing.Any = None, upper: typing.Any = None, base: typing.Any = None, tool: typing.Any = None, gravity: typing.Any = None, inertias: collections.abc.Sequence[Inertia] | None = None, name: str = 'robot') -> None:
+    def __init__(self, links: collections.abc.Sequence[Link], lower: typing.Any = None, upper: typing.Any = None, base: typing.Any = None, tool: typing.Any = None, gravity: typing.Any = None, inertias: collections.abc.Sequence[Inertia] | None = None, name: str = 'robot', couplings: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]] | None = None, joint_names: collections.abc.Sequence[str] | None = None) -> None:
         """
         Parameters
         ----------
@@ -179,11 +179,18 @@ class Robot:
         inertias : list[Inertia] or None
             One per link, in the link frames.
         name : str
+        couplings : list[tuple[int, float, float]] or None
+            Coupled (mimic) joints: per link, (coordinate, multiplier, offset):
+            link i moves by multiplier * q[coordinate] + offset. None: each link its own coordinate.
+        joint_names : list[str] or None
+            With couplings: one name per coordinate (default: the joint name of its first link).
+            lower and upper are then per coordinate.
         
         Raises
         ------
         InvalidArgumentError
-            Empty chain, size mismatch, NaN, lower > upper, non-rigid transform.
+            Empty chain, size mismatch, NaN, lower > upper, non-rigid transform, a coupling
+            with a zero or non-finite multiplier, a coordinate out of range or driving no link.
         
         Warns
         -----
@@ -315,13 +322,13 @@ class Robot:
         """
     def link_frames(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n + 2, 4, 4]"]:
         """
-        All frames in the world frame.
+        All frames in the world frame, one per link.
         
         Returns
         -------
-        (n + 2, 4, 4) array
-            [0] the base frame, [i] the frame of link i after joint i (z = joint axis i; for modified DH
-            this is Craig's frame i), [n + 1] the flange.
+        (L + 2, 4, 4) array
+            L = len(robot.links) (= n unless joints are coupled). [0] the base frame, [i] the frame of link i
+            after joint i (z = joint axis i; for modified DH this is Craig's frame i), [L + 1] the flange.
         """
     def mass_matrix(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n, n]"]:
         """
@@ -376,9 +383,20 @@ class Robot:
         (4, 4) world_T_frame0.
         """
     @property
+    def coupled(self) -> bool:
+        """
+        True when some link follows a coupled (mimic) joint.
+        """
+    @property
+    def couplings(self) -> list[tuple[int, float, float]]:
+        """
+        Per link, (coordinate, multiplier, offset): link i moves by multiplier * q[coordinate] + offset
+        ((i, 1.0, 0.0) for every link of a robot without coupled (mimic) joints).
+        """
+    @property
     def dof(self) -> int:
         """
-        Number of joints n.
+        Number of independent coordinates n (the size of q); len(links) unless joints are coupled.
         """
     @property
     def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"]:
@@ -403,12 +421,12 @@ class Robot:
     @property
     def joint_names(self) -> list[str]:
         """
-        Joint name per joint.
+        Name per coordinate (n entries): the joint's name; a mimic joint's master's for a coupled coordinate.
         """
     @property
     def joint_types(self) -> list[JointType]:
         """
-        Joint type per joint.
+        Joint type per coordinate (n entries).
         """
     @property
     def links(self) -> list[Link]:
@@ -470,6 +488,11 @@ class ModelFile:
         DH convention of the rows.
         """
     @property
+    def couplings(self) -> typing.Any:
+        """
+        Per row (coordinate, multiplier, offset) of coupled (mimic) joints, or None.
+        """
+    @property
     def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"] | None:
         """
         (3,) gravity, or None (default).
@@ -478,6 +501,11 @@ class ModelFile:
     def inertias(self) -> list[Inertia] | None:
         """
         Link inertias in the convention's frames, or None.
+        """
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        Coordinate names given with couplings (may be empty).
         """
     @property
     def lower(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"] | None:

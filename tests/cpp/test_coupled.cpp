@@ -132,7 +132,8 @@ TEST_CASE("coupled: one coordinate driving two links is the link chain at theta 
     CHECK((back - qdd).cwiseAbs().maxCoeff() < 1e-9);
   }
   // A workspace of the uncoupled robot does not fit the coupled one.
-  DynamicsWorkspace wrong(3);
+  DynamicsWorkspace wrong;
+  wrong.resize(3);
   Eigen::VectorXd g(3);
   CHECK_THROWS_AS(coupled.gravity_torque(wrong, Eigen::Vector3d::Zero(), g), InvalidArgument);
   // Its value-only search has no objective refinement.

@@ -117,24 +117,32 @@ def _tampered_task_states():
 def _tampered_model_states():
     robot = directik.Robot.from_modified_dh([(0, 0, 0.3, 0, "R"), (0.2, 0, 0, 0, "R")],
                                             inertias=[directik.Inertia(1.0, [0, 0, 0], np.eye(3))] * 2)
-    _, (version, core, extra) = _state(robot)
+    _, (version, core, extra, couplings) = _state(robot)
     out = []
     for index, label, bad in [(1, "lower", np.zeros(1)), (2, "upper", np.zeros(3)), (5, "gravity", np.zeros(2)),
                               (5, "gravity", np.zeros(0)), (3, "base", np.eye(3)), (3, "base", "abc")]:
         c = list(core)
         c[index] = bad
-        out.append((f"Robot {label}", (version, tuple(c), extra)))
+        out.append((f"Robot {label}", (version, tuple(c), extra, couplings)))
     inertia = core[6][0]
     for label, bad in [("com", (inertia[0], np.zeros(2), inertia[2])),
                        ("inertia_com", (inertia[0], inertia[1], np.zeros((2, 2)))),
                        ("inertia_com", (inertia[0], inertia[1], np.zeros(0)))]:
         c = list(core)
         c[6] = [bad, core[6][1]]
-        out.append((f"Robot inertia {label}", (version, tuple(c), extra)))
+        out.append((f"Robot inertia {label}", (version, tuple(c), extra, couplings)))
     link = core[0][0]
     c = list(core)
     c[0] = [(np.eye(3), link[1], link[2]), core[0][1]]
-    out.append(("Robot link fixed", (version, tuple(c), extra)))
+    out.append(("Robot link fixed", (version, tuple(c), extra, couplings)))
+    # The couplings entry (a coupled robot's): wrong sizes and types are refused.
+    per_link = [(0, 1.0, 0.0), (0, -1.0, 0.5)]
+    for label, bad in [("couplings size", (per_link[:1], ["q1"])), ("coupling entry", ([(0, 1.0), (0, 1.0, 0.0)], ["q1"])),
+                       ("couplings tuple", (per_link,)), ("coupling coordinate", ([(0, 1.0, 0.0), (5, 1.0, 0.0)], ["q1"])),
+                       ("coupling multiplier", ([(0, 1.0, 0.0), (0, float("nan"), 0.0)], ["q1"]))]:
+        c = list(core)
+        c[1], c[2] = np.zeros(1), np.ones(1)  # one coordinate
+        out.append((f"Robot {label}", (version, tuple(c), extra, bad)))
     return out
 
 

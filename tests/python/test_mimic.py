@@ -249,7 +249,7 @@ def test_constructor_couplings_are_checked():
         directik.Robot(links, [-1] * 3, [1] * 3, couplings=[(0, 1, 0), (2, 1, 0), (0, 1, 0)], joint_names=["a", "b", "c"])
     with pytest.raises(InvalidArgumentError, match=r"couplings: expected one per link \(3\), got 2"):
         directik.Robot(links, couplings=[(0, 1, 0), (1, 1, 0)])
-    with pytest.raises(InvalidArgumentError, match=r"lower limits: expected 2"):
+    with pytest.raises(InvalidArgumentError, match=r"(lower|upper) limits: expected shape \(2,\), got \(3,\)"):
         directik.Robot(links, [-1] * 3, [1] * 3, couplings=[(0, 1, 0), (1, 1, 0), (0, 2, 0)])
     # The identity couplings are the uncoupled robot.
     assert not directik.Robot(links, couplings=[(0, 1, 0), (1, 1, 0), (2, 1, 0)]).coupled

@@ -40,7 +40,7 @@ void pattern_move(SearchRun& run, const Eigen::VectorXd& from) {
     if (!(pe.error < run.e.error)) return;
     run.q = ws.trial;
     run.e = pe;
-    ws.direction *= run.options.expansion > 1.0 ? run.options.expansion : 2.0;
+    ws.direction *= 2.0;
   }
 }
 
