@@ -154,12 +154,14 @@ class Robot:
         """
         The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself). base_link defaults to the root link, tip_link to the one leaf below the base (an error lists the roots and leaves when that is ambiguous).
         
-        Warns (ModelWarning) for joints with lower == upper and for link inertias unusable for dynamics.
+        <mimic> joints couple: a mimic joint moves by multiplier * q_master + offset, and the master is the robot's coordinate (on the chain or not; see Robot::from_urdf).
+        
+        Warns (ModelWarning) for joints with lower == upper, coupled coordinates held at one value by their joints' limits, and link inertias unusable for dynamics.
         
         Raises
         ------
         InvalidArgumentError
-            Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.
+            Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported joint, a <mimic> joint whose master is missing, itself a mimic or followed with multiplier 0, a malformed number.
         """
     def __getstate__(self) -> tuple[int, tuple, dict, typing.Any]:
         ...
@@ -320,7 +322,7 @@ class Robot:
         -------
         (6,) array
         """
-    def link_frames(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n + 2, 4, 4]"]:
+    def link_frames(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[len(links) + 2, 4, 4]"]:
         """
         All frames in the world frame, one per link.
         

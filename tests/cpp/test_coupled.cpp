@@ -163,7 +163,8 @@ TEST_CASE("coupled: a coordinate driving two links is searched by values, and q 
     const Task task = Task::position(robot->fk(q).p);
     const SolveResult r = solver.solve(task, robot->mid_configuration());
     CHECK(robot->within_limits(r.q));
-    if (r.success && (robot->fk(r.q).p - robot->fk(q).p).norm() < 1e-6) ++solved;
+    // success means every component within the tolerance (1e-6), read back here from the returned q
+    if (r.success && (robot->fk(r.q).p - robot->fk(q).p).cwiseAbs().maxCoeff() < 1e-6) ++solved;
   }
   CHECK(solved == 10);
 }
