@@ -59,10 +59,13 @@ void bind_loaders(py::module_& m) {
       "leaves when that is ambiguous).\n\n"
       "Collision geometry from <collision> (STL meshes as bounding shapes), srdf (a path or the XML text) for\n"
       "the disabled pairs (Robot.from_urdf documents the rules).\n\n"
-      "Warns (ModelWarning) for joints with lower == upper, for link inertias unusable for dynamics and for\n"
-      "STL meshes replaced by bounding shapes.\n\n"
+      "<mimic> joints couple: a mimic joint moves by multiplier * q_master + offset, and the master is the "
+      "robot's coordinate (on the chain or not; see Robot::from_urdf).\n\n"
+      "Warns (ModelWarning) for joints with lower == upper, coupled coordinates held at one value by their "
+      "joints' limits, link inertias unusable for dynamics and STL meshes replaced by bounding shapes.\n\n"
       "Raises\n------\nInvalidArgumentError\n    Malformed or unsafe XML (entity declarations, external DTD), "
-      "xacro input, a missing link, no serial chain, an unsupported or <mimic> joint, a malformed number.");
+      "xacro input, a missing link, no serial chain, an unsupported joint, a <mimic> joint whose master is "
+      "missing, itself a mimic or followed with multiplier 0, a malformed number.");
   robot_class.def_static(
       "from_file",
       [](const std::string& path) {
@@ -88,6 +91,13 @@ void bind_loaders(py::module_& m) {
                     "'collision' 'shapes': (body name, shapes in the convention's frame) pairs in file order.")
       .def_readonly("disabled_collisions", &ModelFile::disabled_collisions,
                     "'collision' 'disabled': (body name, body name) pairs.")
+      .def_property_readonly("couplings", [](const ModelFile& f) -> py::object {
+        if (f.couplings.empty()) return py::none();
+        std::vector<std::tuple<int, double, double>> t;
+        for (const Coupling& k : f.couplings) t.emplace_back(k.coordinate, k.multiplier, k.offset);
+        return py::cast(t);
+      }, "Per row (coordinate, multiplier, offset) of coupled (mimic) joints, or None.")
+      .def_readonly("joint_names", &ModelFile::joint_names, "Coordinate names given with couplings (may be empty).")
       .def(
           "robot",
           [](const ModelFile& f) {

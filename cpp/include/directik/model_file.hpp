@@ -23,6 +23,11 @@
 ///                        {"type": "cylinder", "pose": [[4] x 4], "radius": r, "length": l}  (axis z)
 ///                        {"type": "box", "pose": [[4] x 4], "half_extents": [3]}
 ///                      "disabled" pairs are excluded from self-collision (adjacent bodies never count)
+///   couplings          coupled (mimic) joints, optional: one {"coordinate": int, "multiplier",
+///                      "offset"} per dh row (link i moves by multiplier * q[coordinate] + offset;
+///                      multiplier default 1, offset default 0); the coordinates are 0..k-1 and
+///                      joint_limits then holds k values each (Robot's coupled constructor)
+///   joint_names        optional with couplings: one name per coordinate
 ///
 /// Unknown keys are ignored; a key whose value is null counts as absent. Numbers are JSON
 /// numbers (booleans are not numbers). The parser is nlohmann/json.
@@ -50,6 +55,8 @@ struct ModelFile {
   std::vector<std::pair<std::string, std::vector<Shape>>> collision_shapes;
   /// "collision" "disabled": body name pairs.
   std::vector<std::pair<std::string, std::string>> disabled_collisions;
+  std::vector<Coupling> couplings;       ///< one per row, or empty (uncoupled)
+  std::vector<std::string> joint_names;  ///< one per coordinate with couplings, or empty
 
   /// The robot this file describes (Robot::from_modified_dh / from_standard_dh with the file's values).
   /// @throws InvalidArgument as those

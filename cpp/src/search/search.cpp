@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "search/coupled_search.hpp"
 #include "search/exploration.hpp"
 #include "search/objective_refinement.hpp"
 #include "search/search_run.hpp"
@@ -16,6 +17,7 @@
 #include "robot/checks.hpp"
 #include "search/start_strategy.hpp"
 #include "search/value_goals.hpp"
+#include "robot/kinematics_kernels.hpp"
 #include "directik/error.hpp"
 
 namespace directik {
@@ -81,6 +83,10 @@ void check_value_goals(const SolverOptions& o, const Robot& robot) {
   require(std::isfinite(o.clearance) && o.clearance >= 0,
           "clearance: expected a finite distance >= 0 (m), got " + number(o.clearance));
   const bool collisions = o.self_collision || (o.scene && !o.scene->empty());
+  if (robot.coupled() && (collisions || !o.constraints.empty() || o.objective == Objective::Function)) {
+    throw InvalidArgument("scene / self_collision / constraints / objective function: expected a robot without coupled "
+                          "(mimic) joints, got a coupled one; value-only goals are not supported on coupled robots yet");
+  }
   if (collisions && !robot.collision_problem().empty()) {
     throw MissingData("scene / self_collision: the robot's collision geometry is incomplete: " + robot.collision_problem());
   }
@@ -112,6 +118,39 @@ double characteristic_length(const Robot& robot) {
   return length > 1e-6 ? length : 1.0;
 }
 
+/// The robot the search runs on (see Solver::search_robot_): robot itself when uncoupled or when
+/// a coordinate drives several links (coupled_search), else the chain in link coordinates.
+std::shared_ptr<const Robot> search_robot(const std::shared_ptr<const Robot>& robot) {
+  if (!robot->coupled()) return robot;
+  const std::vector<Coupling> k = robot->couplings();
+  const std::size_t L = robot->links().size();
+  if (static_cast<std::size_t>(robot->dof()) != L) return robot;
+  Eigen::VectorXd lower(static_cast<Eigen::Index>(L)), upper(static_cast<Eigen::Index>(L));
+  for (std::size_t i = 0; i < L; ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    const double a = k[i].multiplier * robot->lower()[k[i].coordinate] + k[i].offset;
+    const double b = k[i].multiplier * robot->upper()[k[i].coordinate] + k[i].offset;
+    lower[e] = std::min(a, b);
+    upper[e] = std::max(a, b);
+  }
+  return std::make_shared<const Robot>(robot->links(), lower, upper, robot->base(), robot->tool(), robot->gravity(),
+                                       detail::RobotAccess::given_inertias(*robot), robot->name());
+}
+
+/// q from the link values theta of a robot whose coordinates each drive one link (search_robot),
+/// clamped into the limits against the round-off of (theta - b) / m; steps likewise, in q units.
+void coordinates_from_links(const Robot& robot, const Eigen::VectorXd& theta, const Eigen::VectorXd& theta_step,
+                            Eigen::Ref<Eigen::VectorXd> q, Eigen::Ref<Eigen::VectorXd> step) {
+  const std::vector<Coupling>& k = detail::RobotAccess::link_couplings(robot);
+  for (std::size_t i = 0; i < k.size(); ++i) {
+    const auto e = static_cast<Eigen::Index>(i);
+    const int c = k[i].coordinate;
+    const double v = (theta[e] - k[i].offset) / k[i].multiplier;
+    q[c] = std::min(std::max(v, robot.lower()[c]), robot.upper()[c]);
+    step[c] = theta_step[e] / std::abs(k[i].multiplier);
+  }
+}
+
 }  // namespace
 
 /// The workspace and the parts of the search, allocated once by the Solver's constructor.
@@ -126,7 +165,8 @@ struct Solver::Impl {
         length(characteristic_length(robot)),
         starts(o, robot.dof()),
         refinement(robot, o),
-        goals(robot, o) {}
+        goals(robot, o),
+        seed_links(robot.dof()) {}
 
   detail::SearchWorkspace ws;
   Eigen::VectorXd q, best_q, best_step, mid;
@@ -136,17 +176,23 @@ struct Solver::Impl {
   detail::StartStrategy starts;
   detail::ObjectiveRefinement refinement;
   detail::ValueGoals goals;
+  Eigen::VectorXd seed_links;  ///< the seed in the search robot's coordinates (coupled robots)
 };
 
 Solver::Solver(std::shared_ptr<const Robot> robot, const SolverOptions& options)
     : robot_(std::move(robot)), options_(options) {
   const int n = checked_robot(robot_).dof();
+  search_robot_ = search_robot(robot_);
+  if (robot_->coupled() && search_robot_ == robot_ && options_.objective != Objective::First) {
+    throw InvalidArgument("objective: expected First for a robot with a coordinate that drives several links (its "
+                          "value-only search has no objective refinement), got another objective");
+  }
   check_tolerance_and_steps(options_);
   check_progress_and_budget(options_);
   check_starts_and_objective(options_, n);
   check_value_goals(options_, *robot_);
   check_pattern(options_, n);
-  impl_ = std::make_unique<Impl>(*robot_, options_);
+  impl_ = std::make_unique<Impl>(*search_robot_, options_);
   c_ = options_.orientation_scale > 0 ? options_.orientation_scale : auto_c_factor * impl_->length;
 }
 
@@ -154,7 +200,11 @@ Solver::Solver(const Robot& robot, const SolverOptions& options)
     : Solver(std::make_shared<const Robot>(robot), options) {}
 
 Solver::Solver(const Solver& other)
-    : robot_(other.robot_), options_(other.options_), c_(other.c_), impl_(std::make_unique<Impl>(*other.impl_)) {}
+    : robot_(other.robot_),
+      search_robot_(other.search_robot_),
+      options_(other.options_),
+      c_(other.c_),
+      impl_(std::make_unique<Impl>(*other.impl_)) {}
 Solver::Solver(Solver&& other) noexcept = default;
 Solver& Solver::operator=(const Solver& other) {
   if (this != &other) *this = Solver(other);
@@ -221,14 +271,15 @@ bool out_of_reach(const Robot& robot, const Task& task, double tolerance) {
 
 void Solver::report_out_of_reach(const detail::SearchRun& run, const Task& task, SolveResult& result) const {
   const Impl& im = *impl_;
-  const PoseError pe = task.errors(robot_->fk(im.q));
+  const PoseError pe = task.errors(search_robot_->fk(im.q));
   result.q = im.q;  // the seed, continuous joints wrapped: no search ran
+  if (search_robot_ != robot_) coordinates_from_links(*robot_, im.q, im.q, result.q, result.step);
   result.step.setZero();
   result.status = Status::OutOfReach;
   result.success = false;
   result.position_error = pe.position;
   result.orientation_error = pe.orientation;
-  result.error = detail::point_error(run.error_target, robot_->fk(im.q)).error;
+  result.error = detail::point_error(run.error_target, search_robot_->fk(im.q)).error;
   result.iterations = 0;
   result.evaluations = 0;
   result.link_products = 0;
@@ -248,30 +299,39 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
     std::atomic<bool>& flag;
     ~Release() { flag.store(false, std::memory_order_release); }
   } release{busy_.value};
-  const Robot& robot = *robot_;
   Impl& im = *impl_;
-  check_solve_arguments(robot, options_, c_, task, seed, result);
+  check_solve_arguments(*robot_, options_, c_, task, seed, result);
+  const Robot& robot = *search_robot_;  // robot_ itself unless it is coupled
+  const bool coupled = search_robot_ != robot_;  // searched in link coordinates
+  const bool value_only = robot_->coupled() && !coupled;  // a coordinate drives several links
+  if (coupled) robot_->link_values(seed, im.seed_links);
+  const Eigen::Ref<const Eigen::VectorXd> search_seed = coupled ? Eigen::Ref<const Eigen::VectorXd>(im.seed_links) : seed;
 
   detail::SearchRun run(robot, options_, c_, im.length, control, task, im.ws, im.q, im.history);
   im.ws.reset_counters();
   im.rng.seed(options_.rng_seed);
-  for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, seed[i]);
+  for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, search_seed[i]);
   if (out_of_reach(robot, task, options_.tolerance)) {
     report_out_of_reach(run, task, result);
     return;
   }
-  const detail::StartsOutcome starts = im.starts.run(run, im.goals, im.rng, im.best_q, im.best_step);
+  const detail::StartsOutcome starts = value_only ? detail::coupled_search(run, im.rng, im.best_q, im.best_step)
+                                                  : im.starts.run(run, im.goals, im.rng, im.best_q, im.best_step);
 
   result.objective_value = std::numeric_limits<double>::quiet_NaN();
   im.refinement.reset();
   if (starts.best_status == Status::Converged && options_.objective != Objective::First) {
-    result.objective_value = im.refinement.value(im.refinement.refine(run, im.goals, seed, im.best_q, im.rng));
+    result.objective_value = im.refinement.value(im.refinement.refine(run, im.goals, search_seed, im.best_q, im.rng));
   }
   report_value_goals(im.best_q, result);
   // Converged was decided by the same per-component test (SearchRun::converged), on this q.
   const PoseError pe = task.errors(robot.fk(im.best_q));
-  result.q = im.best_q;
-  result.step = im.best_step;
+  if (coupled) {
+    coordinates_from_links(*robot_, im.best_q, im.best_step, result.q, result.step);
+  } else {
+    result.q = im.best_q;
+    result.step = im.best_step;
+  }
   result.status = starts.status;
   result.success = result.status == Status::Converged;
   result.position_error = pe.position;
