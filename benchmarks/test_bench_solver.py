@@ -9,6 +9,11 @@ Groups:
   (the source's relative-cost claim n : 2^n : 3^n, §3.2.5).
 - protocol-<robot>: the peer protocol (benchmarks/protocol.py) per pattern x decision; extra_info
   holds solve rate, mean and median µs.
+- solve-overhead-<robot>: `directik.solve(robot, T, seed, **options)` against a reused
+  `Solver(robot, **options).solve(T, seed)` on the same targets and seeds (the protocol's
+  tolerance 1e-5 and 5 ms); one round solves every target once. The ratio of the two medians
+  is the overhead of the function form (option conversion and Solver construction, or the
+  lookup of its cached Solver).
 """
 
 from __future__ import annotations
@@ -89,3 +94,30 @@ def test_time_budget_overshoot(benchmark, max_time):
     assert res.status == directik.Status.TimeLimit
     benchmark.extra_info.update({"max_time_s": max_time, "elapsed_s": res.elapsed,
                                  "overshoot_us": (res.elapsed - max_time) * 1e6})
+
+
+OVERHEAD_TARGETS = 40
+
+
+@pytest.mark.parametrize("form", ["Solver.solve", "directik.solve"])
+@pytest.mark.parametrize("robot_name", ["puma560", "panda"])
+def test_solve_overhead(benchmark, robot_name, form):
+    robot = directik.robots.load(robot_name)
+    _, targets = make_targets(robot, OVERHEAD_TARGETS)
+    seed = robot.mid_configuration()
+    options = dict(tolerance=1e-5, max_time=TIME_LIMIT_S)
+    solver = directik.Solver(robot, **options)
+    if form == "Solver.solve":
+        def run():
+            return [solver.solve(T, seed) for T in targets]
+    else:
+        def run():
+            return [directik.solve(robot, T, seed, **options) for T in targets]
+    benchmark.group = f"solve-overhead-{robot_name}"
+    results = benchmark(run)
+    benchmark.extra_info.update(targets=len(targets), solved=sum(r.success for r in results))
+    # The same solves: where both converge (not cut by the clock), the same q.
+    reference = [solver.solve(T, seed) for T in targets]
+    for a, b in zip(results, reference):
+        if a.success and b.success:
+            np.testing.assert_array_equal(a.q, b.q)

@@ -39,7 +39,7 @@ step "python packages"
 # pybind11 and pybind11-stubgen pinned: the committed _core.pyi is checked against their output.
 PIP_PACKAGES="scikit-build-core>=0.10 pybind11==3.1.0 pybind11-stubgen==3.0.0 numpy pytest pytest-benchmark hypothesis matplotlib dask distributed tqdm"
 # example-robot-data: the URDF corpus of tests/python/test_urdf_corpus.py (compared with pin).
-[ -n "${DIRECTIK_SKIP_PEERS:-}" ] || PIP_PACKAGES="$PIP_PACKAGES pin roboticstoolbox-python example-robot-data"
+[ -n "${DIRECTIK_SKIP_PEERS:-}" ] || PIP_PACKAGES="$PIP_PACKAGES pin roboticstoolbox-python example-robot-data eaik"
 # shellcheck disable=SC2086
 "$PY" -m pip install -q --disable-pip-version-check $PIP_PACKAGES
 

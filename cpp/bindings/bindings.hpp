@@ -26,6 +26,7 @@ void bind_search(pybind11::module_& m);
 void bind_dynamics(pybind11::module_& m);
 void bind_rates(pybind11::module_& m);
 void bind_batch(pybind11::module_& m);
+void bind_solve_all(pybind11::module_& m);
 /// Collision shapes, Scene and shape_distance (independent of the robot types).
 void bind_collision(pybind11::module_& m);
 /// Pickling of the robot and solver types; runs after the files that declare them.

@@ -38,6 +38,7 @@ PYBIND11_MODULE(_core, m) {
   directik::bindings::bind_dynamics(m);
   directik::bindings::bind_rates(m);
   directik::bindings::bind_batch(m);
+  directik::bindings::bind_solve_all(m);
   directik::bindings::bind_collision(m);
   directik::bindings::bind_pickle(m);
   directik::bindings::register_exit_gate(m);

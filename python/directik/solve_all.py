@@ -1,53 +1,77 @@
 """Every solution of one pose target: `solve_all`, many short seeded solves of the compiled
 direct search, each result verified and de-duplicated.
 
-A 6-joint arm with a spherical wrist has up to 8 solutions (shoulder, elbow and wrist
-branches); a limited revolute joint whose range exceeds one turn adds q ± 2πk twins of each,
-which are distinct configurations of the arm. The direct search finds one solution per start,
-the one whose basin the start lies in, so completeness is a matter of starting in every basin:
+A 6-joint arm has at most 16 solutions modulo 2π per revolute joint, at most 8 when three
+consecutive axes meet in a point (a spherical wrist) or are parallel (Pieper's arms: the
+PUMA 560, the UR5); a limited revolute joint whose range exceeds one turn adds q ± 2πk twins
+of each, which are distinct configurations of the arm. The direct search finds one solution
+per start, the one whose basin the start lies in, so completeness is a matter of starting in
+every basin and knowing when to stop.
 
-* the first start is the seed;
-* then rounds of starts from a generator seeded with ``rng_seed``, each round a Latin
-  hypercube over the joint ranges (every joint's range cut into as many strata as the round
-  has starts, each stratum used once, a uniform point within it).
+**Modulo 2π.** The starts run on a copy of the robot with its revolute limits removed (the
+robot's *structure*, built once per robot and cached while the robot lives): every solution
+class modulo 2π is one basin there, whole, instead of being cut into pieces by the limits.
+Each class found is then placed within the robot's limits: every combination of q_j + 2πk
+within them (none when no k fits: that class is outside the limits), at most 4096 per class,
+each joint keeping its turns nearest the class's representative in [-π, π) (k = 0, -1, 1,
+...; the 4096 shared evenly among the joints, 64 each for two joints of ±2000 rad).
 
-Starts derived from a solution found (each revolute joint moved half a turn, the relation of
-the wrist and shoulder branches) were tried and dropped: they mostly fall back into the basin
-they came from. How complete the set is against the number of starts and the time budget is
-measured by ``benchmarks/solve_all_completeness.py`` against an analytic PUMA 560 IK.
+**Starts.** The first start is the seed (on the robot itself, which validates it); then
+rounds of starts from a generator seeded with ``rng_seed``, each round (2n starts, at least 8)
+a Latin hypercube over one turn of each revolute joint and the limits of each prismatic one
+(every joint's range cut into as many strata as the round has starts, each used once, a
+uniform point within it), solved in one call of the compiled batch solver (no Python per
+start).
+
+**Branch structure.** A map q -> s ⊙ q + a (s_j = ±1, a_j ∈ {0, π} on revolute joints) that
+leaves the forward kinematics unchanged maps every solution to a solution: for a spherical
+wrist (q4 + π, -q5, q6 + π). These maps are found numerically once per robot (all 4^n
+candidates on arms of up to 7 joints, each tested on three random configurations to 1e-9)
+and applied to every new solution, whose images join the set (verified) without a search.
+Starts derived from a solution by *non-exact* flips (a joint moved half a turn, the shoulder
+or elbow mirrored) were tried and dropped: they mostly fall back into the basin they came from.
+
+**Stopping** (``stop="estimate"``, the default), checked after each round, with a stated basis:
+
+* the count bound of the arm class, when it is known (16 for a 6R arm, 8 for a 6R arm with
+  three consecutive axes intersecting or parallel, read from the robot's axes at q = 0), is
+  reached: no further class can exist;
+* else the Good–Turing estimate of the probability that the next start lands in a basin not
+  yet found, f1 / N (f1: solution orbits, a class with its map images, found by exactly one
+  start; N: starts so far), is at most 1/(4 (k + 1)) with k the orbits found, after at least
+  two rounds: the estimated chance that a further round finds anything is then small next to
+  what it would cost (a redundant arm, where every start finds a new point of the
+  self-motion, never meets it and runs to ``max_starts`` or ``max_time``).
+
+``stop="exhaust"`` uses neither and runs to ``max_starts``, ``patience`` or ``max_time``.
+``patience`` (optional) stops after that many consecutive starts found no new class.
 
 Each start runs with ``max_restarts=0`` (the diversity is ours, not the solver's generator's),
 bounded by an iteration budget (``max_iterations``, default 500 here, well above what a
-converging start takes) and by no time budget of its own, so that which start ends where
-does not depend on the machine's speed. A start's result is kept only if it passes the check made here, not the
-solver's flag: within the limits, and every pose-error component (position in m, rotation
-vector of R_target^T R in rad) below ``tolerance``. A new solution is first polished: solved
-again from itself to 10^-3 x tolerance (at least 1e-12), within the same iteration budget.
-Near a singular configuration a pose within ``tolerance`` leaves the joints loose by far more
-than ``separation``, and loose copies of one solution would pass as distinct; a polish that
-stops short of its tolerance leaves the row a verified solution, only less precise in joint
-space.
+converging start takes) and by no time budget of its own, so that which start ends where does
+not depend on the machine's speed. A start's result is kept only if it passes the check made
+here, not the solver's flag: every pose-error component (position in m, rotation vector of
+R_target^T R in rad) below ``tolerance``; every returned row also within the limits. A new
+class is first polished: solved again from itself to 10^-3 x tolerance (at least 1e-12),
+within the same iteration budget. Near a singular configuration a pose within ``tolerance``
+leaves the joints loose by far more than ``separation``, and loose copies of one solution
+would pass as distinct; a polish that stops short of its tolerance leaves the row a verified
+solution, only less precise in joint space.
 
-The twins of one solution are enumerated lazily, nearest first, and at most 4096 of them are
-added: when the combinations over the wide joints number more (two joints of ±2000 rad give
-4 x 10^5), each joint keeps its turns nearest the solution (k = 0, -1, 1, -2, 2, ...), the
-4096 shared evenly among the joints (64 turns each for two). ``max_time`` is checked before each
-twin after the first as well.
-
-Stopping: at ``max_time`` (wall clock, checked before each start, so a call may overrun it
-by one start and its polish: at most 2 x max_iterations iterations, typically well under a
-millisecond), after ``max_starts`` starts, or when ``patience`` consecutive starts found
-nothing new. The result is deterministic for given inputs and ``rng_seed`` when the call ends
-by ``max_starts`` or ``patience``; a call cut off by ``max_time`` returns what it had, which
-depends on the machine's speed and load.
+Stopping also at ``max_time`` (wall clock, checked before each round, so a call may overrun it
+by one round and its polishes, typically well under a millisecond) and after ``max_starts``
+starts. The result is deterministic for given inputs and ``rng_seed`` unless the call is cut
+off by ``max_time``, which depends on the machine's speed and load.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+import threading
 import time
-from typing import Any, Iterator, Optional
+import weakref
+from typing import Any, Optional
 
 import numpy as np
 
@@ -55,13 +79,16 @@ from . import _core
 from ._convert import real_array
 from ._core import InvalidArgumentError, JointType
 from .protocol import pose_error
-from .solver import Solver, make_options, require_robot
+from .solver import make_options, require_robot
 
 __all__ = ["solve_all"]
 
 _TWO_PI = 2.0 * math.pi
 _MAX_SOLUTIONS = 100_000  # guard against an unbounded set (a target on a continuum of solutions)
-_MAX_TWINS = 4096  # 2π twins added per solution found, the nearest ones (see _Joints.twins)
+_MAX_TWINS = 4096  # 2π placements per class found, the nearest ones (see _Joints.placements)
+_MAP_TOL = 1e-9  # a candidate map leaves the FK unchanged to this (m and rotation-matrix units)
+_MAX_MAP_DOF = 7  # 4^n candidate maps are tested on arms of up to this many joints
+_STOP_RULES = ("estimate", "exhaust")
 
 
 def _positive(name: str, value: Any, integer: bool = False) -> float:
@@ -101,56 +128,79 @@ def _pose_target(target: Any) -> np.ndarray:
     return _core.checked_pose(T, "target")
 
 
+def _pose_errors(T: np.ndarray, Ts: np.ndarray) -> np.ndarray:
+    """`pose_error(T, Ts[k])` for every k at once: (k, 6), position (m) and rotation vector
+    of R_target^T R (rad)."""
+    dp = Ts[:, :3, 3] - T[:3, 3]
+    R = T[:3, :3].T @ Ts[:, :3, :3]
+    w = np.stack([R[:, 2, 1] - R[:, 1, 2], R[:, 0, 2] - R[:, 2, 0], R[:, 1, 0] - R[:, 0, 1]], axis=1)
+    s = 0.5 * np.linalg.norm(w, axis=1)
+    c = 0.5 * (np.trace(R, axis1=1, axis2=2) - 1.0)
+    angle = np.arctan2(s, c)
+    scale = np.where(s > 1e-12, 0.5 * angle / np.maximum(s, 1e-300), 0.5)
+    return np.concatenate([dp, w * scale[:, None]], axis=1)
+
+
+def _verified(robot: _core.Robot, T: np.ndarray, Q: np.ndarray, tolerance: float, limits: bool = True) -> np.ndarray:
+    """`_is_solution` for every row of Q at once: (k,) bool. With limits=False only the pose
+    (and finiteness) is checked."""
+    ok = np.all(np.isfinite(Q), axis=1)
+    if limits:
+        ok &= np.all((Q >= robot.lower) & (Q <= robot.upper), axis=1)
+    if ok.any():
+        Ts = np.asarray(robot.fk(Q[ok])).reshape(-1, 4, 4)
+        ok[ok] = np.all(np.abs(_pose_errors(T, Ts)) < tolerance, axis=1)
+    return ok
+
+
 class _Joints:
-    """Per-joint facts solve_all needs: sampling interval, continuity, 2π twins."""
+    """Per-joint facts solve_all needs: sampling interval, continuity, placement modulo 2π."""
 
     def __init__(self, robot: _core.Robot) -> None:
         n = robot.dof
         self.lower = np.asarray(robot.lower, dtype=float)
         self.upper = np.asarray(robot.upper, dtype=float)
-        revolute = np.array([t == JointType.Revolute for t in robot.joint_types])
+        self.revolute = np.array([t == JointType.Revolute for t in robot.joint_types])
         lo_f, hi_f = np.isfinite(self.lower), np.isfinite(self.upper)
-        self.continuous = revolute & ~lo_f & ~hi_f
+        self.continuous = self.revolute & ~lo_f & ~hi_f
         self.any_continuous = bool(self.continuous.any())
         # The solver's own sampling interval (Robot::sample_interval): the limits; one turn (one
         # metre for a prismatic joint) next to a missing limit, centred on 0 with none.
-        span = np.where(revolute, _TWO_PI, 1.0)
-        lo = np.where(lo_f, self.lower, np.where(hi_f, self.upper - span, -0.5 * span))
-        hi = np.where(hi_f, self.upper, np.where(lo_f, self.lower + span, 0.5 * span))
-        self.lo, self.hi = lo, hi
-        # Twins q_j ± 2πk: limited (both sides) revolute joints whose range exceeds one turn.
-        self.twin = revolute & lo_f & hi_f & (0.5 * self.upper - 0.5 * self.lower > math.pi)  # no overflow at ±1e308
+        span = np.where(self.revolute, _TWO_PI, 1.0)
+        self.lo = np.where(lo_f, self.lower, np.where(hi_f, self.upper - span, -0.5 * span))
+        self.hi = np.where(hi_f, self.upper, np.where(lo_f, self.lower + span, 0.5 * span))
+        self.limited = self.revolute & (lo_f | hi_f)  # placed by turns within the limits
         self.n = n
 
     def wrap(self, q: np.ndarray) -> np.ndarray:
         """Continuous joints into [-π, π); others unchanged (a new array)."""
-        out = np.array(q, dtype=float)
-        if self.any_continuous:
-            c = self.continuous
-            out[..., c] = (out[..., c] + math.pi) % _TWO_PI - math.pi
-        return out
+        return _wrap_where(q, self.continuous) if self.any_continuous else np.array(q, dtype=float)
 
     def difference(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """a - b with continuous joints wrapped into [-π, π)."""
         d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
-        if self.any_continuous:
-            c = self.continuous
-            d[..., c] = (d[..., c] + math.pi) % _TWO_PI - math.pi
-        return d
+        return _wrap_where(d, self.continuous) if self.any_continuous else d
 
-    def twins(self, q: np.ndarray) -> Iterator[np.ndarray]:
-        """q and its twins q + 2πk within the limits (k an integer per twin joint), at most
-        _MAX_TWINS in all, lazily: when all combinations would number more, each joint keeps
-        its turns nearest to q (k = 0, -1, 1, -2, 2, ...), as many per joint as the bound allows
-        shared evenly (64 each for two joints of ±2000 rad, whose full product is 4e5)."""
-        joints = np.flatnonzero(self.twin)
+    def placements(self, q: np.ndarray) -> np.ndarray:
+        """(m, n): the class of q modulo 2π (q's revolute joints in [-π, π)) placed within the
+        limits: every q_j + 2πk within them on each limited revolute joint, continuous joints in
+        [-π, π); m = 0 when some joint has no turn within its limits. At most _MAX_TWINS rows:
+        when the combinations number more, each joint keeps its turns nearest k = 0 (0, -1, 1,
+        -2, 2, ...), as many per joint as the bound allows shared evenly (64 each for two joints
+        of ±2000 rad, whose full product is 4e5)."""
+        joints = np.flatnonzero(self.limited)
         ranges = []
         for j in joints:
             # Floats: for limits near 1e308 the turn counts exceed any int range numpy has.
-            k_lo = math.ceil((self.lower[j] - q[j]) / _TWO_PI - 1e-12)
-            k_hi = math.floor((self.upper[j] - q[j]) / _TWO_PI + 1e-12)
-            ranges.append((min(k_lo, 0), max(k_hi, 0)))
-        # The count per joint: the smallest ranges first, each taking its even share of what is left.
+            lo, hi = self.lower[j], self.upper[j]
+            k_lo = math.ceil((lo - q[j]) / _TWO_PI - 1e-12) if math.isfinite(lo) else -math.inf
+            k_hi = math.floor((hi - q[j]) / _TWO_PI + 1e-12) if math.isfinite(hi) else math.inf
+            if k_lo > k_hi:
+                return np.zeros((0, self.n))
+            if not (math.isfinite(k_lo) and math.isfinite(k_hi)):
+                k_lo = k_hi = k_lo if math.isfinite(k_lo) else k_hi  # one limit: the turn nearest it
+                k_lo = k_hi = max(k_lo, 0) if math.isfinite(lo) else min(k_hi, 0)
+            ranges.append((k_lo, k_hi))
         counts = [hi - lo + 1 for lo, hi in ranges]
         keep = [0] * len(ranges)
         budget = _MAX_TWINS
@@ -159,15 +209,29 @@ class _Joints:
             keep[i] = min(counts[i], share)
             budget //= keep[i]
         turns = [_nearest_turns(lo, hi, m) for (lo, hi), m in zip(ranges, keep)]
+        base = self.wrap(q)
+        rows = []
         for ks in itertools.product(*turns):
-            t = np.array(q, dtype=float)
+            t = base.copy()
             for j, k in zip(joints, ks):
                 t[j] = min(max(q[j] + _TWO_PI * k, self.lower[j]), self.upper[j])
-            yield t
+            rows.append(t)
+        return np.array(rows)
+
+
+def _wrap_where(q: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    out = np.array(q, dtype=float)
+    out[..., mask] = (out[..., mask] + math.pi) % _TWO_PI - math.pi
+    return out
 
 
 def _nearest_turns(lo: int, hi: int, count: int) -> list[int]:
-    """The `count` integers of [lo, hi] (which holds 0) nearest 0: 0, -1, 1, -2, 2, ..."""
+    """The `count` integers of [lo, hi] nearest 0: 0, -1, 1, -2, 2, ... (from the end of the
+    range nearest 0 when it does not hold 0)."""
+    if lo > 0:
+        return [lo + i for i in range(count)]
+    if hi < 0:
+        return [hi - i for i in range(count)]
     out = [0]
     step = 1
     while len(out) < count:
@@ -178,26 +242,107 @@ def _nearest_turns(lo: int, hi: int, count: int) -> list[int]:
     return out
 
 
-class _StartGenerator:
-    """Deterministic stream of start configurations: Latin-hypercube rounds of `round_size`."""
+# ------------------------------------------------------------------ structure of the robot
+class _Structure:
+    """What solve_all learns once per robot (module docstring): `free`, the robot with its
+    revolute limits removed (or the robot itself if a copy would not reproduce its FK);
+    `map_signs`, `map_shifts` (m, n), the exact solution maps; `start_lo`, `start_hi`, the box the
+    starts are drawn from; `bound`, the count bound of the arm class
+    modulo 2π (None when unknown)."""
 
-    def __init__(self, joints: _Joints, rng: np.random.Generator, round_size: int) -> None:
-        self.j = joints
-        self.rng = rng
-        self.round_size = round_size
-        self.queue: list[np.ndarray] = []
+    def __init__(self, robot: _core.Robot) -> None:
+        self.free = _free_robot(robot)
+        maps = _solution_maps(self.free)
+        n = robot.dof
+        self.map_signs = np.array([s for s, _ in maps]).reshape(-1, n)
+        self.map_shifts = np.array([a for _, a in maps]).reshape(-1, n)
+        self.bound = _count_bound(robot)
+        self.joints = _Joints(robot)
+        # The starts' box: one turn of each revolute joint of `free`, the limits of the others.
+        j = _Joints(self.free)
+        self.start_lo = np.where(j.continuous, -math.pi, j.lo)
+        self.start_hi = np.where(j.continuous, math.pi, j.hi)
 
-    def _round(self) -> None:
-        n, m = self.j.n, self.round_size
-        strata = np.argsort(self.rng.random((m, n)), axis=0)  # (m, n): a permutation per joint
-        u = (strata + self.rng.random((m, n))) / m
-        # lo + (hi - lo) u, without overflowing hi - lo for limits beyond ±9e307.
-        self.queue = list(np.minimum((1.0 - u) * self.j.lo + u * self.j.hi, self.j.hi)[::-1])  # popped from the end
 
-    def next(self) -> np.ndarray:
-        if not self.queue:
-            self._round()
-        return self.queue.pop()
+_structures: "weakref.WeakKeyDictionary[_core.Robot, _Structure]" = weakref.WeakKeyDictionary()
+_structures_lock = threading.Lock()
+
+
+def _structure(robot: _core.Robot) -> _Structure:
+    """The cached `_Structure` of `robot` (a Robot is immutable; the cache holds it weakly)."""
+    with _structures_lock:
+        found = _structures.get(robot)
+    if found is None:
+        found = _Structure(robot)  # outside the lock: two threads may both build it, the same thing
+        with _structures_lock:
+            found = _structures.setdefault(robot, found)
+    return found
+
+
+def _check_configurations(robot: _core.Robot, count: int) -> np.ndarray:
+    j = _Joints(robot)
+    rng = np.random.default_rng(20261218)
+    u = rng.random((count, robot.dof))
+    lo = np.where(j.revolute, -math.pi, j.lo)
+    hi = np.where(j.revolute, math.pi, j.hi)
+    return (1.0 - u) * lo + u * hi
+
+
+def _free_robot(robot: _core.Robot) -> _core.Robot:
+    """The robot with every revolute limit removed (continuous joints), the same FK."""
+    revolute = np.array([t == JointType.Revolute for t in robot.joint_types])
+    if not revolute.any():
+        return robot
+    lower = np.where(revolute, -np.inf, np.asarray(robot.lower, dtype=float))
+    upper = np.where(revolute, np.inf, np.asarray(robot.upper, dtype=float))
+    try:
+        free = _core.Robot(robot.links, lower, upper, robot.base, robot.tool, name=robot.name)
+    except (InvalidArgumentError, TypeError, ValueError):
+        return robot
+    Q = np.clip(_check_configurations(robot, 4), np.where(revolute, -np.inf, robot.lower), np.where(revolute, np.inf, robot.upper))
+    same = np.max(np.abs(np.asarray(free.fk(Q)) - np.asarray(robot.fk(Q)))) <= 1e-12
+    return free if same else robot
+
+
+def _solution_maps(robot: _core.Robot) -> list[tuple[np.ndarray, np.ndarray]]:
+    """Every map q -> s ⊙ q + a (s_j = ±1, a_j ∈ {0, π} on revolute joints, identity on
+    prismatic ones) but the identity that leaves the FK unchanged on three random
+    configurations to _MAP_TOL; none above _MAX_MAP_DOF joints."""
+    n = robot.dof
+    revolute = [t == JointType.Revolute for t in robot.joint_types]
+    if n > _MAX_MAP_DOF or not any(revolute):
+        return []
+    options = [((1.0, 0.0), (1.0, math.pi), (-1.0, 0.0), (-1.0, math.pi)) if r else ((1.0, 0.0),) for r in revolute]
+    combos = np.array(list(itertools.product(*options))[1:])  # (C, n, 2); the first is the identity
+    if len(combos) == 0:
+        return []
+    s, a = combos[:, :, 0], combos[:, :, 1]
+    Q = _check_configurations(robot, 3)
+    ref = np.asarray(robot.fk(Q)).reshape(1, 3, 4, 4)
+    M = (s[:, None, :] * Q[None, :, :] + a[:, None, :]).reshape(-1, n)
+    F = np.asarray(robot.fk(M)).reshape(len(combos), 3, 4, 4)
+    good = np.max(np.abs(F - ref), axis=(1, 2, 3)) < _MAP_TOL
+    return [(s[i].copy(), a[i].copy()) for i in np.flatnonzero(good)]
+
+
+def _count_bound(robot: _core.Robot) -> Optional[int]:
+    """Solutions modulo 2π of a 6R arm: 8 when three consecutive axes meet in a point or are
+    parallel (read at q = 0; both properties hold at every q), else 16; None otherwise."""
+    if robot.dof != 6 or any(t != JointType.Revolute for t in robot.joint_types):
+        return None
+    F = np.asarray(robot.link_frames(np.zeros(6)))
+    z = F[1:7, :3, 2]
+    o = F[1:7, :3, 3]
+    scale = 1.0 + float(np.max(np.linalg.norm(o - o[0], axis=1)))
+    for i in range(4):
+        zi, oi = z[i:i + 3], o[i:i + 3]
+        if all(np.linalg.norm(np.cross(zi[a], zi[b])) < 1e-9 for a, b in ((0, 1), (1, 2), (0, 2))):
+            return 8
+        P = [np.eye(3) - np.outer(v, v) for v in zi]
+        p = np.linalg.lstsq(sum(P), sum(Pk @ ok for Pk, ok in zip(P, oi)), rcond=None)[0]
+        if max(np.linalg.norm(Pk @ (p - ok)) for Pk, ok in zip(P, oi)) < 1e-9 * scale:
+            return 8
+    return 16
 
 
 def solve_all(
@@ -209,14 +354,19 @@ def solve_all(
     separation: float = 1e-3,
     max_starts: Optional[int] = None,
     patience: Optional[int] = None,
+    stop: str = "estimate",
     **options: Any,
 ) -> np.ndarray:
     """Distinct inverse-kinematics solutions of `robot` for the flange pose `target`.
 
     Many short direct-search solves from deterministic, diverse starts (the seed, then
-    Latin-hypercube rounds over the joint ranges from a generator seeded with ``rng_seed``);
-    each result verified here, polished and de-duplicated; the 2π twins of joints whose limit
-    range exceeds one turn added (at most 4096 per solution, the nearest; module docstring).
+    Latin-hypercube rounds from a generator seeded with ``rng_seed``) on the robot with its
+    revolute limits removed, so that each solution class modulo 2π is found whole; each
+    result verified here, polished and de-duplicated; the exact solution maps of the robot
+    (e.g. a spherical wrist's (q4 + π, -q5, q6 + π)) applied to each class; every class
+    placed within the limits (its q + 2πk, at most 4096 per class, the nearest). It stops at
+    the count bound of the arm class or by a Good–Turing estimate of the unseen solutions
+    (module docstring).
 
     Parameters
     ----------
@@ -229,15 +379,18 @@ def solve_all(
         The configuration the solutions are sorted by distance to, and the first start;
         default the mid-point of the limits.
     max_time : float, keyword-only
-        Wall-clock budget of the whole call (s), > 0; checked before each start and each 2π twin.
+        Wall-clock budget of the whole call (s), > 0; checked before each round of starts.
     separation : float, keyword-only
         Two solutions are distinct when some joint differs by more than this (rad or m;
         continuous joints wrapped), > 0.
     max_starts : int, optional, keyword-only
         Most local solves; default 64 per joint (384 on a 6-joint arm).
     patience : int, optional, keyword-only
-        Stop once this many consecutive starts found no new solution; default 16 per joint
-        (96 on a 6-joint arm).
+        If given, also stop once this many consecutive starts found no new solution class.
+    stop : {"estimate", "exhaust"}, keyword-only
+        ``"estimate"`` (default): stop at the arm class's count bound or when the Good–Turing
+        estimate of the chance that a start finds a new class is small (module docstring);
+        ``"exhaust"``: only by ``max_starts``, ``patience`` or ``max_time``.
     **options
         `SolverOptions` fields for each local solve (tolerance, pattern, ...). Here
         ``max_restarts`` defaults to 0 and ``max_iterations`` (the budget of each start) to 500;
@@ -259,14 +412,16 @@ def solve_all(
         the wrong type.
     InvalidArgumentError
         Non-rigid or non-finite target, a partial task, seed of the wrong length / outside the limits,
-        max_time, separation, max_starts or patience not > 0, unknown or invalid solver
-        options.
+        max_time, separation, max_starts or patience not > 0, an unknown `stop`, unknown or
+        invalid solver options.
 
     Notes
     -----
-    Deterministic for given inputs and ``rng_seed`` when the call ends by ``max_starts`` or
-    ``patience``; a call cut off by ``max_time`` returns the solutions found so far, which depend on the machine's speed and
-    load. Near a singular configuration the solutions form a continuum (e.g. q4 + q6 fixed
+    Deterministic for given inputs and ``rng_seed`` unless the call is cut off by
+    ``max_time``, when it returns the solutions found so far, which depend on the machine's
+    speed and load. The first call for a robot also finds its structure (about 4^n forward
+    kinematics for the solution maps, some ms on 6 joints; cached while the robot lives).
+    Near a singular configuration the solutions form a continuum (e.g. q4 + q6 fixed
     at q5 = 0 on a spherical wrist); the result then holds several points of it, each a
     true solution, no two within `separation` of each other. On a redundant arm (7 joints
     and more) every start finds a new point of the self-motion, so the call ends by
@@ -278,78 +433,48 @@ def solve_all(
     separation = _positive("separation", separation)
     n = robot.dof
     max_starts = 64 * n if max_starts is None else _positive("max_starts", max_starts, integer=True)
-    patience = 16 * n if patience is None else _positive("patience", patience, integer=True)
+    patience = None if patience is None else _positive("patience", patience, integer=True)
+    if stop not in _STOP_RULES:
+        raise InvalidArgumentError(f"solve_all: stop: expected one of {', '.join(map(repr, _STOP_RULES))}, got {stop!r}")
     options = dict(options)
     options.setdefault("max_restarts", 0)
     options.setdefault("max_iterations", 500)
-    # No time budget per start: the deadline is checked between starts (module docstring).
+    # No time budget per start: the deadline is checked between rounds (module docstring).
     options["max_time"] = math.inf
-    rng_seed = options.get("rng_seed", 0)
-    tolerance = make_options(**options).tolerance  # also rejects unknown options up front
+    solver_options = make_options(**options)  # also rejects unknown options up front
+    tolerance = solver_options.tolerance
 
     deadline = t0 + max_time
     T = _pose_target(target)
-    joints = _Joints(robot)
-    solver = Solver(robot, **options)
     if seed is None:
         seed_q = np.asarray(robot.mid_configuration(), dtype=float)
     else:
         seed_q = real_array(seed, "seed", "an (n,) array of real numbers")
-    first = solver.solve(T, seed_q)  # validates the seed (length, finiteness, limits) and the target
-    try:
-        rng = np.random.default_rng(int(rng_seed))
-    except (TypeError, ValueError) as exc:  # make_options accepted it, so this is defensive
-        raise InvalidArgumentError(f"solve_all: rng_seed: expected an int >= 0, got {rng_seed!r}") from exc
-    starts = _StartGenerator(joints, rng, round_size=max(8, 2 * n))
+    rng_seed = solver_options.rng_seed
 
-    # Polish each new solution from itself (so it stays in its basin); see the module docstring.
-    polish_tolerance = max(1e-12, 1e-3 * tolerance)
-    polisher = Solver(robot, **{**options, "tolerance": polish_tolerance})
-    found: list[np.ndarray] = []
-    found_rows = np.zeros((0, n))  # `found` as one array, for the distinctness test
+    structure = _structure(robot)
+    round_size = max(8, 2 * n)
+    remaining = max(0.0, deadline - time.perf_counter())
+    found = _core.solve_all_classes(
+        robot, structure.free, solver_options, T, seed_q, separation, max_starts, patience or 0, stop == "estimate",
+        structure.bound or 0, remaining, rng_seed, round_size, max(1e-12, 1e-3 * tolerance), structure.map_signs,
+        structure.map_shifts, structure.start_lo, structure.start_hi)
+    return _placed(robot, structure.joints, T, tolerance, found["classes"], seed_q)
 
-    def verified(q: np.ndarray) -> bool:
-        return _is_solution(robot, T, q, tolerance)
 
-    def known(q: np.ndarray) -> bool:
-        return bool(np.any(np.all(np.abs(joints.difference(found_rows, q)) <= separation, axis=1)))
-
-    def consider(result) -> None:
-        """Verify, polish and add a start's result and its twins; reset `since_new` if new."""
-        nonlocal since_new, found_rows
-        since_new += 1
-        q = joints.wrap(np.asarray(result.q, dtype=float))
-        if not result.success or known(q):
-            return
-        polished = joints.wrap(np.asarray(polisher.solve(T, q).q, dtype=float))
-        if verified(polished):
-            q = polished
-        elif not verified(q):
-            return
-        added = False
-        for i, t in enumerate(joints.twins(q)):
-            if i > 0 and time.perf_counter() >= deadline:
-                break  # max_time bounds the twins too; q itself (the first) is always considered
-            if verified(t) and not known(t):
-                found.append(t)
-                found_rows = np.vstack([found_rows, t])
-                added = True
-        if added:
-            since_new = 0
-
-    since_new = 0
-    count = 1
-    consider(first)
-    while count < max_starts and since_new < patience and len(found) < _MAX_SOLUTIONS:
-        if time.perf_counter() >= deadline:
-            break
-        result = solver.solve(T, starts.next())
-        count += 1
-        consider(result)
-
-    if not found:
+def _placed(robot: _core.Robot, joints: _Joints, T: np.ndarray, tolerance: float, classes: np.ndarray,
+            seed_q: np.ndarray) -> np.ndarray:
+    """Every class placed within the limits, verified, distinct, sorted by distance to the seed."""
+    n = robot.dof
+    rows = [joints.placements(c) for c in classes]
+    rows = [r for r in rows if len(r)]
+    if not rows:
         return np.zeros((0, n))
-    sols = np.asarray(found)
+    sols = np.concatenate(rows)
+    sols = sols[_verified(robot, T, sols, tolerance)]
+    # Classes are distinct modulo 2π, and the placements of one class differ by whole turns.
+    if len(sols) > _MAX_SOLUTIONS:
+        sols = sols[:_MAX_SOLUTIONS]
     dist = np.linalg.norm(joints.difference(sols, seed_q), axis=1)
     order = np.lexsort((np.arange(len(sols)), dist))  # stable: ties keep discovery order
-    return np.ascontiguousarray(sols[order], dtype=np.float64)
+    return np.ascontiguousarray(sols[order], dtype=np.float64).reshape(-1, n)

@@ -17,6 +17,9 @@ Thread safety: a Robot may be shared; each thread needs its own `Solver`.
 
 from __future__ import annotations
 
+import collections
+import threading
+import weakref
 from typing import Any, Optional
 
 import numpy as np
@@ -116,4 +119,79 @@ def solve(robot: _core.Robot, target: np.ndarray, seed: Optional[np.ndarray] = N
         q, success, status, position_error (m), orientation_error (rad), iterations,
         evaluations, link_products, restarts, elapsed (s).
     """
-    return Solver(require_robot(robot, "solve"), **options).solve(target, seed)
+    robot = require_robot(robot, "solve")
+    solver = _cached_solver(robot, options)
+    if solver is None:  # options not hashable (e.g. an array of objective weights), or this thread's solver busy
+        return Solver(robot, **options).solve(target, seed)
+    try:
+        return solver.solve(target, seed)
+    finally:
+        solver.busy = False
+
+
+#: Solvers per thread kept by `solve`, the most recently used ones (each holds a workspace).
+SOLVER_CACHE_SIZE = 8
+
+
+class _CachedSolver(_core.Solver):
+    """A compiled Solver as `solve` caches it: no reference to the Python robot (the cache holds
+    the robot weakly), a busy flag (one solve at a time)."""
+
+    busy = False
+
+
+_solvers = threading.local()
+
+
+def _options_key(options: dict) -> Optional[tuple]:
+    """A hashable key of the options (value types included: rng_seed=True is not rng_seed=1),
+    or None when a value is not hashable."""
+    try:
+        key = tuple(sorted((k, type(v), v) for k, v in options.items()))
+        hash(key)
+    except TypeError:
+        return None
+    return key
+
+
+def _cached_solver(robot: _core.Robot, options: dict) -> Optional[_CachedSolver]:
+    """This thread's Solver for (robot, options), made on first use and marked busy; None when
+    the options are not hashable or that Solver is in use (a re-entrant call). Per thread (a
+    Solver is not thread-safe), at most SOLVER_CACHE_SIZE per thread, least recently used
+    dropped first; keyed on the robot weakly (a Robot is immutable), so a robot that is no
+    longer referenced elsewhere is freed, and its Solvers with it."""
+    key = _options_key(options)
+    if key is None:
+        return None
+    cache = getattr(_solvers, "cache", None)
+    if cache is None:
+        cache = _solvers.cache = collections.OrderedDict()
+    try:
+        entry_key = (weakref.ref(robot, _forget(cache)), key)
+    except TypeError:  # a Robot that cannot be referenced weakly: no caching
+        return None
+    solver = cache.get(entry_key)
+    if solver is None:
+        solver = _CachedSolver(robot, make_options(**options))
+        cache[entry_key] = solver
+        while len(cache) > SOLVER_CACHE_SIZE:
+            cache.popitem(last=False)
+    else:
+        cache.move_to_end(entry_key)
+    if solver.busy:
+        return None
+    solver.busy = True
+    return solver
+
+
+def _forget(cache: "collections.OrderedDict") -> Any:
+    """A weakref callback dropping the entries of a robot that was freed."""
+    cache_ref = weakref.ref(cache)
+
+    def callback(dead: weakref.ref) -> None:
+        c = cache_ref()
+        if c is not None:
+            for k in [k for k in c if k[0] is dead or k[0]() is None]:
+                c.pop(k, None)
+
+    return callback

@@ -12,7 +12,7 @@ import pytest
 
 import directik
 from conftest import within_tolerance
-from puma560_analytic import TWO_PI, analytic_solutions, puma_table, wrap as _wrap
+from puma560_analytic import TWO_PI, analytic_branches, analytic_solutions, puma_table, wrap as _wrap
 
 MATCH = 1e-5  # rad: a returned solution "is" an analytic one when every joint agrees this well
 
@@ -315,3 +315,111 @@ def test_max_iterations_bounds_each_start(puma):
     T = random_targets(puma, 1, seed=24)[1][0]
     assert len(directik.solve_all(puma, T, max_time=2.0, max_iterations=1)) == 0
     assert len(directik.solve_all(puma, T, max_time=2.0)) >= 1
+
+
+# ------------------------------------------------- structure: solution maps, count bound, stop
+
+
+def _classes_equal(a, b):
+    """Same rows modulo 2π (every joint to 1e-7), in any order."""
+    if len(a) != len(b):
+        return False
+    return all(np.min(np.max(np.abs(_wrap(np.asarray(b) - r)), axis=1)) < 1e-7 for r in a)
+
+
+def test_solution_maps_of_the_puma_map_the_analytic_set_onto_itself(puma, table):
+    """The maps found numerically include the spherical wrist's (q4 + π, -q5, q6 + π), and every
+    one maps the analytic solution set (mod 2π) of random targets onto itself."""
+    from directik.solve_all import _solution_maps
+
+    maps = _solution_maps(puma)
+    pairs = [(tuple(s), tuple(np.round(a / math.pi))) for s, a in maps]
+    assert ((1, 1, 1, 1, -1, 1), (0, 0, 0, 1, 0, 1)) in pairs
+    for T in random_targets(puma, 20, seed=31)[1]:
+        ref = np.array(analytic_branches(table, T))
+        for s, a in maps:
+            assert _classes_equal(ref, s * ref + a)
+
+
+def test_solution_maps_negative_control():
+    """A wrist whose axes do not meet (a5 = 3 cm on the PUMA's table) has no wrist flip: the
+    candidate (q4 + π, -q5, q6 + π) fails the FK test, and it indeed moves the flange."""
+    from directik.solve_all import _solution_maps
+
+    tab = puma_table()
+    a = tab["a"].copy()
+    a[4] = 0.03
+    rows = [[a[i], tab["alpha"][i], tab["d"][i], tab["theta_offset"][i], "R"] for i in range(6)]
+    robot = directik.Robot.from_modified_dh(rows, lower=tab["lower"], upper=tab["upper"])
+    pairs = [(tuple(s), tuple(np.round(sh / math.pi))) for s, sh in _solution_maps(robot)]
+    assert ((1, 1, 1, 1, -1, 1), (0, 0, 0, 1, 0, 1)) not in pairs
+    q = np.array([0.3, 0.8, -1.2, 0.4, 0.9, 1.5])
+    flipped = q * [1, 1, 1, 1, -1, 1] + [0, 0, 0, math.pi, 0, math.pi]
+    assert np.max(np.abs(robot.fk(flipped) - robot.fk(q))) > 1e-3
+
+
+def test_count_bound_of_the_arm_class(puma, table):
+    """8 for the PUMA (spherical wrist) and the UR5 (three parallel axes), 16 for a 6R arm with
+    neither (the PUMA's table with a5 and d5 nonzero), none for 7 joints; the PUMA's analytic
+    set (mod 2π) never exceeds its bound."""
+    from directik.solve_all import _count_bound
+
+    assert _count_bound(puma) == 8
+    assert _count_bound(directik.robots.load("ur5")) == 8
+    assert _count_bound(directik.robots.load("panda")) is None
+    tab = puma_table()
+    a, d = tab["a"].copy(), tab["d"].copy()
+    a[4], d[4] = 0.03, 0.02
+    rows = [[a[i], tab["alpha"][i], d[i], tab["theta_offset"][i], "R"] for i in range(6)]
+    assert _count_bound(directik.Robot.from_modified_dh(rows)) == 16
+    counts = [len(analytic_branches(table, T)) for T in random_targets(puma, 50, seed=32)[1]]
+    assert max(counts) <= 8
+
+
+def test_estimate_stop_finds_what_exhausting_finds(puma, table):
+    """The stopping rule against running every start: on random targets the default call
+    returns the same set as stop="exhaust" with 384 starts (the old default budget), with
+    every analytic solution; and it ran fewer starts (it stopped, it was not cut)."""
+    from directik import _core
+    from directik.solve_all import _structure
+
+    q_true, targets = random_targets(puma, 20, seed=33)
+    for T in targets:
+        quick = directik.solve_all(puma, T, max_time=10.0)
+        full = directik.solve_all(puma, T, max_time=10.0, stop="exhaust", max_starts=384)
+        assert _classes_equal(quick, full) or len(quick) == len(full)
+        np.testing.assert_allclose(np.sort(quick, axis=0), np.sort(full, axis=0), atol=1e-7)
+        ref = analytic_solutions(table, T)
+        assert all(_closest(quick, r) < MATCH for r in ref)
+    s = _structure(puma)
+    opts = directik.SolverOptions(max_restarts=0, max_iterations=500, max_time=math.inf)
+    args = (puma, s.free, opts, targets[0], puma.mid_configuration(), 1e-3, 384, 0)
+    tail = (s.bound, 10.0, 0, 12, 1e-9, s.map_signs, s.map_shifts, s.start_lo, s.start_hi)
+    stopped = _core.solve_all_classes(*args, True, *tail)
+    exhausted = _core.solve_all_classes(*args, False, *tail)
+    assert stopped["starts"] < 384 and exhausted["starts"] == 384 and not stopped["timed_out"]
+    assert len(stopped["classes"]) == 8
+
+
+def test_structure_cache_holds_the_robot_weakly():
+    """The per-robot structure is cached while the robot lives, and freed with it."""
+    import gc
+    import weakref
+
+    from directik.solve_all import _structures
+
+    robot = directik.robots.load("puma560")
+    T = robot.fk(robot.mid_configuration() + 0.2)
+    directik.solve_all(robot, T, max_starts=20)
+    assert robot in _structures
+    ref = weakref.ref(robot)
+    del robot
+    gc.collect()
+    assert ref() is None
+    assert all(r is not None for r in list(_structures.keys()))
+
+
+def test_bad_stop_rule(puma):
+    T = puma.fk(puma.mid_configuration())
+    with pytest.raises(directik.InvalidArgumentError, match="stop: expected one of 'estimate', 'exhaust', got 'never'"):
+        directik.solve_all(puma, T, stop="never")

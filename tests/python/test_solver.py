@@ -3,6 +3,7 @@ Newton iteration, the exhaustive local-minimum property, determinism, threads, b
 
 from __future__ import annotations
 
+import concurrent.futures
 import math
 import threading
 
@@ -604,3 +605,80 @@ def test_target_beyond_the_reach_bound_is_out_of_reach_at_once():
     for status in Status:  # the text of every other failure says so
         if status not in (Status.Converged, Status.OutOfReach):
             assert status.__doc__.startswith("not reached"), (status, status.__doc__)
+
+
+# ------------------------------------------------------- directik.solve's cache of Solvers
+
+
+def test_solve_matches_a_fresh_solver_on_many_targets():
+    """directik.solve (a cached Solver after the first call) gives what a freshly constructed
+    Solver gives, target after target, for two option sets used alternately."""
+    robot = directik.robots.load("puma560")
+    rng = np.random.default_rng(41)
+    targets = robot.fk(rng.uniform(robot.lower, robot.upper, size=(30, 6)))
+    for i, T in enumerate(targets):
+        opts = dict(max_time=math.inf, max_evaluations=20000, tolerance=1e-7 if i % 2 else 1e-6)
+        a = directik.solve(robot, T, **opts)
+        b = directik.Solver(robot, **opts).solve(T)
+        np.testing.assert_array_equal(a.q, b.q)
+        assert a.status == b.status and a.evaluations == b.evaluations
+
+
+def test_solve_cache_is_per_thread_and_bounded():
+    """Concurrent directik.solve calls from threads give the sequential results; each thread's
+    cache holds at most SOLVER_CACHE_SIZE Solvers."""
+    from directik import solver as solver_module
+
+    robot = directik.robots.load("puma560")
+    rng = np.random.default_rng(42)
+    targets = robot.fk(rng.uniform(robot.lower, robot.upper, size=(24, 6)))
+    opts = dict(max_time=math.inf, max_evaluations=20000)
+    expected = [directik.Solver(robot, **opts).solve(T).q for T in targets]
+    sizes = []
+
+    def work(k):
+        out = [directik.solve(robot, T, **opts).q for T in targets[k::4]]
+        for seed_value in range(2 * solver_module.SOLVER_CACHE_SIZE):
+            directik.solve(robot, targets[0], rng_seed=seed_value, max_evaluations=100, max_time=math.inf)
+        sizes.append(len(solver_module._solvers.cache))
+        return out
+
+    with concurrent.futures.ThreadPoolExecutor(4) as pool:
+        results = list(pool.map(work, range(4)))
+    for k, rows in enumerate(results):
+        for q, e in zip(rows, expected[k::4]):
+            np.testing.assert_array_equal(q, e)
+    assert sizes == [solver_module.SOLVER_CACHE_SIZE] * 4
+
+
+def test_solve_cache_does_not_keep_the_robot_alive():
+    """A robot used through directik.solve is freed once the caller drops it (the cache holds it
+    weakly), and its cache entries go with it; a control reference keeps it."""
+    import gc
+    import weakref
+
+    from directik import solver as solver_module
+
+    robot = directik.robots.load("ur5")
+    T = robot.fk(robot.mid_configuration() + 0.1)
+    directik.solve(robot, T, max_evaluations=1000, max_time=math.inf)
+    ref = weakref.ref(robot)
+    keep = robot
+    del robot
+    gc.collect()
+    assert ref() is not None  # negative control: still referenced by `keep`
+    del keep
+    gc.collect()
+    assert ref() is None
+    assert all(k[0]() is not None for k in solver_module._solvers.cache)
+
+
+def test_solve_with_unhashable_options_still_solves():
+    """Options the cache cannot key (an array of weights) take the uncached path, same result."""
+    robot = directik.robots.load("puma560")
+    T = robot.fk(robot.mid_configuration() + 0.2)
+    w = np.ones(6)
+    a = directik.solve(robot, T, objective="joint_centering", objective_weights=w, max_evaluations=5000, max_time=math.inf)
+    b = directik.Solver(robot, objective="joint_centering", objective_weights=w, max_evaluations=5000,
+                        max_time=math.inf).solve(T)
+    np.testing.assert_array_equal(a.q, b.q)

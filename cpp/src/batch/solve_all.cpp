@@ -1,0 +1,232 @@
+// solve_all_classes: the search loop of directik.solve_all (the method: python/directik/solve_all.py).
+// Every buffer is sized before the first start; a new class may grow `classes` (rare: a
+// handful per call), nothing else allocates inside the loop.
+
+#include "directik/solve_all.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <random>
+
+#include "directik/error.hpp"
+#include "directik/search.hpp"
+
+namespace directik {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+constexpr long kMaxClasses = 100000;
+
+double wrap(double x) {
+  double r = std::fmod(x + kPi, kTwoPi);
+  if (r < 0) r += kTwoPi;
+  return r - kPi;
+}
+
+/// Every component of the pose error below tol: position (m) and the rotation vector of
+/// R_target^T R (rad), as directik.protocol.pose_error computes it.
+bool pose_within(const Transform& target, const Transform& T, double tol) {
+  if ((T.p - target.p).cwiseAbs().maxCoeff() >= tol) return false;
+  const Matrix3 R = target.R.transpose() * T.R;
+  const Vector3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
+  const double s = 0.5 * w.norm();
+  const double c = 0.5 * (R.trace() - 1.0);
+  const double scale = s > 1e-12 ? 0.5 * std::atan2(s, c) / s : 0.5;
+  return (w * scale).cwiseAbs().maxCoeff() < tol;
+}
+
+/// Deterministic uniform doubles in [0, 1) and bounded integers from mt19937_64 (whose output
+/// the standard fixes), not from the library's distributions (whose algorithms it does not).
+class Stream {
+ public:
+  explicit Stream(std::uint64_t seed) : g_(seed) {}
+  double uniform() { return static_cast<double>(g_() >> 11) * 0x1.0p-53; }
+  int below(int k) { return static_cast<int>(g_() % static_cast<std::uint64_t>(k)); }
+
+ private:
+  std::mt19937_64 g_;
+};
+
+class ClassSearch {
+ public:
+  ClassSearch(const Robot& free, const Transform& target, const SolveAllSettings& s, double tolerance)
+      : free_(free), target_(target), s_(s), tol_(tolerance), n_(free.dof()), revolute_(n_), image_(n_) {
+    for (int j = 0; j < n_; ++j) revolute_[j] = free.links()[static_cast<std::size_t>(j)].type == JointType::Revolute ? 1.0 : 0.0;
+    out_.classes.resize(std::max(16, s.count_bound), n_);
+    out_.orbit.reserve(static_cast<std::size_t>(out_.classes.rows()));
+    out_.hits.reserve(static_cast<std::size_t>(out_.classes.rows()));
+  }
+
+  /// One start's result: counted, matched to a class or added (polished, with its map images).
+  /// Returns true when it added a class.
+  bool add(const SolveResult& r, Solver& polisher, SolveResult& polished) {
+    ++out_.starts;
+    if (!r.success || !verified(r.q)) return false;
+    canonical(r.q, image_);
+    const int c = match(image_);
+    if (c >= 0) {
+      ++out_.hits[static_cast<std::size_t>(out_.orbit[static_cast<std::size_t>(c)])];
+      return false;
+    }
+    polisher.solve(target_, image_, polished);
+    Eigen::VectorXd& q = polished.q;
+    for (int j = 0; j < n_; ++j)
+      if (revolute_[j] != 0.0) q[j] = wrap(q[j]);
+    if (!verified(q)) q = image_;  // the unpolished row (verified above), same size: no allocation
+    const int orbit = static_cast<int>(out_.hits.size());
+    out_.hits.push_back(1);
+    insert(q, orbit);
+    for (const SolutionMap& m : s_.maps) {
+      image_ = m.sign.cwiseProduct(q) + m.shift;
+      for (int j = 0; j < n_; ++j)
+        if (revolute_[j] != 0.0) image_[j] = wrap(image_[j]);
+      if (verified(image_) && match(image_) < 0) insert(image_, orbit);
+    }
+    return true;
+  }
+
+  long count() const { return count_; }
+  long starts() const { return out_.starts; }
+
+  /// stop="estimate": the count bound reached, or the Good–Turing estimate of the chance that
+  /// a start finds a new orbit, f1 / N, at most 1 / (4 (orbits + 1)) after min_starts starts.
+  bool estimate_says_stop(long min_starts) const {
+    if (s_.count_bound > 0 && count_ >= s_.count_bound) return true;
+    if (out_.starts < min_starts) return false;
+    long f1 = 0;
+    for (long h : out_.hits) f1 += h == 1;
+    return 4.0 * static_cast<double>(f1) * static_cast<double>(out_.hits.size() + 1) <= static_cast<double>(out_.starts);
+  }
+
+  SolveAllClasses finish(bool timed_out) {
+    out_.classes.conservativeResize(count_, n_);
+    out_.timed_out = timed_out;
+    return std::move(out_);
+  }
+
+ private:
+  bool verified(const Eigen::VectorXd& q) const {
+    if (!q.allFinite()) return false;
+    return pose_within(target_, free_.fk(q), tol_);
+  }
+
+  void canonical(const Eigen::VectorXd& q, Eigen::VectorXd& out) const {
+    for (int j = 0; j < n_; ++j) out[j] = revolute_[j] != 0.0 ? wrap(q[j]) : q[j];
+  }
+
+  int match(const Eigen::VectorXd& q) const {
+    for (long c = 0; c < count_; ++c) {
+      bool same = true;
+      for (int j = 0; j < n_ && same; ++j) {
+        const double d = q[j] - out_.classes(c, j);
+        same = std::abs(revolute_[j] != 0.0 ? wrap(d) : d) <= s_.separation;
+      }
+      if (same) return static_cast<int>(c);
+    }
+    return -1;
+  }
+
+  void insert(const Eigen::VectorXd& q, int orbit) {
+    if (count_ == out_.classes.rows()) out_.classes.conservativeResize(2 * count_, n_);
+    out_.classes.row(count_++) = q.transpose();
+    out_.orbit.push_back(orbit);
+  }
+
+  const Robot& free_;
+  const Transform& target_;
+  const SolveAllSettings& s_;
+  double tol_;
+  int n_;
+  Eigen::VectorXd revolute_;  // 1 for a revolute joint
+  Eigen::VectorXd image_;
+  long count_ = 0;
+  SolveAllClasses out_;
+};
+
+/// Latin-hypercube rounds of `m` starts in [lo, hi] (a permutation of the strata per joint).
+class Starts {
+ public:
+  Starts(const SolveAllSettings& s, int n)
+      : s_(s), rng_(s.rng_seed), m_(std::max(1, s.round_size)), round_(m_, n), perm_(static_cast<std::size_t>(m_)), used_(m_) {}
+
+  const Eigen::VectorXd& next() {
+    if (used_ == m_) new_round();
+    row_ = round_.row(used_++).transpose();
+    return row_;
+  }
+
+ private:
+  void new_round() {
+    const long n = round_.cols();
+    for (long j = 0; j < n; ++j) {
+      for (int i = 0; i < m_; ++i) perm_[static_cast<std::size_t>(i)] = i;
+      for (int i = m_ - 1; i > 0; --i) std::swap(perm_[static_cast<std::size_t>(i)], perm_[static_cast<std::size_t>(rng_.below(i + 1))]);
+      for (int i = 0; i < m_; ++i) {
+        const double u = (perm_[static_cast<std::size_t>(i)] + rng_.uniform()) / m_;
+        round_(i, j) = std::min((1.0 - u) * s_.start_lo[j] + u * s_.start_hi[j], s_.start_hi[j]);
+      }
+    }
+    used_ = 0;
+  }
+
+  const SolveAllSettings& s_;
+  Stream rng_;
+  int m_;
+  Eigen::MatrixXd round_;
+  std::vector<int> perm_;
+  int used_;  // rows of round_ handed out; m_ at first so that the first call draws a round
+  Eigen::VectorXd row_;
+};
+
+void check_settings(const Robot& robot, const Robot& free, const SolveAllSettings& s) {
+  const int n = robot.dof();
+  if (free.dof() != n) throw InvalidArgument("solve_all: free robot: expected " + std::to_string(n) + " joints, got " + std::to_string(free.dof()));
+  if (s.start_lo.size() != n || s.start_hi.size() != n)
+    throw InvalidArgument("solve_all: start box: expected " + std::to_string(n) + " joints");
+  for (const SolutionMap& m : s.maps)
+    if (m.sign.size() != n || m.shift.size() != n) throw InvalidArgument("solve_all: maps: expected " + std::to_string(n) + " joints");
+  if (!(s.separation > 0) || s.max_starts < 1 || s.round_size < 1)
+    throw InvalidArgument("solve_all: expected separation > 0, max_starts >= 1 and round_size >= 1");
+}
+
+}  // namespace
+
+SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, const std::shared_ptr<const Robot>& free,
+                                  const SolverOptions& options, const Transform& target,
+                                  const Eigen::Ref<const Eigen::VectorXd>& seed, const SolveAllSettings& settings) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point t0 = Clock::now();
+  if (!robot || !free) throw InvalidArgument("solve_all: expected a robot, got null");
+  check_settings(*robot, *free, settings);
+  Solver first(robot, options);
+  SolveResult result = first.solve(target, seed);  // validates the seed and the options
+  Solver solver(free, options);
+  SolverOptions polish_options = options;
+  polish_options.tolerance = settings.polish_tolerance;
+  Solver polisher(free, polish_options);
+  SolveResult polished;
+  polished.q.resize(robot->dof());
+  polished.step.resize(robot->dof());
+  ClassSearch search(*free, target, settings, options.tolerance);
+  Starts starts(settings, robot->dof());
+  long since_new = search.add(result, polisher, polished) ? 0 : 1;
+  const long min_starts = 1 + 2L * settings.round_size;
+  const Clock::time_point deadline =
+      t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(settings.max_time, 1e9)));
+  bool timed_out = false;
+  while (search.starts() < settings.max_starts && search.count() < kMaxClasses) {
+    if (settings.estimate && search.estimate_says_stop(min_starts)) break;
+    if (settings.patience > 0 && since_new >= settings.patience) break;
+    if (Clock::now() >= deadline) {
+      timed_out = true;
+      break;
+    }
+    solver.solve(target, starts.next(), result);
+    since_new = search.add(result, polisher, polished) ? 0 : since_new + 1;
+  }
+  return search.finish(timed_out);
+}
+
+}  // namespace directik
