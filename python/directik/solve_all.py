@@ -170,6 +170,9 @@ class _Joints:
         self.lo = np.where(lo_f, self.lower, np.where(hi_f, self.upper - span, -0.5 * span))
         self.hi = np.where(hi_f, self.upper, np.where(lo_f, self.lower + span, 0.5 * span))
         self.limited = self.revolute & (lo_f | hi_f)  # placed by turns within the limits
+        # place_all's fast path: both limits finite on every limited joint, ranges of a few turns.
+        width = np.where(self.limited, np.minimum(self.upper, 1e300) - np.maximum(self.lower, -1e300), 0.0)
+        self.fast = bool(np.all(lo_f[self.limited] & hi_f[self.limited]) and np.all(width < 64 * _TWO_PI))
         self.n = n
 
     def wrap(self, q: np.ndarray) -> np.ndarray:
@@ -180,6 +183,35 @@ class _Joints:
         """a - b with continuous joints wrapped into [-π, π)."""
         d = np.asarray(a, dtype=float) - np.asarray(b, dtype=float)
         return _wrap_where(d, self.continuous) if self.any_continuous else d
+
+    def place_all(self, classes: np.ndarray) -> np.ndarray:
+        """`placements` of every class, concatenated; vectorised where the limits span few turns
+        and a class has at most _MAX_TWINS placements (the same rows, in order of ascending k
+        per joint), `placements` itself otherwise."""
+        if not self.fast:
+            rows = [self.placements(c) for c in classes]
+            return np.concatenate(rows) if rows else np.zeros((0, self.n))
+        L = self.limited
+        klo = np.where(L, np.ceil((self.lower - classes) / _TWO_PI - 1e-12), 0.0)
+        khi = np.where(L, np.floor((self.upper - classes) / _TWO_PI + 1e-12), 0.0)
+        counts = (khi - klo + 1).astype(np.int64)
+        rows = []
+        for i in np.flatnonzero(np.all(counts >= 1, axis=1)):
+            if np.prod(counts[i]) > _MAX_TWINS:
+                rows.append(self.placements(classes[i]))
+                continue
+            base = classes[i] + _TWO_PI * klo[i]
+            multi = np.flatnonzero(counts[i] > 1)
+            if len(multi) == 0:
+                rows.append(base[None])
+                continue
+            grid = np.stack(np.meshgrid(*[np.arange(counts[i][j]) for j in multi], indexing="ij"), axis=-1)
+            block = np.repeat(base[None], grid.size // len(multi), axis=0)
+            block[:, multi] += _TWO_PI * grid.reshape(-1, len(multi))
+            rows.append(block)
+        if not rows:
+            return np.zeros((0, self.n))
+        return np.clip(np.concatenate(rows), self.lower, self.upper)
 
     def placements(self, q: np.ndarray) -> np.ndarray:
         """(m, n): the class of q modulo 2π (q's revolute joints in [-π, π)) placed within the
@@ -210,13 +242,13 @@ class _Joints:
             budget //= keep[i]
         turns = [_nearest_turns(lo, hi, m) for (lo, hi), m in zip(ranges, keep)]
         base = self.wrap(q)
-        rows = []
-        for ks in itertools.product(*turns):
-            t = base.copy()
-            for j, k in zip(joints, ks):
-                t[j] = min(max(q[j] + _TWO_PI * k, self.lower[j]), self.upper[j])
-            rows.append(t)
-        return np.array(rows)
+        if not len(joints):
+            return base[None]
+        values = [np.clip(q[j] + _TWO_PI * np.array(t, dtype=float), self.lower[j], self.upper[j])
+                  for j, t in zip(joints, turns)]
+        rows = np.repeat(base[None], math.prod(len(v) for v in values), axis=0)
+        rows[:, joints] = np.stack(np.meshgrid(*values, indexing="ij"), axis=-1).reshape(-1, len(joints))
+        return rows
 
 
 def _wrap_where(q: np.ndarray, mask: np.ndarray) -> np.ndarray:
@@ -246,7 +278,8 @@ def _nearest_turns(lo: int, hi: int, count: int) -> list[int]:
 class _Structure:
     """What solve_all learns once per robot (module docstring): `free`, the robot with its
     revolute limits removed (or the robot itself if a copy would not reproduce its FK);
-    `map_signs`, `map_shifts` (m, n), the exact solution maps; `start_lo`, `start_hi`, the box the
+    `map_signs`, `map_shifts` (m, n), the exact solution maps; `flip_signs`, `flip_shifts`, the
+    branch flips whose starts tend to reach another orbit; `start_lo`, `start_hi`, the box the
     starts are drawn from; `bound`, the count bound of the arm class
     modulo 2π (None when unknown)."""
 
@@ -262,6 +295,9 @@ class _Structure:
         j = _Joints(self.free)
         self.start_lo = np.where(j.continuous, -math.pi, j.lo)
         self.start_hi = np.where(j.continuous, math.pi, j.hi)
+        flips = _branch_flips(self.free, maps, self.start_lo, self.start_hi)
+        self.flip_signs = np.array([s for s, _ in flips]).reshape(-1, n)
+        self.flip_shifts = np.array([a for _, a in flips]).reshape(-1, n)
 
 
 _structures: "weakref.WeakKeyDictionary[_core.Robot, _Structure]" = weakref.WeakKeyDictionary()
@@ -323,6 +359,64 @@ def _solution_maps(robot: _core.Robot) -> list[tuple[np.ndarray, np.ndarray]]:
     F = np.asarray(robot.fk(M)).reshape(len(combos), 3, 4, 4)
     good = np.max(np.abs(F - ref), axis=(1, 2, 3)) < _MAP_TOL
     return [(s[i].copy(), a[i].copy()) for i in np.flatnonzero(good)]
+
+
+def _flip_candidates(revolute: list) -> list[tuple[np.ndarray, np.ndarray]]:
+    """q_j -> -q_j and q_j -> q_j + π on each revolute joint; q_j + π on two at once; the
+    wrist-like (q_j + π, -q_{j+1}, q_{j+2} + π) and the mirror-like (q_j + π, π - q_{j+1}) on
+    consecutive revolute joints."""
+    n = len(revolute)
+    out = []
+    joints = [j for j in range(n) if revolute[j]]
+    for j in joints:
+        for sign, shift in ((-1.0, 0.0), (1.0, math.pi)):
+            s, a = np.ones(n), np.zeros(n)
+            s[j], a[j] = sign, shift
+            out.append((s, a))
+    for j, k in itertools.combinations(joints, 2):
+        a = np.zeros(n)
+        a[[j, k]] = math.pi
+        out.append((np.ones(n), a))
+    for j in range(n - 1):
+        if revolute[j] and revolute[j + 1]:
+            s, a = np.ones(n), np.zeros(n)
+            s[j + 1], a[j], a[j + 1] = -1.0, math.pi, math.pi
+            out.append((s, a))
+        if j + 2 < n and revolute[j] and revolute[j + 1] and revolute[j + 2]:
+            s, a = np.ones(n), np.zeros(n)
+            s[j + 1], a[j], a[j + 2] = -1.0, math.pi, math.pi
+            out.append((s, a))
+    return out
+
+
+def _branch_flips(free: _core.Robot, maps: list, lo: np.ndarray, hi: np.ndarray,
+                  configurations: int = 6, keep: int = 6) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The branch flips worth a start (module docstring), found once per robot: each candidate
+    (`_flip_candidates`) applied to the solution q0 of fk(q0) for `configurations` fixed random
+    q0, solved from there (solve_all's default options); kept when the solve reaches a solution
+    outside q0's orbit (q0 and its map images) on at least half of them, the `keep` best. None on
+    arms of more than _MAX_MAP_DOF joints."""
+    n = free.dof
+    revolute = [t == JointType.Revolute for t in free.joint_types]
+    if n > _MAX_MAP_DOF or not any(revolute):
+        return []
+    rev = np.array(revolute)
+    solver = _core.Solver(free, make_options(max_restarts=0, max_iterations=500, max_time=math.inf))
+    rng = np.random.default_rng(20261219)
+    Q0 = lo + (hi - lo) * rng.random((configurations, n))
+    candidates = _flip_candidates(revolute)
+    scores = np.zeros(len(candidates))
+    for q0 in Q0:
+        T = np.asarray(free.fk(q0))
+        orbit = np.array([q0] + [s * q0 + a for s, a in maps])
+        for i, (s, a) in enumerate(candidates):
+            start = np.clip(_wrap_where(s * q0 + a, rev), lo, hi)
+            r = solver.solve(T, start)
+            q = np.asarray(r.q, dtype=float)
+            if r.success and not np.any(np.all(np.abs(_wrap_where(orbit - q, rev)) <= 1e-3, axis=1)):
+                scores[i] += 1
+    order = [i for i in np.argsort(-scores, kind="stable") if scores[i] >= 0.5 * configurations][:keep]
+    return [candidates[i] for i in order]
 
 
 def _count_bound(robot: _core.Robot) -> Optional[int]:
@@ -458,7 +552,7 @@ def solve_all(
     found = _core.solve_all_classes(
         robot, structure.free, solver_options, T, seed_q, separation, max_starts, patience or 0, stop == "estimate",
         structure.bound or 0, remaining, rng_seed, round_size, max(1e-12, 1e-3 * tolerance), structure.map_signs,
-        structure.map_shifts, structure.start_lo, structure.start_hi)
+        structure.map_shifts, structure.flip_signs, structure.flip_shifts, structure.start_lo, structure.start_hi)
     return _placed(robot, structure.joints, T, tolerance, found["classes"], seed_q)
 
 
@@ -466,11 +560,7 @@ def _placed(robot: _core.Robot, joints: _Joints, T: np.ndarray, tolerance: float
             seed_q: np.ndarray) -> np.ndarray:
     """Every class placed within the limits, verified, distinct, sorted by distance to the seed."""
     n = robot.dof
-    rows = [joints.placements(c) for c in classes]
-    rows = [r for r in rows if len(r)]
-    if not rows:
-        return np.zeros((0, n))
-    sols = np.concatenate(rows)
+    sols = joints.place_all(np.asarray(classes, dtype=float).reshape(-1, n))
     sols = sols[_verified(robot, T, sols, tolerance)]
     # Classes are distinct modulo 2π, and the placements of one class differ by whole turns.
     if len(sols) > _MAX_SOLUTIONS:

@@ -387,14 +387,14 @@ def test_estimate_stop_finds_what_exhausting_finds(puma, table):
     for T in targets:
         quick = directik.solve_all(puma, T, max_time=10.0)
         full = directik.solve_all(puma, T, max_time=10.0, stop="exhaust", max_starts=384)
-        assert _classes_equal(quick, full) or len(quick) == len(full)
-        np.testing.assert_allclose(np.sort(quick, axis=0), np.sort(full, axis=0), atol=1e-7)
+        assert len(quick) == len(full)
+        assert all(_closest(full, r) < MATCH for r in quick) and all(_closest(quick, r) < MATCH for r in full)
         ref = analytic_solutions(table, T)
         assert all(_closest(quick, r) < MATCH for r in ref)
     s = _structure(puma)
     opts = directik.SolverOptions(max_restarts=0, max_iterations=500, max_time=math.inf)
     args = (puma, s.free, opts, targets[0], puma.mid_configuration(), 1e-3, 384, 0)
-    tail = (s.bound, 10.0, 0, 12, 1e-9, s.map_signs, s.map_shifts, s.start_lo, s.start_hi)
+    tail = (s.bound, 10.0, 0, 12, 1e-9, s.map_signs, s.map_shifts, s.flip_signs, s.flip_shifts, s.start_lo, s.start_hi)
     stopped = _core.solve_all_classes(*args, True, *tail)
     exhausted = _core.solve_all_classes(*args, False, *tail)
     assert stopped["starts"] < 384 and exhausted["starts"] == 384 and not stopped["timed_out"]

@@ -36,13 +36,16 @@ struct SolveAllSettings {
   int round_size = 8;        ///< starts per Latin-hypercube round
   double polish_tolerance = 1e-12;
   std::vector<SolutionMap> maps;
+  /// Branch flips (not exact): each applied to every new class gives a start, queued ahead of the
+  /// Latin-hypercube starts (a start there tends to converge to another branch's solution).
+  std::vector<SolutionMap> flips;
   Eigen::VectorXd start_lo, start_hi;  ///< the box the starts are drawn from
 };
 
 struct SolveAllClasses {
   Eigen::MatrixXd classes;  ///< (k, n): one row per class, revolute joints in [-π, π)
   std::vector<int> orbit;   ///< orbit index of each class (a class and its map images)
-  std::vector<long> hits;   ///< starts that found each orbit
+  std::vector<long> hits;   ///< random starts (seed, Latin hypercube) that found each orbit
   long starts = 0;          ///< local solves run, the seed's included
   bool timed_out = false;   ///< ended by max_time
 };

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <deque>
 #include <random>
 
 #include "directik/error.hpp"
@@ -57,17 +58,22 @@ class ClassSearch {
     out_.classes.resize(std::max(16, s.count_bound), n_);
     out_.orbit.reserve(static_cast<std::size_t>(out_.classes.rows()));
     out_.hits.reserve(static_cast<std::size_t>(out_.classes.rows()));
+    flip_starts_.resize(std::max<long>(1, static_cast<long>(s.flips.size()) * out_.classes.rows()), n_);
   }
 
   /// One start's result: counted, matched to a class or added (polished, with its map images).
+  /// Only `random` starts (the seed's and the Latin-hypercube ones) count as draws for the
+  /// Good–Turing estimate: a flip start aims at a branch, it is no random draw of a basin.
   /// Returns true when it added a class.
-  bool add(const SolveResult& r, Solver& polisher, SolveResult& polished) {
+  bool add(const SolveResult& r, Solver& polisher, SolveResult& polished, bool random) {
     ++out_.starts;
+    draws_ += random ? 1 : 0;
+    const long hit = random ? 1 : 0;
     if (!r.success || !verified(r.q)) return false;
     canonical(r.q, image_);
     const int c = match(image_);
     if (c >= 0) {
-      ++out_.hits[static_cast<std::size_t>(out_.orbit[static_cast<std::size_t>(c)])];
+      out_.hits[static_cast<std::size_t>(out_.orbit[static_cast<std::size_t>(c)])] += hit;
       return false;
     }
     polisher.solve(target_, image_, polished);
@@ -75,9 +81,15 @@ class ClassSearch {
     for (int j = 0; j < n_; ++j)
       if (revolute_[j] != 0.0) q[j] = wrap(q[j]);
     if (!verified(q)) q = image_;  // the unpolished row (verified above), same size: no allocation
+    const int polished_class = match(q);  // a loose result may polish into a class already found
+    if (polished_class >= 0) {
+      out_.hits[static_cast<std::size_t>(out_.orbit[static_cast<std::size_t>(polished_class)])] += hit;
+      return false;
+    }
     const int orbit = static_cast<int>(out_.hits.size());
-    out_.hits.push_back(1);
+    out_.hits.push_back(hit);
     insert(q, orbit);
+    queue_flips(q);
     for (const SolutionMap& m : s_.maps) {
       image_ = m.sign.cwiseProduct(q) + m.shift;
       for (int j = 0; j < n_; ++j)
@@ -87,17 +99,25 @@ class ClassSearch {
     return true;
   }
 
+  /// The next queued flip start, if any (copied to `out`).
+  bool next_flip(Eigen::VectorXd& out) {
+    if (flip_head_ == flip_count_) return false;
+    out = flip_starts_.row(flip_head_++).transpose();
+    return true;
+  }
+
   long count() const { return count_; }
   long starts() const { return out_.starts; }
 
   /// stop="estimate": the count bound reached, or the Good–Turing estimate of the chance that
-  /// a start finds a new orbit, f1 / N, at most 1 / (4 (orbits + 1)) after min_starts starts.
-  bool estimate_says_stop(long min_starts) const {
+  /// a random start finds a new orbit, f1 / N (N random starts, f1 orbits hit by exactly one of
+  /// them), at most 1 / (4 (orbits + 1)) after min_draws random starts.
+  bool estimate_says_stop(long min_draws) const {
     if (s_.count_bound > 0 && count_ >= s_.count_bound) return true;
-    if (out_.starts < min_starts) return false;
+    if (draws_ < min_draws) return false;
     long f1 = 0;
     for (long h : out_.hits) f1 += h == 1;
-    return 4.0 * static_cast<double>(f1) * static_cast<double>(out_.hits.size() + 1) <= static_cast<double>(out_.starts);
+    return 4.0 * static_cast<double>(f1) * static_cast<double>(out_.hits.size() + 1) <= static_cast<double>(draws_);
   }
 
   SolveAllClasses finish(bool timed_out) {
@@ -128,6 +148,19 @@ class ClassSearch {
     return -1;
   }
 
+  void queue_flips(const Eigen::VectorXd& q) {
+    const long need = flip_count_ + static_cast<long>(s_.flips.size());
+    if (need > flip_starts_.rows()) flip_starts_.conservativeResize(std::max(2 * flip_starts_.rows(), need), n_);
+    for (const SolutionMap& f : s_.flips) {
+      for (int j = 0; j < n_; ++j) {
+        const double v = f.sign[j] * q[j] + f.shift[j];
+        // Within the start box (a prismatic joint's limits; revolute joints modulo 2π).
+        flip_starts_(flip_count_, j) = revolute_[j] != 0.0 ? wrap(v) : std::min(std::max(v, s_.start_lo[j]), s_.start_hi[j]);
+      }
+      ++flip_count_;
+    }
+  }
+
   void insert(const Eigen::VectorXd& q, int orbit) {
     if (count_ == out_.classes.rows()) out_.classes.conservativeResize(2 * count_, n_);
     out_.classes.row(count_++) = q.transpose();
@@ -142,7 +175,11 @@ class ClassSearch {
   Eigen::VectorXd revolute_;  // 1 for a revolute joint
   Eigen::VectorXd image_;
   long count_ = 0;
+  long draws_ = 0;  // random starts
   SolveAllClasses out_;
+  Eigen::MatrixXd flip_starts_;  // queued flip starts, rows [flip_head_, flip_count_) not yet used
+  long flip_head_ = 0;
+  long flip_count_ = 0;
 };
 
 /// Latin-hypercube rounds of `m` starts in [lo, hi] (a permutation of the strata per joint).
@@ -185,8 +222,9 @@ void check_settings(const Robot& robot, const Robot& free, const SolveAllSetting
   if (free.dof() != n) throw InvalidArgument("solve_all: free robot: expected " + std::to_string(n) + " joints, got " + std::to_string(free.dof()));
   if (s.start_lo.size() != n || s.start_hi.size() != n)
     throw InvalidArgument("solve_all: start box: expected " + std::to_string(n) + " joints");
-  for (const SolutionMap& m : s.maps)
-    if (m.sign.size() != n || m.shift.size() != n) throw InvalidArgument("solve_all: maps: expected " + std::to_string(n) + " joints");
+  for (const std::vector<SolutionMap>* maps : {&s.maps, &s.flips})
+    for (const SolutionMap& m : *maps)
+      if (m.sign.size() != n || m.shift.size() != n) throw InvalidArgument("solve_all: maps: expected " + std::to_string(n) + " joints");
   if (!(s.separation > 0) || s.max_starts < 1 || s.round_size < 1)
     throw InvalidArgument("solve_all: expected separation > 0, max_starts >= 1 and round_size >= 1");
 }
@@ -211,7 +249,8 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   polished.step.resize(robot->dof());
   ClassSearch search(*free, target, settings, options.tolerance);
   Starts starts(settings, robot->dof());
-  long since_new = search.add(result, polisher, polished) ? 0 : 1;
+  Eigen::VectorXd start(robot->dof());
+  long since_new = search.add(result, polisher, polished, true) ? 0 : 1;
   const long min_starts = 1 + 2L * settings.round_size;
   const Clock::time_point deadline =
       t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(settings.max_time, 1e9)));
@@ -223,8 +262,9 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
       timed_out = true;
       break;
     }
-    solver.solve(target, starts.next(), result);
-    since_new = search.add(result, polisher, polished) ? 0 : since_new + 1;
+    const bool flip = search.next_flip(start);
+    solver.solve(target, flip ? start : starts.next(), result);
+    since_new = search.add(result, polisher, polished, !flip) ? 0 : since_new + 1;
   }
   return search.finish(timed_out);
 }
