@@ -7,7 +7,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Box', 'Capsule', 'Cylinder', 'DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'HalfSpace', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'Scene', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Sphere', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'shape_distance', 'solve_batch', 'solve_path']
+__all__: list[str] = ['Box', 'Capsule', 'Cylinder', 'DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'HalfSpace', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'Scene', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Sphere', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'shape_distance', 'solve_all_classes', 'solve_batch', 'solve_path']
 class InvalidArgumentError(ValueError):
     pass
 class MissingDataError(RuntimeError):
@@ -1416,6 +1416,12 @@ def shape_distance(a: Sphere | Capsule | Cylinder | Box | HalfSpace, b: Sphere |
     Returns
     -------
     float
+    """
+def solve_all_classes(robot: Robot, free: Robot, options: SolverOptions, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], separation: typing.SupportsFloat | typing.SupportsIndex, max_starts: typing.SupportsInt | typing.SupportsIndex, patience: typing.SupportsInt | typing.SupportsIndex, estimate: bool, count_bound: typing.SupportsInt | typing.SupportsIndex, max_time: typing.SupportsFloat | typing.SupportsIndex, rng_seed: typing.SupportsInt | typing.SupportsIndex, round_size: typing.SupportsInt | typing.SupportsIndex, polish_tolerance: typing.SupportsFloat | typing.SupportsIndex, map_signs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], map_shifts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], flip_signs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], flip_shifts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
+    """
+    Core of directik.solve_all: the classes of solutions modulo 2π of one pose target (the method: the
+    docstring of directik.solve_all). Returns a dict: classes (k, n), orbit (k,), hits (per orbit),
+    starts, timed_out.
     """
 def solve_batch(robot: Robot, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
     """

@@ -166,32 +166,34 @@ def _cached_solver(robot: _core.Robot, options: dict) -> Optional[_CachedSolver]
     cache = getattr(_solvers, "cache", None)
     if cache is None:
         cache = _solvers.cache = collections.OrderedDict()
-    try:
-        entry_key = (weakref.ref(robot, _forget(cache)), key)
-    except TypeError:  # a Robot that cannot be referenced weakly: no caching
-        return None
-    solver = cache.get(entry_key)
-    if solver is None:
+    entry_key = (id(robot), key)
+    entry = cache.get(entry_key)
+    if entry is not None and entry[0]() is robot:
+        solver = entry[1]
+        cache.move_to_end(entry_key)
+    else:
+        try:
+            ref = weakref.ref(robot, _forget(cache, entry_key))
+        except TypeError:  # a Robot that cannot be referenced weakly: no caching
+            return None
         solver = _CachedSolver(robot, make_options(**options))
-        cache[entry_key] = solver
+        cache[entry_key] = (ref, solver)
         while len(cache) > SOLVER_CACHE_SIZE:
             cache.popitem(last=False)
-    else:
-        cache.move_to_end(entry_key)
     if solver.busy:
         return None
     solver.busy = True
     return solver
 
 
-def _forget(cache: "collections.OrderedDict") -> Any:
-    """A weakref callback dropping the entries of a robot that was freed."""
+def _forget(cache: "collections.OrderedDict", entry_key: tuple) -> Any:
+    """A weakref callback dropping the cache entry of a robot that was freed."""
     cache_ref = weakref.ref(cache)
 
     def callback(dead: weakref.ref) -> None:
         c = cache_ref()
-        if c is not None:
-            for k in [k for k in c if k[0] is dead or k[0]() is None]:
-                c.pop(k, None)
+        entry = None if c is None else c.get(entry_key)
+        if entry is not None and entry[0] is dead:
+            del c[entry_key]
 
     return callback

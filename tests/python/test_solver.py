@@ -670,7 +670,7 @@ def test_solve_cache_does_not_keep_the_robot_alive():
     del keep
     gc.collect()
     assert ref() is None
-    assert all(k[0]() is not None for k in solver_module._solvers.cache)
+    assert all(ref() is not None for ref, _ in solver_module._solvers.cache.values())
 
 
 def test_solve_with_unhashable_options_still_solves():

@@ -251,7 +251,9 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   Starts starts(settings, robot->dof());
   Eigen::VectorXd start(robot->dof());
   long since_new = search.add(result, polisher, polished, true) ? 0 : 1;
-  const long min_starts = 1 + 2L * settings.round_size;
+  // Draws before the Good–Turing rule may stop: two rounds; eight when the arm has a count bound
+  // (a target whose classes fall short of it is rare, and a small basin is then the likely reason).
+  const long min_starts = 1 + (settings.count_bound > 0 ? 8L : 2L) * settings.round_size;
   const Clock::time_point deadline =
       t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(settings.max_time, 1e9)));
   bool timed_out = false;
