@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "directik/robot.hpp"
+#include "directik/search.hpp"
 #include "directik/solver_options.hpp"
 #include "directik/transform.hpp"
 
@@ -40,6 +41,9 @@ struct SolveAllSettings {
   /// Latin-hypercube starts (a start there tends to converge to another branch's solution).
   std::vector<SolutionMap> flips;
   Eigen::VectorXd start_lo, start_hi;  ///< the box the starts are drawn from
+  /// Ctrl-C and the like: handed to every solve, and polled between starts every
+  /// control->poll_interval s; the loop ends once *control->stop is set.
+  const SolveControl* control = nullptr;
 };
 
 struct SolveAllClasses {
@@ -48,6 +52,7 @@ struct SolveAllClasses {
   std::vector<long> hits;   ///< random starts (seed, Latin hypercube) that found each orbit
   long starts = 0;          ///< local solves run, the seed's included
   bool timed_out = false;   ///< ended by max_time
+  bool stopped = false;     ///< ended by the control's stop flag
 };
 
 /// The classes of solutions of `target`: the first start is `seed` on `robot` (which validates

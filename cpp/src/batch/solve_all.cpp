@@ -120,9 +120,10 @@ class ClassSearch {
     return 4.0 * static_cast<double>(f1) * static_cast<double>(out_.hits.size() + 1) <= static_cast<double>(draws_);
   }
 
-  SolveAllClasses finish(bool timed_out) {
+  SolveAllClasses finish(bool timed_out, bool stopped) {
     out_.classes.conservativeResize(count_, n_);
     out_.timed_out = timed_out;
+    out_.stopped = stopped;
     return std::move(out_);
   }
 
@@ -217,6 +218,27 @@ class Starts {
   Eigen::VectorXd row_;
 };
 
+/// Polls settings.control between starts (a start shorter than its poll interval never polls).
+class Poller {
+ public:
+  explicit Poller(const SolveControl* control) : c_(control), last_(std::chrono::steady_clock::now()) {}
+  const SolveControl& control() const { return c_ ? *c_ : none_; }
+  bool stopped() {
+    if (!c_) return false;
+    const auto now = std::chrono::steady_clock::now();
+    if (c_->poll && std::chrono::duration<double>(now - last_).count() >= c_->poll_interval) {
+      c_->poll(c_->poll_context);
+      last_ = now;
+    }
+    return c_->stop && c_->stop->load();
+  }
+
+ private:
+  const SolveControl* c_;
+  SolveControl none_;
+  std::chrono::steady_clock::time_point last_;
+};
+
 void check_settings(const Robot& robot, const Robot& free, const SolveAllSettings& s) {
   const int n = robot.dof();
   if (free.dof() != n) throw InvalidArgument("solve_all: free robot: expected " + std::to_string(n) + " joints, got " + std::to_string(free.dof()));
@@ -239,7 +261,11 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   if (!robot || !free) throw InvalidArgument("solve_all: expected a robot, got null");
   check_settings(*robot, *free, settings);
   Solver first(robot, options);
-  SolveResult result = first.solve(target, seed);  // validates the seed and the options
+  Poller poller(settings.control);
+  SolveResult result;
+  result.q.resize(robot->dof());
+  result.step.resize(robot->dof());
+  first.solve(target, seed, result, poller.control());  // validates the seed and the options
   Solver solver(free, options);
   SolverOptions polish_options = options;
   polish_options.tolerance = settings.polish_tolerance;
@@ -257,7 +283,12 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   const Clock::time_point deadline =
       t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(settings.max_time, 1e9)));
   bool timed_out = false;
+  bool stopped = false;
   while (search.starts() < settings.max_starts && search.count() < kMaxClasses) {
+    if (poller.stopped()) {
+      stopped = true;
+      break;
+    }
     if (settings.estimate && search.estimate_says_stop(min_starts)) break;
     if (settings.patience > 0 && since_new >= settings.patience) break;
     if (Clock::now() >= deadline) {
@@ -265,10 +296,10 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
       break;
     }
     const bool flip = search.next_flip(start);
-    solver.solve(target, flip ? start : starts.next(), result);
+    solver.solve(target, flip ? start : starts.next(), result, poller.control());
     since_new = search.add(result, polisher, polished, !flip) ? 0 : since_new + 1;
   }
-  return search.finish(timed_out);
+  return search.finish(timed_out, stopped || poller.stopped());
 }
 
 }  // namespace directik
