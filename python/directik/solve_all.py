@@ -16,32 +16,40 @@ within them (none when no k fits: that class is outside the limits), at most 409
 each joint keeping its turns nearest the class's representative in [-π, π) (k = 0, -1, 1,
 ...; the 4096 shared evenly among the joints, 64 each for two joints of ±2000 rad).
 
-**Starts.** The first start is the seed (on the robot itself, which validates it); then
-rounds of starts from a generator seeded with ``rng_seed``, each round (2n starts, at least 8)
-a Latin hypercube over one turn of each revolute joint and the limits of each prismatic one
-(every joint's range cut into as many strata as the round has starts, each used once, a
-uniform point within it), solved in one call of the compiled batch solver (no Python per
-start).
+**Starts.** The first start is the seed (on the robot itself, which validates it). Each new
+class queues its *flip starts*: the robot's branch flips applied to it (below). Then, when no
+flip start is queued, rounds of starts from a generator seeded with ``rng_seed`` (mt19937_64),
+each round (2n starts, at least 8) a Latin hypercube over one turn of each revolute joint and the
+limits of each prismatic one (every joint's range cut into as many strata as the round has
+starts, each used once, a uniform point within it). The loop runs in the compiled core
+(`directik._core.solve_all_classes`): no Python per start.
 
 **Branch structure.** A map q -> s ⊙ q + a (s_j = ±1, a_j ∈ {0, π} on revolute joints) that
 leaves the forward kinematics unchanged maps every solution to a solution: for a spherical
 wrist (q4 + π, -q5, q6 + π). These maps are found numerically once per robot (all 4^n
 candidates on arms of up to 7 joints, each tested on three random configurations to 1e-9)
-and applied to every new solution, whose images join the set (verified) without a search.
-Starts derived from a solution by *non-exact* flips (a joint moved half a turn, the shoulder
-or elbow mirrored) were tried and dropped: they mostly fall back into the basin they came from.
+and applied to every new class, whose images join the set (verified) without a search. Flips
+that are *not* exact (q_j -> -q_j, q_j + π, q_j + π on two joints, the wrist-like
+(q_j + π, -q_{j+1}, q_{j+2} + π), the mirror-like (q_j + π, π - q_{j+1})) are calibrated once per
+robot too: each applied to the solution q0 of fk(q0) for six fixed random q0 and solved from
+there; those that reach a solution outside q0's orbit on at least half of them (at most six, the
+best first) give the flip starts. On the UR5 (no exact map) they find the elbow and wrist
+partners that random starts reach rarely; a single-joint flip of joint 1 never helps (the
+exact-coordinate sweep moves joint 1 back to its best value first).
 
-**Stopping** (``stop="estimate"``, the default), checked after each round, with a stated basis:
+**Stopping** (``stop="estimate"``, the default), checked before each start, with a stated basis:
 
 * the count bound of the arm class, when it is known (16 for a 6R arm, 8 for a 6R arm with
   three consecutive axes intersecting or parallel, read from the robot's axes at q = 0), is
   reached: no further class can exist;
-* else the Good–Turing estimate of the probability that the next start lands in a basin not
-  yet found, f1 / N (f1: solution orbits, a class with its map images, found by exactly one
-  start; N: starts so far), is at most 1/(4 (k + 1)) with k the orbits found, after at least
-  two rounds: the estimated chance that a further round finds anything is then small next to
-  what it would cost (a redundant arm, where every start finds a new point of the
-  self-motion, never meets it and runs to ``max_starts`` or ``max_time``).
+* else the Good–Turing estimate of the probability that the next random start lands in a basin
+  not yet found, f1 / N (N: random starts so far, the seed's and the Latin-hypercube ones; f1:
+  solution orbits, a class with its map images, found by exactly one of them; flip starts aim
+  at a branch and are no random draws, so they count in neither), is at most 1/(4 (k + 1))
+  with k the orbits found, after at least two rounds of random starts (eight when the arm has
+  a count bound: a target whose classes fall short of the bound is rare, and a basin too small
+  for the first rounds is then the likelier reason). A redundant arm, where every start finds a
+  new point of the self-motion, never meets it and runs to ``max_starts`` or ``max_time``.
 
 ``stop="exhaust"`` uses neither and runs to ``max_starts``, ``patience`` or ``max_time``.
 ``patience`` (optional) stops after that many consecutive starts found no new class.
@@ -58,9 +66,10 @@ leaves the joints loose by far more than ``separation``, and loose copies of one
 would pass as distinct; a polish that stops short of its tolerance leaves the row a verified
 solution, only less precise in joint space.
 
-Stopping also at ``max_time`` (wall clock, checked before each round, so a call may overrun it
-by one round and its polishes, typically well under a millisecond) and after ``max_starts``
-starts. The result is deterministic for given inputs and ``rng_seed`` unless the call is cut
+Stopping also at ``max_time`` (wall clock, checked before each start, so a call may overrun it
+by one start and its polish: at most 2 x max_iterations iterations, typically well under a
+millisecond) and after ``max_starts`` starts. Ctrl-C is polled between starts (and inside a
+start that runs longer than 10 ms) and raises KeyboardInterrupt. The result is deterministic for given inputs and ``rng_seed`` unless the call is cut
 off by ``max_time``, which depends on the machine's speed and load.
 """
 
@@ -455,8 +464,9 @@ def solve_all(
 
     Many short direct-search solves from deterministic, diverse starts (the seed, then
     Latin-hypercube rounds from a generator seeded with ``rng_seed``) on the robot with its
-    revolute limits removed, so that each solution class modulo 2π is found whole; each
-    result verified here, polished and de-duplicated; the exact solution maps of the robot
+    revolute limits removed, so that each solution class modulo 2π is found whole, and from
+    branch flips of the classes found; each result verified, polished and de-duplicated; the
+    exact solution maps of the robot
     (e.g. a spherical wrist's (q4 + π, -q5, q6 + π)) applied to each class; every class
     placed within the limits (its q + 2πk, at most 4096 per class, the nearest). It stops at
     the count bound of the arm class or by a Good–Turing estimate of the unseen solutions
@@ -473,7 +483,7 @@ def solve_all(
         The configuration the solutions are sorted by distance to, and the first start;
         default the mid-point of the limits.
     max_time : float, keyword-only
-        Wall-clock budget of the whole call (s), > 0; checked before each round of starts.
+        Wall-clock budget of the whole call (s), > 0; checked before each start.
     separation : float, keyword-only
         Two solutions are distinct when some joint differs by more than this (rad or m;
         continuous joints wrapped), > 0.
@@ -514,7 +524,8 @@ def solve_all(
     Deterministic for given inputs and ``rng_seed`` unless the call is cut off by
     ``max_time``, when it returns the solutions found so far, which depend on the machine's
     speed and load. The first call for a robot also finds its structure (about 4^n forward
-    kinematics for the solution maps, some ms on 6 joints; cached while the robot lives).
+    kinematics for the solution maps and some 200 short solves to calibrate the flip starts,
+    tens of ms on 6 joints; cached while the robot lives).
     Near a singular configuration the solutions form a continuum (e.g. q4 + q6 fixed
     at q5 = 0 on a spherical wrist); the result then holds several points of it, each a
     true solution, no two within `separation` of each other. On a redundant arm (7 joints
@@ -533,7 +544,7 @@ def solve_all(
     options = dict(options)
     options.setdefault("max_restarts", 0)
     options.setdefault("max_iterations", 500)
-    # No time budget per start: the deadline is checked between rounds (module docstring).
+    # No time budget per start: the deadline is checked between starts (module docstring).
     options["max_time"] = math.inf
     solver_options = make_options(**options)  # also rejects unknown options up front
     tolerance = solver_options.tolerance

@@ -376,9 +376,11 @@ def test_solve_all_wide_revolute_limits(limit):
     assert {(a, b) for a in range(-32, 32) for b in range(-32, 32)} <= turns
 
 
-def test_solve_all_twins_stop_at_max_time(monkeypatch):
-    """The twins are enumerated under max_time too: on a clock that advances 1 s per reading,
-    max_time=2.5 leaves room for a few twins of the first solution, not its 13 x 13 twins."""
+def test_solve_all_twins_placed_after_the_search(monkeypatch):
+    """The 2π placements of the classes found are made after the search, vectorised and bounded
+    by count (at most 4096 per class), not by max_time: on a Python clock that advances 1 s per
+    reading the call still returns the seed's class with all its 13 x 13 twins, as without a
+    deadline; the search itself (its deadline on the compiled core's clock) ran at least the seed."""
     module = sys.modules["directik.solve_all"]
 
     robot = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R"), (0.5, 0, 0, 0, "R")],
@@ -391,7 +393,7 @@ def test_solve_all_twins_stop_at_max_time(monkeypatch):
     clock = iter(range(10**6))
     monkeypatch.setattr(module.time, "perf_counter", lambda: float(next(clock)))
     sols = directik.solve_all(robot, robot.fk(q), seed=q, max_time=2.5)
-    assert 1 <= len(sols) <= 3
+    np.testing.assert_array_equal(sols, all_twins)
 
 
 def test_huge_limits_default_seed():

@@ -239,6 +239,18 @@ class Poller {
   std::chrono::steady_clock::time_point last_;
 };
 
+enum class End { No, Done, Time, Stop };
+
+/// Why the loop of solve_all_classes ends before the next start (End::No: it does not).
+End loop_end(const ClassSearch& search, const SolveAllSettings& s, Poller& poller, long since_new, long min_starts,
+             std::chrono::steady_clock::time_point deadline) {
+  if (search.starts() >= s.max_starts || search.count() >= kMaxClasses) return End::Done;
+  if (poller.stopped()) return End::Stop;
+  if (s.estimate && search.estimate_says_stop(min_starts)) return End::Done;
+  if (s.patience > 0 && since_new >= s.patience) return End::Done;
+  return std::chrono::steady_clock::now() >= deadline ? End::Time : End::No;
+}
+
 void check_settings(const Robot& robot, const Robot& free, const SolveAllSettings& s) {
   const int n = robot.dof();
   if (free.dof() != n) throw InvalidArgument("solve_all: free robot: expected " + std::to_string(n) + " joints, got " + std::to_string(free.dof()));
@@ -282,24 +294,13 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   const long min_starts = 1 + (settings.count_bound > 0 ? 8L : 2L) * settings.round_size;
   const Clock::time_point deadline =
       t0 + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::min(settings.max_time, 1e9)));
-  bool timed_out = false;
-  bool stopped = false;
-  while (search.starts() < settings.max_starts && search.count() < kMaxClasses) {
-    if (poller.stopped()) {
-      stopped = true;
-      break;
-    }
-    if (settings.estimate && search.estimate_says_stop(min_starts)) break;
-    if (settings.patience > 0 && since_new >= settings.patience) break;
-    if (Clock::now() >= deadline) {
-      timed_out = true;
-      break;
-    }
+  End why = End::No;
+  while ((why = loop_end(search, settings, poller, since_new, min_starts, deadline)) == End::No) {
     const bool flip = search.next_flip(start);
     solver.solve(target, flip ? start : starts.next(), result, poller.control());
     since_new = search.add(result, polisher, polished, !flip) ? 0 : since_new + 1;
   }
-  return search.finish(timed_out, stopped || poller.stopped());
+  return search.finish(why == End::Time, why == End::Stop || poller.stopped());
 }
 
 }  // namespace directik
