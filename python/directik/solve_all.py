@@ -204,23 +204,26 @@ class _Joints:
         klo = np.where(L, np.ceil((self.lower - classes) / _TWO_PI - 1e-12), 0.0)
         khi = np.where(L, np.floor((self.upper - classes) / _TWO_PI + 1e-12), 0.0)
         counts = (khi - klo + 1).astype(np.int64)
-        rows = []
-        for i in np.flatnonzero(np.all(counts >= 1, axis=1)):
-            if np.prod(counts[i]) > _MAX_TWINS:
-                rows.append(self.placements(classes[i]))
-                continue
-            base = classes[i] + _TWO_PI * klo[i]
-            multi = np.flatnonzero(counts[i] > 1)
-            if len(multi) == 0:
-                rows.append(base[None])
-                continue
-            grid = np.stack(np.meshgrid(*[np.arange(counts[i][j]) for j in multi], indexing="ij"), axis=-1)
-            block = np.repeat(base[None], grid.size // len(multi), axis=0)
-            block[:, multi] += _TWO_PI * grid.reshape(-1, len(multi))
-            rows.append(block)
-        if not rows:
+        valid = np.all(counts >= 1, axis=1)
+        classes, klo, counts = classes[valid], klo[valid], counts[valid]
+        if not len(classes):
             return np.zeros((0, self.n))
-        return np.clip(np.concatenate(rows), self.lower, self.upper)
+        base = classes + _TWO_PI * klo
+        most = counts.max(axis=0)
+        if np.prod(most) <= _MAX_TWINS:
+            # One grid of turn offsets for all classes, each keeping the offsets within its counts.
+            grid = np.stack(np.meshgrid(*[np.arange(m) for m in most], indexing="ij"), axis=-1).reshape(-1, self.n)
+            keep = np.all(grid[None, :, :] < counts[:, None, :], axis=2)
+            rows = (base[:, None, :] + _TWO_PI * grid[None, :, :])[keep]
+            return np.clip(rows, self.lower, self.upper)
+        blocks = []
+        for i in range(len(classes)):
+            if np.prod(counts[i]) > _MAX_TWINS:
+                blocks.append(self.placements(classes[i]))
+                continue
+            grid = np.stack(np.meshgrid(*[np.arange(c) for c in counts[i]], indexing="ij"), axis=-1).reshape(-1, self.n)
+            blocks.append(np.clip(base[i] + _TWO_PI * grid, self.lower, self.upper))
+        return np.concatenate(blocks)
 
     def placements(self, q: np.ndarray) -> np.ndarray:
         """(m, n): the class of q modulo 2π (q's revolute joints in [-π, π)) placed within the
