@@ -88,7 +88,7 @@ from . import _core
 from ._convert import real_array
 from ._core import InvalidArgumentError, JointType
 from .protocol import pose_error
-from .solver import make_options, require_robot
+from .solver import _options_key, make_options, require_robot
 
 __all__ = ["solve_all"]
 
@@ -98,6 +98,24 @@ _MAX_TWINS = 4096  # 2π placements per class found, the nearest ones (see _Join
 _MAP_TOL = 1e-9  # a candidate map leaves the FK unchanged to this (m and rotation-matrix units)
 _MAX_MAP_DOF = 7  # 4^n candidate maps are tested on arms of up to this many joints
 _STOP_RULES = ("estimate", "exhaust")
+
+
+_options_cache: dict = {}  # options key -> SolverOptions (never mutated once made)
+_OPTIONS_CACHE_SIZE = 64
+
+
+def _solver_options(options: dict) -> _core.SolverOptions:
+    """`make_options(**options)`, remembered for hashable options (a SolverOptions is built
+    from scratch only the first time a set of options is seen; at most 64 sets are kept)."""
+    key = _options_key(options)
+    found = None if key is None else _options_cache.get(key)
+    if found is None:
+        found = make_options(**options)
+        if key is not None:
+            if len(_options_cache) >= _OPTIONS_CACHE_SIZE:
+                _options_cache.clear()
+            _options_cache[key] = found
+    return found
 
 
 def _positive(name: str, value: Any, integer: bool = False) -> float:
@@ -549,7 +567,7 @@ def solve_all(
     options.setdefault("max_iterations", 500)
     # No time budget per start: the deadline is checked between starts (module docstring).
     options["max_time"] = math.inf
-    solver_options = make_options(**options)  # also rejects unknown options up front
+    solver_options = _solver_options(options)  # also rejects unknown options up front
     tolerance = solver_options.tolerance
 
     deadline = t0 + max_time
