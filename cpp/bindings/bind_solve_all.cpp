@@ -35,7 +35,7 @@ void bind_solve_all(py::module_& m) {
          const DoubleArg& seed, double separation, long max_starts, long patience, bool estimate, int count_bound,
          double max_time, std::uint64_t rng_seed, int round_size, double polish_tolerance, const DoubleArg& map_signs,
          const DoubleArg& map_shifts, const DoubleArg& flip_signs, const DoubleArg& flip_shifts,
-         const DoubleArg& start_lo, const DoubleArg& start_hi) {
+         const DoubleArg& start_lo, const DoubleArg& start_hi, long max_twins) {
         if (!robot || !free) throw InvalidArgument("solve_all_classes: expected a robot, got None");
         const long n = robot->dof();
         SolveAllSettings s;
@@ -83,20 +83,30 @@ void bind_solve_all(py::module_& m) {
         }
         if (watch.interrupted) throw py::error_already_set();
         py::dict d;
+        Eigen::MatrixXd rows;
+        if (place_classes(*robot, r.classes, T, options.tolerance, q0, max_twins, rows)) {
+          d["rows"] = RowMatrixXd(rows);
+        } else {
+          d["rows"] = py::none();
+        }
         d["classes"] = RowMatrixXd(r.classes);
         d["orbit"] = r.orbit;
         d["hits"] = r.hits;
         d["starts"] = r.starts;
         d["timed_out"] = r.timed_out;
+        d["stopped"] = r.stopped;
         return d;
       },
       py::arg("robot"), py::arg("free"), py::arg("options"), py::arg("target"), py::arg("seed"), py::arg("separation"),
       py::arg("max_starts"), py::arg("patience"), py::arg("estimate"), py::arg("count_bound"), py::arg("max_time"),
       py::arg("rng_seed"), py::arg("round_size"), py::arg("polish_tolerance"), py::arg("map_signs"),
       py::arg("map_shifts"), py::arg("flip_signs"), py::arg("flip_shifts"), py::arg("start_lo"), py::arg("start_hi"),
+      py::arg("max_twins"),
       "Core of directik.solve_all: the classes of solutions modulo 2π of one pose target (the method: the\n"
       "docstring of directik.solve_all). Returns a dict: classes (k, n), orbit (k,), hits (per orbit),\n"
-      "starts, timed_out.");
+      "starts, timed_out, stopped, and rows: the classes placed within the limits, verified and sorted\n"
+      "by distance to the seed (place_classes), or None where the caller must place them (a class with\n"
+      "more than max_twins placements, a one-sided or very wide revolute limit).");
 }
 
 }  // namespace directik::bindings

@@ -1417,11 +1417,13 @@ def shape_distance(a: Sphere | Capsule | Cylinder | Box | HalfSpace, b: Sphere |
     -------
     float
     """
-def solve_all_classes(robot: Robot, free: Robot, options: SolverOptions, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], separation: typing.SupportsFloat | typing.SupportsIndex, max_starts: typing.SupportsInt | typing.SupportsIndex, patience: typing.SupportsInt | typing.SupportsIndex, estimate: bool, count_bound: typing.SupportsInt | typing.SupportsIndex, max_time: typing.SupportsFloat | typing.SupportsIndex, rng_seed: typing.SupportsInt | typing.SupportsIndex, round_size: typing.SupportsInt | typing.SupportsIndex, polish_tolerance: typing.SupportsFloat | typing.SupportsIndex, map_signs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], map_shifts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], flip_signs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], flip_shifts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
+def solve_all_classes(robot: Robot, free: Robot, options: SolverOptions, target: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], seed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], separation: typing.SupportsFloat | typing.SupportsIndex, max_starts: typing.SupportsInt | typing.SupportsIndex, patience: typing.SupportsInt | typing.SupportsIndex, estimate: bool, count_bound: typing.SupportsInt | typing.SupportsIndex, max_time: typing.SupportsFloat | typing.SupportsIndex, rng_seed: typing.SupportsInt | typing.SupportsIndex, round_size: typing.SupportsInt | typing.SupportsIndex, polish_tolerance: typing.SupportsFloat | typing.SupportsIndex, map_signs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], map_shifts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], flip_signs: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], flip_shifts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_lo: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], start_hi: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_twins: typing.SupportsInt | typing.SupportsIndex) -> dict:
     """
     Core of directik.solve_all: the classes of solutions modulo 2π of one pose target (the method: the
     docstring of directik.solve_all). Returns a dict: classes (k, n), orbit (k,), hits (per orbit),
-    starts, timed_out.
+    starts, timed_out, stopped, and rows: the classes placed within the limits, verified and sorted
+    by distance to the seed (place_classes), or None where the caller must place them (a class with
+    more than max_twins placements, a one-sided or very wide revolute limit).
     """
 def solve_batch(robot: Robot, options: SolverOptions, targets: typing.Any, seeds: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> dict:
     """

@@ -584,7 +584,10 @@ def solve_all(
     found = _core.solve_all_classes(
         robot, structure.free, solver_options, T, seed_q, separation, max_starts, patience or 0, stop == "estimate",
         structure.bound or 0, remaining, rng_seed, round_size, max(1e-12, 1e-3 * tolerance), structure.map_signs,
-        structure.map_shifts, structure.flip_signs, structure.flip_shifts, structure.start_lo, structure.start_hi)
+        structure.map_shifts, structure.flip_signs, structure.flip_shifts, structure.start_lo, structure.start_hi,
+        _MAX_TWINS)
+    if found["rows"] is not None:  # placed, verified and sorted by the core (directik::place_classes)
+        return np.ascontiguousarray(found["rows"], dtype=np.float64).reshape(-1, n)
     return _placed(robot, structure.joints, T, tolerance, found["classes"], seed_q)
 
 

@@ -394,7 +394,7 @@ def test_estimate_stop_finds_what_exhausting_finds(puma, table):
     s = _structure(puma)
     opts = directik.SolverOptions(max_restarts=0, max_iterations=500, max_time=math.inf)
     args = (puma, s.free, opts, targets[0], puma.mid_configuration(), 1e-3, 384, 0)
-    tail = (s.bound, 10.0, 0, 12, 1e-9, s.map_signs, s.map_shifts, s.flip_signs, s.flip_shifts, s.start_lo, s.start_hi)
+    tail = (s.bound, 10.0, 0, 12, 1e-9, s.map_signs, s.map_shifts, s.flip_signs, s.flip_shifts, s.start_lo, s.start_hi, 4096)
     stopped = _core.solve_all_classes(*args, True, *tail)
     exhausted = _core.solve_all_classes(*args, False, *tail)
     assert stopped["starts"] < 384 and exhausted["starts"] == 384 and not stopped["timed_out"]

@@ -55,6 +55,17 @@ struct SolveAllClasses {
   bool stopped = false;     ///< ended by the control's stop flag
 };
 
+/// Every class placed within the limits of `robot` as directik.solve_all returns them: each
+/// revolute joint with both limits finite takes every q_j + 2πk within them (ascending k, the
+/// first joint varying slowest), the others keep the class's value; rows not within the limits
+/// or not within `tolerance` of `target` (as solve_all_classes checks) are dropped; sorted by the
+/// distance to `seed` (Euclidean, continuous joints wrapped; ties in class order). Returns false
+/// and leaves `rows` empty when that is not the whole answer: a limited revolute joint with one
+/// limit only, a range beyond 64 turns, or a class with more than `max_twins` placements (the
+/// caller then places them itself, nearest turns first).
+bool place_classes(const Robot& robot, const Eigen::Ref<const Eigen::MatrixXd>& classes, const Transform& target,
+                   double tolerance, const Eigen::Ref<const Eigen::VectorXd>& seed, long max_twins, Eigen::MatrixXd& rows);
+
 /// The classes of solutions of `target`: the first start is `seed` on `robot` (which validates
 /// it and the options), every later one a Latin-hypercube start on `free` (the robot with its
 /// revolute limits removed; the same FK). A result counts when every pose-error component

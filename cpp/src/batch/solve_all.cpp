@@ -4,9 +4,10 @@
 
 #include "directik/solve_all.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <deque>
+#include <numeric>
 #include <random>
 
 #include "directik/error.hpp"
@@ -264,6 +265,94 @@ void check_settings(const Robot& robot, const Robot& free, const SolveAllSetting
 }
 
 }  // namespace
+
+namespace {
+
+/// The turns of each joint for class q: first[j] (the lowest k) and count[j]; false when a
+/// limited joint has no turn within its limits.
+bool turns(const Robot& robot, const Eigen::VectorXd& q, Eigen::VectorXd& first, Eigen::VectorXi& count) {
+  for (int j = 0; j < robot.dof(); ++j) {
+    first[j] = 0.0;
+    count[j] = 1;
+    if (robot.links()[static_cast<std::size_t>(j)].type != JointType::Revolute || robot.is_continuous(j)) continue;
+    const double k_lo = std::ceil((robot.lower()[j] - q[j]) / kTwoPi - 1e-12);
+    const double k_hi = std::floor((robot.upper()[j] - q[j]) / kTwoPi + 1e-12);
+    if (k_lo > k_hi) return false;
+    first[j] = k_lo;
+    count[j] = static_cast<int>(k_hi - k_lo) + 1;
+  }
+  return true;
+}
+
+bool placeable(const Robot& robot) {
+  for (int j = 0; j < robot.dof(); ++j) {
+    if (robot.links()[static_cast<std::size_t>(j)].type != JointType::Revolute || robot.is_continuous(j)) continue;
+    const double lo = robot.lower()[j], hi = robot.upper()[j];
+    if (!std::isfinite(lo) || !std::isfinite(hi) || !(hi - lo < 64 * kTwoPi)) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+namespace {
+
+/// Appends every placement of class q (turns first, count) that is within the limits and the tolerance.
+void append_placements(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& first,
+                       const Eigen::VectorXi& count, const Transform& target, double tolerance,
+                       std::vector<Eigen::VectorXd>& out) {
+  const int n = robot.dof();
+  Eigen::VectorXi at = Eigen::VectorXi::Zero(n);
+  for (long m = count.prod(); m > 0; --m) {
+    Eigen::VectorXd row(n);
+    for (int j = 0; j < n; ++j)
+      row[j] = std::min(std::max(q[j] + kTwoPi * (first[j] + at[j]), robot.lower()[j]), robot.upper()[j]);
+    if (row.allFinite() && robot.within_limits(row, 0.0) && pose_within(target, robot.fk(row), tolerance)) out.push_back(row);
+    for (int j = n - 1; j >= 0 && ++at[j] == count[j]; --j) at[j] = 0;  // the last joint varies fastest
+  }
+}
+
+/// `out` as rows sorted by the distance to seed (continuous joints wrapped), ties in order.
+void sorted_rows(const Robot& robot, const std::vector<Eigen::VectorXd>& out, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                 Eigen::MatrixXd& rows) {
+  const int n = robot.dof();
+  std::vector<double> dist(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double d = out[i][j] - seed[j];
+      const double w = robot.is_continuous(j) ? wrap(d) : d;
+      sum += w * w;
+    }
+    dist[i] = std::sqrt(sum);
+  }
+  std::vector<std::size_t> order(out.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dist[a] < dist[b]; });
+  rows.resize(static_cast<long>(out.size()), n);
+  for (std::size_t i = 0; i < order.size(); ++i) rows.row(static_cast<long>(i)) = out[order[i]].transpose();
+}
+
+}  // namespace
+
+bool place_classes(const Robot& robot, const Eigen::Ref<const Eigen::MatrixXd>& classes, const Transform& target,
+                   double tolerance, const Eigen::Ref<const Eigen::VectorXd>& seed, long max_twins, Eigen::MatrixXd& rows) {
+  const int n = robot.dof();
+  rows.resize(0, n);
+  if (classes.cols() != n || seed.size() != n) throw InvalidArgument("place_classes: expected " + std::to_string(n) + " joints");
+  if (!placeable(robot)) return false;
+  Eigen::VectorXd first(n), q(n);
+  Eigen::VectorXi count(n);
+  std::vector<Eigen::VectorXd> out;
+  for (long c = 0; c < classes.rows(); ++c) {
+    q = classes.row(c).transpose();
+    if (!turns(robot, q, first, count)) continue;
+    if (count.cast<double>().prod() > static_cast<double>(max_twins)) return false;
+    append_placements(robot, q, first, count, target, tolerance, out);
+  }
+  sorted_rows(robot, out, seed, rows);
+  return true;
+}
 
 SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, const std::shared_ptr<const Robot>& free,
                                   const SolverOptions& options, const Transform& target,
