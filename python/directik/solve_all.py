@@ -14,7 +14,10 @@ class modulo 2π is one basin there, whole, instead of being cut into pieces by 
 Each class found is then placed within the robot's limits: every combination of q_j + 2πk
 within them (none when no k fits: that class is outside the limits), at most 4096 per class,
 each joint keeping its turns nearest the class's representative in [-π, π) (k = 0, -1, 1,
-...; the 4096 shared evenly among the joints, 64 each for two joints of ±2000 rad).
+...; the 4096 shared evenly among the joints, 64 each for two joints of ±2000 rad). Where every
+class has at most 4096 placements and the limited revolute joints have both limits within 64
+turns, the core places, checks and sorts the rows (`directik::place_classes`); otherwise this
+module does, by the rule above.
 
 **Starts.** The first start is the seed (on the robot itself, which validates it). Each new
 class queues its *flip starts*: the robot's branch flips applied to it (below). Then, when no
