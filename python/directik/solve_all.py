@@ -8,9 +8,11 @@ of each, which are distinct configurations of the arm. The direct search finds o
 per start, the one whose basin the start lies in, so completeness is a matter of starting in
 every basin and knowing when to stop.
 
-**Modulo 2π.** The starts run on a copy of the robot with its revolute limits removed (the
-robot's *structure*, built once per robot and cached while the robot lives): every solution
-class modulo 2π is one basin there, whole, instead of being cut into pieces by the limits.
+**Modulo 2π.** On arms of up to 6 joints the starts run on a copy of the robot with its
+revolute limits removed (part of the robot's *structure*, built once per robot and cached while
+the robot lives): every solution class modulo 2π is one basin there, whole, instead of being cut
+into pieces by the limits. A redundant arm keeps its limits: its solutions form a self-motion,
+most of which would lie outside them.
 Each class found is then placed within the robot's limits: every combination of q_j + 2πk
 within them (none when no k fits: that class is outside the limits), at most 4096 per class,
 each joint keeping its turns nearest the class's representative in [-π, π) (k = 0, -1, 1,
@@ -35,7 +37,7 @@ and applied to every new class, whose images join the set (verified) without a s
 that are *not* exact (q_j -> -q_j, q_j + π, q_j + π on two joints, the wrist-like
 (q_j + π, -q_{j+1}, q_{j+2} + π), the mirror-like (q_j + π, π - q_{j+1})) are calibrated once per
 robot too: each applied to the solution q0 of fk(q0) for six fixed random q0 and solved from
-there; those that reach a solution outside q0's orbit on at least half of them (at most six, the
+there; those that reach a solution outside q0's orbit on at least half of them (at most two, the
 best first) give the flip starts. On the UR5 (no exact map) they find the elbow and wrist
 partners that random starts reach rarely; a single-joint flip of joint 1 never helps (the
 exact-coordinate sweep moves joint 1 back to its best value first).
@@ -317,7 +319,9 @@ class _Structure:
     modulo 2π (None when unknown)."""
 
     def __init__(self, robot: _core.Robot) -> None:
-        self.free = _free_robot(robot)
+        # Up to 6 joints the solutions are isolated points: the search runs modulo 2π. On a
+        # redundant arm they form a self-motion that mostly lies outside the limits there.
+        self.free = _free_robot(robot) if robot.dof <= 6 else robot
         maps = _solution_maps(self.free)
         n = robot.dof
         self.map_signs = np.array([s for s, _ in maps]).reshape(-1, n)
@@ -423,7 +427,7 @@ def _flip_candidates(revolute: list) -> list[tuple[np.ndarray, np.ndarray]]:
 
 
 def _branch_flips(free: _core.Robot, maps: list, lo: np.ndarray, hi: np.ndarray,
-                  configurations: int = 6, keep: int = 6) -> list[tuple[np.ndarray, np.ndarray]]:
+                  configurations: int = 6, keep: int = 2) -> list[tuple[np.ndarray, np.ndarray]]:
     """The branch flips worth a start (module docstring), found once per robot: each candidate
     (`_flip_candidates`) applied to the solution q0 of fk(q0) for `configurations` fixed random
     q0, solved from there (solve_all's default options); kept when the solve reaches a solution
@@ -507,7 +511,8 @@ def solve_all(
         The configuration the solutions are sorted by distance to, and the first start;
         default the mid-point of the limits.
     max_time : float, keyword-only
-        Wall-clock budget of the whole call (s), > 0; checked before each start.
+        Wall-clock budget of the call (s), > 0; checked before each start (the first call for a
+        robot builds its structure outside it: Notes).
     separation : float, keyword-only
         Two solutions are distinct when some joint differs by more than this (rad or m;
         continuous joints wrapped), > 0.
@@ -549,7 +554,7 @@ def solve_all(
     ``max_time``, when it returns the solutions found so far, which depend on the machine's
     speed and load. The first call for a robot also finds its structure (about 4^n forward
     kinematics for the solution maps and some 200 short solves to calibrate the flip starts,
-    tens of ms on 6 joints; cached while the robot lives).
+    tens of ms on 6 joints; cached while the robot lives), which ``max_time`` does not count.
     Near a singular configuration the solutions form a continuum (e.g. q4 + q6 fixed
     at q5 = 0 on a spherical wrist); the result then holds several points of it, each a
     true solution, no two within `separation` of each other. On a redundant arm (7 joints
@@ -581,7 +586,12 @@ def solve_all(
         seed_q = real_array(seed, "seed", "an (n,) array of real numbers")
     rng_seed = solver_options.rng_seed
 
+    # The structure is built once per robot, outside the budget (t0 moves past it).
+    building = robot not in _structures
+    t_build = time.perf_counter()
     structure = _structure(robot)
+    if building:
+        deadline += time.perf_counter() - t_build
     round_size = max(8, 2 * n)
     remaining = max(0.0, deadline - time.perf_counter())
     found = _core.solve_all_classes(

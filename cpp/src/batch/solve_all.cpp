@@ -27,6 +27,13 @@ double wrap(double x) {
   return r - kPi;
 }
 
+/// v within [lo, hi]: moved by whole turns first on a revolute joint, then clamped.
+double into_box(double v, double lo, double hi, bool revolute) {
+  if (revolute && v < lo) v += kTwoPi * std::ceil((lo - v) / kTwoPi);
+  if (revolute && v > hi) v -= kTwoPi * std::ceil((v - hi) / kTwoPi);
+  return std::min(std::max(v, lo), hi);
+}
+
 /// Every component of the pose error below tol: position (m) and the rotation vector of
 /// R_target^T R (rad), as directik.protocol.pose_error computes it.
 bool pose_within(const Transform& target, const Transform& T, double tol) {
@@ -77,7 +84,7 @@ class ClassSearch {
       out_.hits[static_cast<std::size_t>(out_.orbit[static_cast<std::size_t>(c)])] += hit;
       return false;
     }
-    polisher.solve(target_, image_, polished);
+    polisher.solve(target_, r.q, polished);  // from the result itself: within the limits of the robot searched
     Eigen::VectorXd& q = polished.q;
     for (int j = 0; j < n_; ++j)
       if (revolute_[j] != 0.0) q[j] = wrap(q[j]);
@@ -156,8 +163,8 @@ class ClassSearch {
     for (const SolutionMap& f : s_.flips) {
       for (int j = 0; j < n_; ++j) {
         const double v = f.sign[j] * q[j] + f.shift[j];
-        // Within the start box (a prismatic joint's limits; revolute joints modulo 2π).
-        flip_starts_(flip_count_, j) = revolute_[j] != 0.0 ? wrap(v) : std::min(std::max(v, s_.start_lo[j]), s_.start_hi[j]);
+        // Within the start box: one turn of a continuous joint, the limits of the others.
+        flip_starts_(flip_count_, j) = into_box(v, s_.start_lo[j], s_.start_hi[j], revolute_[j] != 0.0);
       }
       ++flip_count_;
     }
