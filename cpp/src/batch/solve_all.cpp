@@ -195,7 +195,8 @@ class ClassSearch {
 class Starts {
  public:
   Starts(const SolveAllSettings& s, int n)
-      : s_(s), rng_(s.rng_seed), m_(std::max(1, s.round_size)), round_(m_, n), perm_(static_cast<std::size_t>(m_)), used_(m_) {}
+      : s_(s), rng_(s.rng_seed), m_(std::max(1, s.round_size)), round_(m_, n), perm_(static_cast<std::size_t>(m_)), used_(m_),
+        row_(n) {}
 
   const Eigen::VectorXd& next() {
     if (used_ == m_) new_round();
