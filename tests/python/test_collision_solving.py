@@ -157,3 +157,17 @@ def test_self_collision_results_are_free_of_self_collision():
         assert r.success and within_tolerance(robot, T, r.q, 1e-6)
         assert not robot.in_collision(r.q, self_collision=True)
         assert r.clearance == pytest.approx(robot.distance(r.q, self_collision=True), abs=1e-12)
+
+
+def test_solve_all_returns_the_solutions_clear_of_the_scene(ur5, ur5_cases):
+    T, center, radius, q_free = ur5_cases[0]
+    scene = directik.Scene([directik.Sphere(center, radius)])
+    every = directik.solve_all(ur5, T, max_time=5.0)
+    clear = directik.solve_all(ur5, T, max_time=5.0, scene=scene, clearance=0.02)
+    expected = [q for q in every if clearance_to_sphere(ur5, q, center, radius) >= 0.02]
+    assert 0 < len(clear) < len(every)  # the free solution's branch is among those dropped
+    assert len(clear) == len(expected)
+    for q in clear:
+        assert clearance_to_sphere(ur5, q, center, radius) >= 0.02 - 1e-9
+    held = directik.solve_all(ur5, T, max_time=5.0, constraints=[lambda q: q[0]])
+    assert all(q[0] >= 0 for q in held) and len(held) == sum(q[0] >= 0 for q in every)
