@@ -4,6 +4,8 @@ on the same random placements.
 Run:  PYTHONPATH=build/<dir>/site python3 -m pytest benchmarks/test_bench_collision.py \
           --benchmark-min-rounds=5 -q
 
+The second half times Robot.distance / in_collision on the Panda beside Pinocchio (see below).
+
 Each round evaluates 200 placements of the pair (half of them overlapping), so ns per call is
 the reported mean / 200. Both sides are called from Python, so each includes the same order of
 call overhead (about 0.1-0.3 us); the C++ cost alone is smaller. coal rows use its default
@@ -69,5 +71,90 @@ def test_coal(benchmark, pair):
     def run():
         for g1, t1, g2, t2 in cases:
             distance(g1, t1, g2, t2, req, res)
+
+    benchmark(run)
+
+
+# ---------------------------------------------------------------------------------------------
+# Robot.distance on the Panda (example-robot-data's panda_collision.urdf + panda.srdf: 33 spheres
+# and cylinders on 8 bodies, 9 body pairs checked), beside Pinocchio's computeDistances /
+# computeCollisions on the same configurations and pairs (benchmarks/collision_agreement.py).
+# Each round runs 200 random configurations, so us per call is the mean / 200. "call overhead" is
+# robot.distance on the same robot with nothing to check (q validated, workspace found, inf
+# returned): the part of each figure that is the Python call, not the query.
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import collision_agreement as agreement  # noqa: E402
+
+
+def _panda():
+    try:
+        urdf, srdf = agreement.panda_files()
+    except Exception as e:  # pragma: no cover - depends on the environment
+        pytest.skip(f"example-robot-data's Panda: {e}")
+    robot = agreement.load_directik(urdf, srdf)
+    return urdf, srdf, robot, agreement.configurations(robot, 200, 9)
+
+
+def _scene5():
+    # A table top, a wall box, a post, a ball and a floor, all within the Panda's reach.
+    T = np.eye(4)
+    T[:3, 3] = [0.5, 0.0, 0.2]
+    W = np.eye(4)
+    W[:3, 3] = [0.0, -0.6, 0.5]
+    P = np.eye(4)
+    P[:3, 3] = [-0.4, 0.3, 0.4]
+    return directik.Scene([directik.Box(T, [0.3, 0.4, 0.02]), directik.Box(W, [0.6, 0.02, 0.5]),
+                           directik.Cylinder(P, 0.05, 0.8), directik.Sphere([0.4, 0.4, 0.6], 0.1),
+                           directik.HalfSpace([0, 0, 1], -0.01)])
+
+
+@pytest.mark.parametrize("case", ["call overhead", "self", "self + 5-shape scene", "5-shape scene"])
+def test_robot_distance_panda(benchmark, case):
+    benchmark.group = "robot.distance Panda (200 configurations)"
+    _, _, robot, Q = _panda()
+    scene = _scene5() if "scene" in case else None
+    self_collision = case.startswith("self")
+    if case == "call overhead":
+        robot = directik.Robot.from_modified_dh([(0, 0, 0, 0)] * 7)
+    distance = robot.distance
+
+    def run():
+        for q in Q:
+            distance(q, scene, self_collision)
+
+    benchmark(run)
+
+
+def test_robot_in_collision_panda(benchmark):
+    benchmark.group = "robot.in_collision Panda (200 configurations)"
+    _, _, robot, Q = _panda()
+    in_collision = robot.in_collision
+
+    def run():
+        for q in Q:
+            in_collision(q)
+
+    benchmark(run)
+
+
+@pytest.mark.parametrize("query", ["computeDistances", "computeCollisions"])
+def test_pinocchio_panda(benchmark, query):
+    pytest.importorskip("pinocchio")
+    urdf, srdf, robot, Q = _panda()
+    ref = agreement.PinocchioPanda(urdf, srdf, robot.joint_names)
+    benchmark.group = ("robot.distance" if query == "computeDistances" else "robot.in_collision") + \
+        " Panda (200 configurations)"
+    import pinocchio as pin
+    f = getattr(pin, query)
+    full = [ref.q(q) for q in Q]
+    args = (ref.model, ref.data, ref.geom, ref.gdata)
+
+    def run():
+        for q in full:
+            if query == "computeDistances":
+                f(*args, q)
+            else:
+                f(*args, q, True)
 
     benchmark(run)

@@ -272,6 +272,14 @@ TEST_CASE("bounding_shape holds every point and is the smallest candidate") {
     CHECK(worst <= 0.0);
     CHECK(worst > -1e-6);  // some point on the surface: not padded
   }
-  CHECK(std::holds_alternative<Capsule>(bounding_shape({Vector3(0, 0, 0), Vector3(1, 0, 0), Vector3(0.5, 0.01, 0)})));
+  // A rod (rings of radius 0.05 along x): the capsule beats the box (pi r^2 against 4 r^2 per length)
+  // and the sphere; a slab: the box wins.
+  std::vector<Vector3> rod, slab;
+  for (int i = 0; i <= 20; ++i) {
+    for (int k = 0; k < 12; ++k) rod.emplace_back(0.05 * i, 0.05 * std::cos(k * M_PI / 6), 0.05 * std::sin(k * M_PI / 6));
+    for (int k = 0; k <= 20; ++k) slab.emplace_back(0.05 * i, 0.05 * k, 0.0);
+  }
+  CHECK(std::holds_alternative<Capsule>(bounding_shape(rod)));
+  CHECK(std::holds_alternative<Box>(bounding_shape(slab)));
   CHECK_THROWS_AS(bounding_shape({}), InvalidArgument);
 }
