@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import pathlib
+import sys
 import time
 
 import numpy as np
@@ -79,6 +80,27 @@ class PinocchioPanda:
         return min(r.min_distance for r in self.gdata.distanceResults)
 
 
+    def pair_shapes(self, q_arm):
+        """Every checked pair as directik shapes built from Pinocchio's placements (spheres and
+        cylinders), with coal's distance: (coal distance, shape a, shape b, names)."""
+        import coal
+
+        pin = self.pin
+        pin.computeDistances(self.model, self.data, self.geom, self.gdata, self.q(q_arm))
+
+        def shape(k):
+            g, M = self.geom.geometryObjects[k].geometry, self.gdata.oMg[k]
+            T = np.eye(4)
+            T[:3, :3], T[:3, 3] = M.rotation, M.translation
+            if isinstance(g, coal.Sphere):
+                return directik.Sphere(T[:3, 3], g.radius)
+            return directik.Cylinder(T, g.radius, 2 * g.halfLength)
+
+        return [(res.min_distance, shape(p.first), shape(p.second),
+                 (self.geom.geometryObjects[p.first].name, self.geom.geometryObjects[p.second].name))
+                for p, res in zip(self.geom.collisionPairs, self.gdata.distanceResults)]
+
+
 def configurations(robot, count, seed):
     rng = np.random.default_rng(seed)
     return rng.uniform(robot.lower, robot.upper, size=(count, robot.dof))
@@ -102,16 +124,27 @@ def agreement(count=10000, seed=1):
     return counts, disagree, len(list(ref.geom.collisionPairs))
 
 
-def distance_differences(count=2000, seed=2):
-    """|robot.distance - min of Pinocchio's distances| over random configurations, split by sign."""
+def distance_differences(count=2000, seed=2, arbitrate=0):
+    """|robot.distance - min of Pinocchio's distances| over random configurations, split by sign;
+    and, for up to `arbitrate` overlapping configurations where the two differ by more than 1e-9,
+    (|robot.distance - min of shape_distance over Pinocchio's placed shapes|, |shape_distance -
+    support-function reference| on the pair coal puts deepest), which decides who is wrong."""
+    sys.path.insert(0, str(pathlib.Path(__file__).resolve().parents[1] / "tests" / "python"))
+    import collision_reference
+
     urdf, srdf = panda_files()
     robot = load_directik(urdf, srdf)
     ref = PinocchioPanda(urdf, srdf, robot.joint_names)
-    apart, overlapping = [], []
+    apart, overlapping, arbitrated = [], [], []
     for q in configurations(robot, count, seed):
         d, e = robot.distance(q), ref.distance(q)
         (apart if e > 0 else overlapping).append(abs(d - e))
-    return np.array(apart), np.array(overlapping)
+        if e <= 0 and abs(d - e) > 1e-9 and len(arbitrated) < arbitrate:
+            pairs = ref.pair_shapes(q)
+            own = min(directik.shape_distance(a, b) for _, a, b, _ in pairs)
+            _, a, b, _ = min(pairs, key=lambda p: p[0])
+            arbitrated.append((abs(d - own), abs(directik.shape_distance(a, b) - collision_reference.support_distance(a, b))))
+    return np.array(apart), np.array(overlapping), arbitrated
 
 
 def main():
@@ -126,10 +159,16 @@ def main():
         print(f"  {key:15s} {value:6d} ({100.0 * value / args.count:.2f}%)")
     for q, d, e in disagree[:10]:
         print(f"  disagreement: directik distance {d:.3e}, Pinocchio {e:.3e} at q = {np.array2string(q, precision=4)}")
-    apart, overlapping = distance_differences(min(args.count, 2000), args.seed + 1)
+    apart, overlapping, arbitrated = distance_differences(min(args.count, 2000), args.seed + 1, arbitrate=20)
     print(f"robot.distance vs min of Pinocchio computeDistances: apart {len(apart)} configs, max |diff| "
           f"{apart.max(initial=0):.1e} m (median {np.median(apart) if len(apart) else 0:.1e}); overlapping "
-          f"{len(overlapping)} configs, max |diff| {overlapping.max(initial=0):.1e} m")
+          f"{len(overlapping)} configs, max |diff| {overlapping.max(initial=0):.1e} m, "
+          f"{int((overlapping > 1e-9).sum())} above 1e-9")
+    if arbitrated:
+        own, sup = zip(*arbitrated)
+        print(f"  {len(arbitrated)} of those arbitrated: robot.distance vs min of shape_distance on Pinocchio's placed "
+              f"shapes max {max(own):.1e} m; on coal's deepest pair, shape_distance vs the support-function "
+              f"reference max {max(sup):.1e} m (coal's depth is the outlier)")
     print(f"({time.perf_counter() - t0:.1f} s)")
 
 

@@ -97,16 +97,19 @@ def _panda():
 
 
 def _scene5():
-    # A table top, a wall box, a post, a ball and a floor, all within the Panda's reach.
+    # A table top, a wall, a shelf, a post and a ball, all within the Panda's reach (no floor: its
+    # distance to the base, a few cm at every q, would bound every query and prune nearly all pairs).
     T = np.eye(4)
     T[:3, 3] = [0.5, 0.0, 0.2]
     W = np.eye(4)
     W[:3, 3] = [0.0, -0.6, 0.5]
     P = np.eye(4)
     P[:3, 3] = [-0.4, 0.3, 0.4]
+    S = np.eye(4)
+    S[:3, 3] = [0.3, 0.5, 0.8]
     return directik.Scene([directik.Box(T, [0.3, 0.4, 0.02]), directik.Box(W, [0.6, 0.02, 0.5]),
                            directik.Cylinder(P, 0.05, 0.8), directik.Sphere([0.4, 0.4, 0.6], 0.1),
-                           directik.HalfSpace([0, 0, 1], -0.01)])
+                           directik.Box(S, [0.15, 0.1, 0.02])])
 
 
 @pytest.mark.parametrize("case", ["call overhead", "self", "self + 5-shape scene", "5-shape scene"])

@@ -4,6 +4,7 @@
 
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <utility>
@@ -72,8 +73,15 @@ CollisionWorkspace& workspace_for(const Robot& robot) {
   thread_local std::unique_ptr<CollisionWorkspace> ws;
   std::size_t shapes = 0;
   for (const auto& body : robot.collision_geometry().shapes) shapes += body.size();
+  std::size_t most = 0;
+  const auto& g = robot.collision_geometry().shapes;
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    most = std::max(most, g[i].size());
+    for (std::size_t j = i + 1; j < g.size(); ++j) most = std::max(most, g[i].size() * g[j].size());
+  }
   if (!ws || ws->frames.size() != robot.links().size() + 2 || ws->shapes.size() != shapes ||
-      ws->body_bounds.size() != static_cast<std::size_t>(robot.body_count())) {
+      ws->body_bounds.size() != static_cast<std::size_t>(robot.body_count()) ||
+      ws->pair_order.size() < robot.self_collision_pairs().size() || ws->shape_order.size() < most) {
     ws = std::make_unique<CollisionWorkspace>(robot);
   }
   return *ws;

@@ -88,6 +88,9 @@ def _assert_same_robot(a, b):
         for ia, ib in zip(a.inertias, b.inertias):
             assert _bits_equal(ia.mass, ib.mass) and _bits_equal(ia.com, ib.com)
             assert _bits_equal(ia.inertia_com, ib.inertia_com)
+    assert (a.body_names, a.disabled_collisions, a.collision_problem) == (
+        b.body_names, b.disabled_collisions, b.collision_problem)
+    assert repr(a.collision_shapes) == repr(b.collision_shapes)
     Q = random_configurations(a, 50, seed=5)
     assert _bits_equal(a.fk(Q), b.fk(Q))
     for q in Q[:5]:
@@ -116,21 +119,21 @@ def test_robot_copy_deepcopy_and_python_attributes():
 
 def test_model_state_guards():
     robot = directik.robots.load("ur5")
-    version, core, extra = robot.__getstate__()
+    version, core, geometry, extra = robot.__getstate__()
     fresh = directik.Robot.__new__(directik.Robot)
-    with pytest.raises(InvalidArgumentError, match="expected version 1, got 99"):
-        fresh.__setstate__((99, core, extra))
-    with pytest.raises(InvalidArgumentError, match="expected 3 entries, got 2"):
-        fresh.__setstate__((version, core))
+    with pytest.raises(InvalidArgumentError, match="expected version 2, got 99"):
+        fresh.__setstate__((99, core, geometry, extra))
+    with pytest.raises(InvalidArgumentError, match="expected 4 entries, got 3"):
+        fresh.__setstate__((version, core, extra))
     with pytest.raises(TypeError, match="expected a tuple, got list"):
-        fresh.__setstate__([version, core, extra])
+        fresh.__setstate__([version, core, geometry, extra])
     # The restored robot goes through the Robot constructor's checks: a non-rigid link is refused.
     links = list(core[0])
     bad = np.array(links[0][0])
     bad[0, 0] = 2.0
     links[0] = (bad, links[0][1], links[0][2])
     with pytest.raises(InvalidArgumentError, match="orthonormal"):
-        fresh.__setstate__((version, (links,) + tuple(core[1:]), extra))
+        fresh.__setstate__((version, (links,) + tuple(core[1:]), geometry, extra))
 
 
 def _non_default(value):

@@ -45,9 +45,14 @@ def test_in_collision_agrees_with_pinocchio_on_500_panda_configurations():
 
 def test_distance_agrees_with_pinocchio_compute_distances():
     _panda_files()
-    apart, overlapping = agreement.distance_differences(count=300, seed=6)
+    apart, overlapping, arbitrated = agreement.distance_differences(count=300, seed=6, arbitrate=3)
     assert len(apart) >= 200 and len(overlapping) >= 10
     assert apart.max() <= 1e-9
+    # Overlapping: where coal's depth differs (its EPA against cylinders; docs/collision.md), the
+    # shapes Pinocchio placed give directik's value, and the support-function reference sides with
+    # directik on coal's deepest pair.
+    for own, support in arbitrated:
+        assert own <= 1e-12 and support <= 1e-8
 
 
 def test_the_pinocchio_comparison_can_fail():

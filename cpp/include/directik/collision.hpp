@@ -12,6 +12,7 @@
 
 #include <cstddef>
 #include <limits>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -211,6 +212,9 @@ struct CollisionWorkspace {
   std::vector<BoundingSphere> bounds;         ///< their bounding spheres, world frame
   std::vector<BoundingSphere> body_bounds;    ///< one sphere per body enclosing its shapes, world frame
   std::vector<unsigned char> fresh;           ///< shapes[k] holds the current pose of shape k
+  /// Candidates (lower bound, index) sorted before exact distances, nearest first, so that the
+  /// running minimum prunes the rest early: one entry per self pair, then per shape pair.
+  std::vector<std::pair<double, int>> pair_order, shape_order;
 };
 
 }  // namespace directik

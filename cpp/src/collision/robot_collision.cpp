@@ -28,6 +28,7 @@ struct CollisionData {
   std::vector<BoundingSphere> body_bounds;  // per body, body frame (radius -1: no shapes)
   std::vector<std::pair<int, int>> pairs;   // checked self pairs
   std::string problem;                      // first problem, with its body
+  std::size_t max_candidates = 0;           // most shape pairs of one body pair (or shapes of one body)
 };
 
 }  // namespace detail
@@ -119,6 +120,12 @@ std::shared_ptr<const detail::CollisionData> make_data(CollisionGeometry g, std:
       if (!disabled.count({i, j})) d->pairs.emplace_back(i, j);
     }
   }
+  for (std::size_t i = 0; i < count; ++i) {
+    d->max_candidates = std::max(d->max_candidates, g.shapes[i].size());
+    for (std::size_t j = i + 1; j < count; ++j) {
+      d->max_candidates = std::max(d->max_candidates, g.shapes[i].size() * g.shapes[j].size());
+    }
+  }
   d->geometry = std::move(g);
   return d;
 }
@@ -154,31 +161,86 @@ void place_bounds(const detail::CollisionData& d, CollisionWorkspace& ws) {
   }
 }
 
-/// min(best, distance of body b's shapes to obstacle o), skipping what the spheres rule out.
+/// Sorts the first n candidates by lower bound (insertion sort: a few dozen entries).
+void sort_candidates(std::vector<std::pair<double, int>>& c, std::size_t n) {
+  for (std::size_t i = 1; i < n; ++i) {
+    const std::pair<double, int> x = c[i];
+    std::size_t j = i;
+    for (; j > 0 && c[j - 1].first > x.first; --j) c[j] = c[j - 1];
+    c[j] = x;
+  }
+}
+
+/// A lower bound on the signed distance of anything inside sphere s to obstacle o: the distance of
+/// the sphere itself (closed form for every obstacle kind; signed distance is monotone under
+/// inclusion, for the gap and the depth alike). Tighter than a sphere-sphere bound for a large box
+/// or a half-space, whose bounding sphere is loose or unbounded.
+double sphere_bound(const BoundingSphere& s, const Shape& o) {
+  return signed_distance(Shape(Sphere(s.center, s.radius)), o);
+}
+
+/// min(best, distance of body b's shapes to obstacle o), nearest first, skipping what the spheres
+/// rule out; a robot sphere's bound is its exact distance.
 double body_obstacle(const detail::CollisionData& d, CollisionWorkspace& ws, const Scene& scene, std::size_t b,
                      std::size_t o, double best) {
-  const BoundingSphere& ob = scene.bounds(o);
-  if (distance_lower_bound(ws.body_bounds[b], ob) >= best) return best;
+  const Shape& obstacle = scene[o];
+  if (distance_lower_bound(ws.body_bounds[b], scene.bounds(o)) >= best) return best;
+  if (sphere_bound(ws.body_bounds[b], obstacle) >= best) return best;
+  std::size_t n = 0;
   for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
     const auto sk = static_cast<std::size_t>(k);
-    if (distance_lower_bound(ws.bounds[sk], ob) >= best) continue;
-    best = std::min(best, signed_distance(world_shape(d, ws, sk), scene[o]));
+    const double lb = sphere_bound(ws.bounds[sk], obstacle);
+    if (lb >= best) continue;
+    if (std::holds_alternative<Sphere>(d.shapes[sk])) {
+      best = lb;  // the bound of a sphere is its distance
+    } else {
+      ws.shape_order[n++] = {lb, k};
+    }
+  }
+  sort_candidates(ws.shape_order, n);
+  for (std::size_t c = 0; c < n && ws.shape_order[c].first < best; ++c) {
+    const auto sk = static_cast<std::size_t>(ws.shape_order[c].second);
+    best = std::min(best, signed_distance(world_shape(d, ws, sk), obstacle));
   }
   return best;
 }
 
-/// min(best, distance between bodies i and j), skipping what the spheres rule out.
+/// min(best, distance between bodies i and j), nearest bounding spheres first, skipping what the
+/// spheres rule out.
 double body_body(const detail::CollisionData& d, CollisionWorkspace& ws, int i, int j, double best) {
   const auto bi = static_cast<std::size_t>(i), bj = static_cast<std::size_t>(j);
-  if (distance_lower_bound(ws.body_bounds[bi], ws.body_bounds[bj]) >= best) return best;
+  const int nj = d.first[bj + 1] - d.first[bj];
+  std::size_t n = 0;
   for (int k = d.first[bi]; k < d.first[bi + 1]; ++k) {
     const auto sk = static_cast<std::size_t>(k);
     if (distance_lower_bound(ws.bounds[sk], ws.body_bounds[bj]) >= best) continue;
     for (int l = d.first[bj]; l < d.first[bj + 1]; ++l) {
-      const auto sl = static_cast<std::size_t>(l);
-      if (distance_lower_bound(ws.bounds[sk], ws.bounds[sl]) >= best) continue;
-      best = std::min(best, signed_distance(world_shape(d, ws, sk), world_shape(d, ws, sl)));
+      const double lb = distance_lower_bound(ws.bounds[sk], ws.bounds[static_cast<std::size_t>(l)]);
+      if (lb < best) ws.shape_order[n++] = {lb, (k - d.first[bi]) * nj + (l - d.first[bj])};
     }
+  }
+  sort_candidates(ws.shape_order, n);
+  for (std::size_t c = 0; c < n && ws.shape_order[c].first < best; ++c) {
+    const int code = ws.shape_order[c].second;
+    const auto sk = static_cast<std::size_t>(d.first[bi] + code / nj), sl = static_cast<std::size_t>(d.first[bj] + code % nj);
+    best = std::min(best, signed_distance(world_shape(d, ws, sk), world_shape(d, ws, sl)));
+  }
+  return best;
+}
+
+/// min(best, the self-collision distance): the body pairs nearest first.
+double self_distance(const detail::CollisionData& d, CollisionWorkspace& ws, double best) {
+  std::size_t n = 0;
+  for (std::size_t p = 0; p < d.pairs.size(); ++p) {
+    const auto [i, j] = d.pairs[p];
+    const double lb = distance_lower_bound(ws.body_bounds[static_cast<std::size_t>(i)],
+                                           ws.body_bounds[static_cast<std::size_t>(j)]);
+    if (lb < best) ws.pair_order[n++] = {lb, static_cast<int>(p)};
+  }
+  sort_candidates(ws.pair_order, n);
+  for (std::size_t c = 0; c < n && ws.pair_order[c].first < best; ++c) {
+    const auto [i, j] = d.pairs[static_cast<std::size_t>(ws.pair_order[c].second)];
+    best = body_body(d, ws, i, j, best);
   }
   return best;
 }
@@ -205,6 +267,14 @@ CollisionWorkspace::CollisionWorkspace(const Robot& robot)
   shapes.assign(total, Shape());
   bounds.assign(total, BoundingSphere());
   fresh.assign(total, 0);
+  const auto& g = robot.collision_geometry().shapes;
+  std::size_t most = 0;  // the most candidates one body pair or one body against an obstacle gives
+  for (std::size_t i = 0; i < g.size(); ++i) {
+    most = std::max(most, g[i].size());
+    for (std::size_t j = i + 1; j < g.size(); ++j) most = std::max(most, g[i].size() * g[j].size());
+  }
+  pair_order.assign(robot.self_collision_pairs().size(), {0.0, 0});
+  shape_order.assign(most, {0.0, 0});
 }
 
 const CollisionGeometry& Robot::collision_geometry() const { return collision_->geometry; }
@@ -242,17 +312,35 @@ Robot Robot::with_disabled_collisions(std::vector<std::pair<int, int>> pairs) co
   return with_collision_geometry(std::move(g));
 }
 
+namespace {
+
+void check_workspace(const detail::CollisionData& d, const CollisionWorkspace& ws, std::size_t links) {
+  if (ws.frames.size() != links + 2 || ws.shapes.size() != d.shapes.size() ||
+      ws.body_bounds.size() != d.body_bounds.size() || ws.pair_order.size() < d.pairs.size() ||
+      ws.shape_order.size() < d.max_candidates) {
+    throw InvalidArgument("collision workspace: expected one built for this robot's geometry (" +
+                          std::to_string(d.shapes.size()) + " shapes on " + std::to_string(d.body_bounds.size()) +
+                          " bodies), got one for " + std::to_string(ws.shapes.size()) + " shapes on " +
+                          std::to_string(ws.body_bounds.size()) + " bodies");
+  }
+}
+
+/// min(best, the distance of every robot shape to every obstacle).
+double scene_distance(const detail::CollisionData& d, CollisionWorkspace& ws, const Scene& scene, double best) {
+  for (std::size_t b = 0; b + 1 < d.first.size(); ++b) {
+    if (d.first[b] == d.first[b + 1]) continue;
+    for (std::size_t o = 0; o < scene.size(); ++o) best = body_obstacle(d, ws, scene, b, o, best);
+  }
+  return best;
+}
+
+}  // namespace
+
 double Robot::distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* scene, bool self_collision,
                        CollisionWorkspace& ws, double cap) const {
   check_configuration(q);
   const detail::CollisionData& d = *collision_;
-  if (ws.frames.size() != links_.size() + 2 || ws.shapes.size() != d.shapes.size() ||
-      ws.body_bounds.size() != d.body_bounds.size()) {
-    throw InvalidArgument("collision workspace: expected one built for this robot's geometry (" +
-                          std::to_string(d.shapes.size()) + " shapes on " + std::to_string(body_count()) +
-                          " bodies), got one for " + std::to_string(ws.shapes.size()) + " shapes on " +
-                          std::to_string(ws.body_bounds.size()) + " bodies");
-  }
+  check_workspace(d, ws, links_.size());
   if (!d.problem.empty() && (self_collision || scene != nullptr)) {
     throw MissingData("robot '" + name_ + "' has incomplete collision geometry: " + d.problem);
   }
@@ -262,15 +350,8 @@ double Robot::distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* 
   link_frames(q, ws.frames.data());
   place_bounds(d, ws);
   double best = cap;
-  if (with_scene) {
-    for (std::size_t b = 0; b + 1 < d.first.size(); ++b) {
-      if (d.first[b] == d.first[b + 1]) continue;
-      for (std::size_t o = 0; o < scene->size(); ++o) best = body_obstacle(d, ws, *scene, b, o, best);
-    }
-  }
-  if (with_self) {
-    for (const auto& [i, j] : d.pairs) best = body_body(d, ws, i, j, best);
-  }
+  if (with_scene) best = scene_distance(d, ws, *scene, best);
+  if (with_self) best = self_distance(d, ws, best);
   return best;
 }
 
