@@ -197,6 +197,15 @@ class Robot(_CoreRobot):
         inertials merged into the moving body); revolute, continuous and prismatic joints
         with arbitrary axes are supported; limits and inertials are read.
 
+        Collision geometry (`collision_shapes`, one entry per body: the base link, then the
+        link each moving joint moves; links attached by fixed joints keep their shapes in that
+        body's frame): ``<sphere>``, ``<box>``, ``<cylinder>`` and ``<capsule radius length>``
+        exactly; an STL ``<mesh>`` (binary or ASCII, ``scale`` applied; filenames relative to the
+        URDF's folder, ``package://`` searched for upwards from it) as the smallest sphere,
+        oriented box or capsule containing every vertex, with a ModelWarning. A mesh in another
+        format, or one not found, does not stop the load: `collision_problem` names the link and
+        what to do, and `distance` / `in_collision` raise MissingDataError with it.
+
         Parameters
         ----------
         path_or_xml : str or PathLike
@@ -208,15 +217,6 @@ class Robot(_CoreRobot):
         srdf : str or PathLike, optional
             An SRDF file or its XML text: its ``<disable_collisions link1= link2=>`` pairs
             (MoveIt's convention) are excluded from self-collision.
-
-        Collision geometry (`collision_shapes`, one entry per body: the base link, then the
-        link each moving joint moves; links attached by fixed joints keep their shapes in that
-        body's frame): ``<sphere>``, ``<box>``, ``<cylinder>`` and ``<capsule radius length>``
-        exactly; an STL ``<mesh>`` (binary or ASCII, ``scale`` applied; filenames relative to the
-        URDF's folder, ``package://`` searched for upwards from it) as the smallest sphere,
-        oriented box or capsule containing every vertex, with a ModelWarning. A mesh in another
-        format, or one not found, does not stop the load: `collision_problem` names the link and
-        what to do, and `distance` / `in_collision` raise MissingDataError with it.
 
         Raises
         ------
