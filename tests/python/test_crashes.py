@@ -117,24 +117,36 @@ def _tampered_task_states():
 def _tampered_model_states():
     robot = directik.Robot.from_modified_dh([(0, 0, 0.3, 0, "R"), (0.2, 0, 0, 0, "R")],
                                             inertias=[directik.Inertia(1.0, [0, 0, 0], np.eye(3))] * 2)
-    _, (version, core, extra) = _state(robot)
+    robot = robot.with_collision_shapes(1, [directik.Sphere([0, 0, 0], 0.1)])
+    _, (version, core, geometry, extra) = _state(robot)
     out = []
     for index, label, bad in [(1, "lower", np.zeros(1)), (2, "upper", np.zeros(3)), (5, "gravity", np.zeros(2)),
                               (5, "gravity", np.zeros(0)), (3, "base", np.eye(3)), (3, "base", "abc")]:
         c = list(core)
         c[index] = bad
-        out.append((f"Robot {label}", (version, tuple(c), extra)))
+        out.append((f"Robot {label}", (version, tuple(c), geometry, extra)))
     inertia = core[6][0]
     for label, bad in [("com", (inertia[0], np.zeros(2), inertia[2])),
                        ("inertia_com", (inertia[0], inertia[1], np.zeros((2, 2)))),
                        ("inertia_com", (inertia[0], inertia[1], np.zeros(0)))]:
         c = list(core)
         c[6] = [bad, core[6][1]]
-        out.append((f"Robot inertia {label}", (version, tuple(c), extra)))
+        out.append((f"Robot inertia {label}", (version, tuple(c), geometry, extra)))
     link = core[0][0]
     c = list(core)
     c[0] = [(np.eye(3), link[1], link[2]), core[0][1]]
-    out.append(("Robot link fixed", (version, tuple(c), extra)))
+    out.append(("Robot link fixed", (version, tuple(c), geometry, extra)))
+    names, shapes, disabled, problems = geometry
+    for label, bad in [("body names", (names[:2], shapes, disabled, problems)),
+                       ("body names", (["a", "a", "b"], shapes, disabled, problems)),
+                       ("shapes", (names, shapes + [[]], disabled, problems)),
+                       ("shapes", (names, [[], ["ball"], []], disabled, problems)),
+                       ("shapes", (names, [[], [directik.HalfSpace([0, 0, 1], 0)], []], disabled, problems)),
+                       ("disabled", (names, shapes, [(0, 7)], problems)),
+                       ("disabled", (names, shapes, [(0,)], problems)),
+                       ("problems", (names, shapes, disabled, problems[:1])),
+                       ("geometry", (names, shapes))]:
+        out.append((f"Robot collision {label}", (version, core, bad, extra)))
     return out
 
 
