@@ -128,7 +128,7 @@ TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate no
   }
 }
 
-
+namespace {
 /// panda_like() with a capsule per body along its link, two spheres on the base and a box on the
 /// flange body: every shape kind, several bodies, self pairs and a scene.
 Robot collision_arm(const Robot& arm) {
