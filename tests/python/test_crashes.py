@@ -117,24 +117,25 @@ def _tampered_task_states():
 def _tampered_model_states():
     robot = directik.Robot.from_modified_dh([(0, 0, 0.3, 0, "R"), (0.2, 0, 0, 0, "R")],
                                             inertias=[directik.Inertia(1.0, [0, 0, 0], np.eye(3))] * 2)
-    _, (version, core, extra, couplings) = _state(robot)
+    robot = robot.with_collision_shapes(1, [directik.Sphere([0, 0, 0], 0.1)])
+    _, (version, core, geometry, extra, couplings) = _state(robot)
     out = []
     for index, label, bad in [(1, "lower", np.zeros(1)), (2, "upper", np.zeros(3)), (5, "gravity", np.zeros(2)),
                               (5, "gravity", np.zeros(0)), (3, "base", np.eye(3)), (3, "base", "abc")]:
         c = list(core)
         c[index] = bad
-        out.append((f"Robot {label}", (version, tuple(c), extra, couplings)))
+        out.append((f"Robot {label}", (version, tuple(c), geometry, extra, couplings)))
     inertia = core[6][0]
     for label, bad in [("com", (inertia[0], np.zeros(2), inertia[2])),
                        ("inertia_com", (inertia[0], inertia[1], np.zeros((2, 2)))),
                        ("inertia_com", (inertia[0], inertia[1], np.zeros(0)))]:
         c = list(core)
         c[6] = [bad, core[6][1]]
-        out.append((f"Robot inertia {label}", (version, tuple(c), extra, couplings)))
+        out.append((f"Robot inertia {label}", (version, tuple(c), geometry, extra, couplings)))
     link = core[0][0]
     c = list(core)
     c[0] = [(np.eye(3), link[1], link[2]), core[0][1]]
-    out.append(("Robot link fixed", (version, tuple(c), extra, couplings)))
+    out.append(("Robot link fixed", (version, tuple(c), geometry, extra, couplings)))
     # The couplings entry (a coupled robot's): wrong sizes and types are refused.
     per_link = [(0, 1.0, 0.0), (0, -1.0, 0.5)]
     for label, bad in [("couplings size", (per_link[:1], ["q1"])), ("coupling entry", ([(0, 1.0), (0, 1.0, 0.0)], ["q1"])),
@@ -142,7 +143,18 @@ def _tampered_model_states():
                        ("coupling multiplier", ([(0, 1.0, 0.0), (0, float("nan"), 0.0)], ["q1"]))]:
         c = list(core)
         c[1], c[2] = np.zeros(1), np.ones(1)  # one coordinate
-        out.append((f"Robot {label}", (version, tuple(c), extra, bad)))
+        out.append((f"Robot {label}", (version, tuple(c), geometry, extra, bad)))
+    names, shapes, disabled, problems = geometry
+    for label, bad in [("body names", (names[:2], shapes, disabled, problems)),
+                       ("body names", (["a", "a", "b"], shapes, disabled, problems)),
+                       ("shapes", (names, shapes + [[]], disabled, problems)),
+                       ("shapes", (names, [[], ["ball"], []], disabled, problems)),
+                       ("shapes", (names, [[], [directik.HalfSpace([0, 0, 1], 0)], []], disabled, problems)),
+                       ("disabled", (names, shapes, [(0, 7)], problems)),
+                       ("disabled", (names, shapes, [(0,)], problems)),
+                       ("problems", (names, shapes, disabled, problems[:1])),
+                       ("geometry", (names, shapes))]:
+        out.append((f"Robot collision {label}", (version, core, bad, extra, couplings)))
     return out
 
 

@@ -220,18 +220,18 @@ def test_pickle_and_copy_keep_the_couplings(coupled):
 
 def test_tampered_coupling_state_is_refused(coupled):
     _, robot = coupled
-    version, core, extra, (per_link, names) = robot.__getstate__()
+    version, core, geometry, extra, (per_link, names) = robot.__getstate__()
     fresh = directik.Robot.__new__(directik.Robot)
     with pytest.raises(InvalidArgumentError, match=r"expected 4 couplings \(one per link\), got 3"):
-        fresh.__setstate__((version, core, extra, (per_link[:3], names)))
+        fresh.__setstate__((version, core, geometry, extra, (per_link[:3], names)))
     with pytest.raises(InvalidArgumentError, match=r"expected 2 entries, got 1"):
-        fresh.__setstate__((version, core, extra, (per_link,)))
+        fresh.__setstate__((version, core, geometry, extra, (per_link,)))
     with pytest.raises(InvalidArgumentError, match=r"Robot.lower: expected shape \(3,\), got \(2,\)"):  # 3 coordinates
-        fresh.__setstate__((version, (core[0], core[1][:2]) + tuple(core[2:]), extra, (per_link, names)))
+        fresh.__setstate__((version, (core[0], core[1][:2]) + tuple(core[2:]), geometry, extra, (per_link, names)))
     bad = [(0, 0.0, 0.0)] + list(per_link[1:])
     with pytest.raises(InvalidArgumentError, match=r"expected a finite non-zero multiplier, got 0"):
-        fresh.__setstate__((version, core, extra, (bad, names)))
-    fresh.__setstate__((version, core, extra, (per_link, names)))  # the untampered state loads
+        fresh.__setstate__((version, core, geometry, extra, (bad, names)))
+    fresh.__setstate__((version, core, geometry, extra, (per_link, names)))  # the untampered state loads
     assert fresh.couplings == robot.couplings
 
 
