@@ -99,8 +99,52 @@ std::pair<std::vector<Coupling>, std::vector<std::string>> couplings_from_state(
 
 }  // namespace
 
+namespace {
+
+/// Pickle protocols 0 and 1 reduce an object through copyreg._reduce_ex, which constructs the
+/// object's first non-Python base (pybind11's own base type) directly: pybind11 refuses that with
+/// a C++ exception no Python frame catches, and the process aborts. Every class of the module that
+/// pickles (__getstate__ / __setstate__) gets a __reduce_ex__ that, below protocol 2, reduces to
+/// _restore(cls, state), what protocol 2 does through __newobj__; from protocol 2 on the default
+/// reduction is used unchanged.
+void pickle_below_protocol_2(py::module_& m) {
+  const py::object object_reduce_ex = py::module_::import("builtins").attr("object").attr("__reduce_ex__");
+  m.def(
+      "_restore",
+      [](const py::type& cls, const py::object& state) {
+        py::object obj = cls.attr("__new__")(cls);
+        obj.attr("__setstate__")(state);
+        return obj;
+      },
+      "Unpickling below protocol 2: cls.__new__(cls), then __setstate__(state).");
+  const py::object restore = m.attr("_restore");
+  const py::object is_type = py::module_::import("inspect").attr("isclass");
+  std::vector<py::object> classes;
+  for (const py::handle name : m.attr("__dict__").attr("keys")()) {
+    const py::object value = m.attr(name);
+    if (is_type(value).cast<bool>()) classes.push_back(value);
+    if (is_type(value).cast<bool>()) {  // nested classes (Task.Kind is an enum: not pickled here)
+      for (const py::handle inner : value.attr("__dict__").attr("values")()) {
+        if (is_type(inner).cast<bool>()) classes.push_back(py::reinterpret_borrow<py::object>(inner));
+      }
+    }
+  }
+  for (const py::object& cls : classes) {
+    if (!py::hasattr(cls, "__getstate__") || !py::hasattr(cls, "__setstate__")) continue;
+    if (py::isinstance(cls, py::module_::import("enum").attr("EnumMeta"))) continue;
+    if (!PyObject_IsSubclass(cls.ptr(), reinterpret_cast<PyObject*>(py::detail::get_internals().instance_base))) continue;
+    cls.attr("__reduce_ex__") = py::cpp_function(
+        [object_reduce_ex, restore](const py::object& self, int protocol) -> py::object {
+          if (protocol >= 2) return object_reduce_ex(self, protocol);
+          return py::make_tuple(restore, py::make_tuple(py::type::of(self), self.attr("__getstate__")()));
+        },
+        py::is_method(cls), py::arg("protocol"));
+  }
+}
+
+}  // namespace
+
 void bind_pickle(py::module_& m) {
-  (void)m;
   registered_class<Link>().def(py::pickle([](const Link& l) { return link_state(l); },
                                           typed_state("Link", [](const py::object& t) { return link_from_state(t); })));
   registered_class<Inertia>().def(py::pickle([](const Inertia& I) { return inertia_state(I); },
@@ -185,6 +229,7 @@ void bind_pickle(py::module_& m) {
        field_setter("clearance", &SolveResult::clearance),
        field_setter("constraint_value", &SolveResult::constraint_value),
        field_setter("elapsed", &SolveResult::elapsed), field_setter("step", &SolveResult::step)}));
+  pickle_below_protocol_2(m);
 }
 
 }  // namespace directik::bindings

@@ -10,6 +10,8 @@ import os
 import pathlib
 import pickle
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -346,7 +348,8 @@ def test_panda_finger_chain_matches_pinocchio_and_solves():
     import pinocchio as pin
 
     path = _corpus_urdf("panda_description/urdf/panda.urdf")
-    robot = directik.Robot.from_urdf(path, "panda_link0", "panda_rightfinger")
+    with pytest.warns(directik.ModelWarning, match="STL collision meshes"):  # its meshes become bounding shapes
+        robot = directik.Robot.from_urdf(path, "panda_link0", "panda_rightfinger")
     model, data = _pin_model(path)
     assert model.nq == 8  # Pinocchio's mimic Panda: 7 arm joints and finger joint 1
     assert robot.dof == 8 and robot.joint_names[-1] == "panda_finger_joint1"
@@ -395,7 +398,9 @@ def test_in_chain_mimic_chains_match_pinocchio_and_solve():
     for rel, tip, master in (("pr2_description/urdf/pr2.urdf", "l_gripper_l_finger_tip_link", "l_gripper_l_finger_joint"),
                              ("romeo_description/urdf/romeo.urdf", "LFinger13Link", "LHand")):
         path = _corpus_urdf(rel)
-        robot = directik.Robot.from_urdf(path, None, tip)
+        with warnings.catch_warnings():  # STL meshes as bounding shapes, coupled limits: the loader says so
+            warnings.simplefilter("ignore", directik.ModelWarning)
+            robot = directik.Robot.from_urdf(path, None, tip)
         assert len(robot.links) > robot.dof and master in robot.joint_names
         rng = np.random.default_rng(5)
         for _ in range(5):

@@ -5,6 +5,8 @@ import concurrent.futures
 import copy
 import multiprocessing
 import pickle
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -302,3 +304,27 @@ def test_a_robot_with_unusable_inertias_keeps_the_reason_through_pickling():
     again = pickle.loads(pickle.dumps(fine))
     assert again.has_inertias and again.inertia_problem == ""
     np.testing.assert_array_equal(again.gravity_torque(np.zeros(2)), fine.gravity_torque(np.zeros(2)))
+
+
+def _picklable_objects():
+    robot = directik.robots.load("puma560").with_collision_shapes(1, [directik.Sphere([0, 0, 0], 0.1)])
+    return [robot, robot.links[0], directik.Task.position([0.1, 0.2, 0.3]), directik.SolverOptions(tolerance=1e-7),
+            directik.Sphere([0, 0, 0], 1.0), directik.Capsule([0, 0, 0], [0, 0, 1], 0.1),
+            directik.Box(np.eye(4), [0.1, 0.2, 0.3]), directik.HalfSpace([0, 0, 1], 0.0),
+            directik.Scene([directik.Sphere([1, 0, 0], 0.2)]), directik.solve(robot, robot.fk(np.zeros(6)))]
+
+
+@pytest.mark.parametrize("protocol", range(pickle.HIGHEST_PROTOCOL + 1))
+def test_every_pickle_protocol_round_trips(protocol):
+    for obj in _picklable_objects():
+        back = pickle.loads(pickle.dumps(obj, protocol=protocol))
+        assert type(back) is type(obj) and pickle.dumps(back, protocol=2) == pickle.dumps(obj, protocol=2)
+
+
+def test_protocols_below_2_would_abort_without_the_module_reduce():
+    # Negative control: the default reduction below protocol 2 (copyreg._reduce_ex) constructs
+    # pybind11's base type directly, and pybind11 aborts the process; directik's own
+    # __reduce_ex__ (bind_pickle.cpp) is what makes protocols 0 and 1 work.
+    code = "import copyreg, directik; copyreg._reduce_ex(directik.Sphere([0, 0, 0], 1.0), 1)"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode != 0 and "pybind11-registered base types" in out.stderr

@@ -389,13 +389,13 @@ def test_pickle_keeps_geometry_and_checks_the_state():
     assert repr(copy.collision_shapes) == repr(robot.collision_shapes)
     for q in agreement.configurations(robot, 20, 1):
         assert copy.distance(q) == robot.distance(q)
-    version, core, geometry, extra = robot.__getstate__()
+    version, core, geometry, extra, couplings = robot.__getstate__()
     names, shapes, disabled, problems = geometry
     bad = directik.Robot.__new__(directik.Robot)
     with pytest.raises(InvalidArgumentError, match="collision geometry shapes: expected 8 entries, got 7"):
-        bad.__setstate__((version, core, (names, shapes[:7], disabled, problems), extra))
+        bad.__setstate__((version, core, (names, shapes[:7], disabled, problems), extra, couplings))
     with pytest.raises(InvalidArgumentError, match="Robot collision geometry pickle state: expected 4 entries"):
-        bad.__setstate__((version, core, (names, shapes), extra))
+        bad.__setstate__((version, core, (names, shapes), extra, couplings))
 
 
 @pytest.mark.parametrize("convention", ["modified", "standard"])
