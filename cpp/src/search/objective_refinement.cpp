@@ -164,6 +164,24 @@ double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eige
   return refine_one(run, goals, seed, best_q, rng);
 }
 
+void ObjectiveRefinement::tangent_point(SearchRun& run, int t, double h, const Eigen::VectorXd& best_q) const {
+  const double sign = t % 2 == 0 ? h : -h;
+  for (int i = 0; i < run.robot.dof(); ++i) {
+    run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q[i] + sign * null_(i, null_first_ + t / 2));
+  }
+}
+
+double ObjectiveRefinement::projected_cost(SearchRun& run, ValueGoals& goals,
+                                           const Eigen::Ref<const Eigen::VectorXd>& seed, double best) {
+  run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+  run.begin_start(20);  // a short projection back onto the task
+  if (local_search(run) != Status::Converged) return std::numeric_limits<double>::infinity();
+  const double c = cost(run.robot, run.q, seed);
+  if (!(c < best - 1e-12 * (1.0 + std::abs(best)))) return std::numeric_limits<double>::infinity();
+  if (goals.active() && goals.violation(run.q) > 0.0) return std::numeric_limits<double>::infinity();
+  return c;
+}
+
 double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                                        Eigen::VectorXd& best_q, std::mt19937_64& rng) {
   // Coordinate moves of length h on the task-satisfying set: from best_q moved along joint i
@@ -187,18 +205,12 @@ double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const 
       run.begin_start();  // uncapped while the budget is checked
       if (run.budget_spent()) return best;
       if (t < 2 * null_count_) {
-        const double sign = t % 2 == 0 ? h : -h;
-        for (int i = 0; i < run.robot.dof(); ++i) {
-          run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q[i] + sign * null_(i, null_first_ + t / 2));
-        }
+        tangent_point(run, t, h, best_q);
       } else {
         trial_point(run, t - 2 * null_count_, h, seed, best_q, rng);
       }
-      run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
-      run.begin_start(20);  // a short projection back onto the task
-      if (local_search(run) != Status::Converged) continue;
-      const double c = cost(run.robot, run.q, seed);
-      if (c < best - 1e-12 * (1.0 + std::abs(best)) && !(goals.active() && goals.violation(run.q) > 0.0)) {
+      const double c = projected_cost(run, goals, seed, best);
+      if (c < best) {
         best = c;
         best_q = run.q;
         improved = true;

@@ -43,6 +43,11 @@ class ObjectiveRefinement {
   /// The coordinate moves from one configuration (see refine in the .cpp); returns the cost.
   double refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                     Eigen::VectorXd& best_q, std::mt19937_64& rng);
+  /// Tangent trial t (t < 2 null_count_): best_q moved by +-h along null-space direction t / 2.
+  void tangent_point(SearchRun& run, int t, double h, const Eigen::VectorXd& best_q) const;
+  /// Projects the trial run.q onto the task (a short local search); the cost there when it meets
+  /// the task, improves on best and meets the value-only goals, else +inf (the trial is rejected).
+  double projected_cost(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed, double best);
   /// Trial t of a round with move length h into run.q (see refine in the .cpp).
   void trial_point(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
                    const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
