@@ -11,8 +11,9 @@ elbow or forearm point of q_free farthest from q_gen's links), its radius the la
 least 5 cm clear. The collision-aware solve (`scene=`, `clearance=0.02`, the same seed, `budget`
 s) must return a q that meets the task (pose error components below 1e-5) and is at least 2 cm
 from the sphere. Both are checked here, from q: the pose by FK, and the clearance by a numpy
-point-to-segment distance. Reported: solved %, the median and p99 time, and the ratio of the
-median to the free solve's median on the same targets. A second run puts the same sphere 10 m
+point-to-segment distance. Reported: solved %, the median and p99 time of `Solver.solve` (each
+Solver built before the clock starts, the free one too, so the times compare the searches, not
+the construction), and the ratio of the median to the free solve's median on the same targets. A second run puts the same sphere 10 m
 away ("far"), so it is never active; its median against the free solve's is the cost of an
 inactive scene.
 
@@ -114,8 +115,9 @@ def run_scene(name, count, budget, rng):
         far = directik.Scene([directik.Sphere(center + np.array([10.0, 0, 0]), radius)])
         for label, kw, times in (("free", {}, t_free), ("scene", dict(scene=scene, clearance=CLEARANCE), t_scene),
                                  ("far", dict(scene=far, clearance=CLEARANCE), t_far)):
+            solver = directik.Solver(robot, tolerance=TOL, max_time=budget, **kw)  # built outside the clock
             t0 = time.perf_counter()
-            r = directik.solve(robot, T, tolerance=TOL, max_time=budget, **kw)
+            r = solver.solve(T)
             dt = time.perf_counter() - t0
             times.append(dt)
             if label == "scene":

@@ -155,9 +155,10 @@ struct SolverOptions {
   Eigen::VectorXd objective_weights;       ///< Distance: per-joint weights w_i >= 0 (empty: all 1)
   ValueFunction objective_function;        ///< Function: the cost minimised (required by it, unused otherwise)
   /// Function: further starts screened before the refinement: each is solved to the task (and
-  /// made feasible), f is evaluated once there, and the refinement runs from the lowest f found
-  /// (the first solution included). 0 refines the first solution only. A user's cost has no
-  /// structure that tells the search on which branch of the self-motion it is lowest.
+  /// made feasible), f is evaluated once there, and the refinement runs from each of the 4 lowest
+  /// distinct ones (the first solution included), the best kept. 0 refines the first solution
+  /// only. A user's cost has no structure that tells the search on which branch of the self-motion
+  /// it is lowest.
   int objective_starts = 0;
   // --- Value-only goals: collisions and constraints (docs/search.md, "Goals known by their values") ---
   /// Success also needs the returned q to be feasible: clear of collisions (when scene or

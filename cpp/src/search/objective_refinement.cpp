@@ -53,8 +53,9 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
       task_rows_t_(robot.dof(), 6),
       null_(robot.dof(), robot.dof()),
       qr_(robot.dof(), 6),
-      qr_work_(robot.dof())
-       {}
+      qr_work_(robot.dof()),
+      top_q_(robot.dof(), kRefined),
+      start_q_(robot.dof()) {}
 
 void ObjectiveRefinement::null_directions(const SearchRun& run, const Eigen::VectorXd& q) {
   // The task's rows: all six for a pose, the position rows for a position, and for a pointing goal
@@ -140,11 +141,14 @@ void ObjectiveRefinement::trial_point(SearchRun& run, int t, double h, const Eig
 
 double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                                    Eigen::VectorXd& best_q, std::mt19937_64& rng) {
+  if (extra_starts_ == 0) return refine_one(run, goals, seed, best_q, rng);
   // Function: first a screen of objective_starts further solutions (each start solved to the task
-  // and made feasible, f evaluated once), then the refinement from the lowest. Nothing tells the
-  // search which branch of the self-motion f is lowest on; a screen is cheap (a solve and one
-  // call each), a refinement is not.
-  double best = cost(run.robot, best_q, seed);
+  // and made feasible, f evaluated once), then the refinement from each of the kRefined lowest
+  // (distinct) ones, the best result kept. Nothing tells the search which branch of the
+  // self-motion f is lowest on; a screen is cheap (a solve and one call each), a refinement is not,
+  // and a branch's screened point says little about its minimum, so a few branches are refined.
+  screened_ = 0;
+  keep_screened(best_q, cost(run.robot, best_q, seed));
   for (int k = 0; k < extra_starts_; ++k) {
     run.begin_start();
     if (run.budget_spent()) break;
@@ -155,13 +159,48 @@ double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eige
     if (local_search(run) != Status::Converged) continue;
     double violation = 0.0;
     if (goals.active() && StartStrategy::feasible_end(run, goals, violation) != Status::Converged) continue;
-    const double c = cost(run.robot, run.q, seed);
+    keep_screened(run.q, cost(run.robot, run.q, seed));
+  }
+  int order[kRefined];
+  for (int k = 0; k < screened_; ++k) order[k] = k;
+  std::sort(order, order + screened_, [this](int a, int b) { return top_cost_[a] < top_cost_[b]; });  // lowest first
+  double best = std::numeric_limits<double>::infinity();
+  for (int j = 0; j < screened_; ++j) {
+    const int k = order[j];
+    if (j > 0) {
+      run.begin_start();
+      if (run.budget_spent()) break;
+    }
+    start_q_ = top_q_.col(k);
+    const double c = refine_one(run, goals, seed, start_q_, rng);
     if (c < best) {
       best = c;
-      best_q = run.q;
+      best_q = start_q_;
     }
   }
-  return refine_one(run, goals, seed, best_q, rng);
+  return best;
+}
+
+void ObjectiveRefinement::keep_screened(const Eigen::VectorXd& q, double c) {
+  // A configuration within 0.1 rad (or m) of a kept one on every joint is the same branch: keep the
+  // lower of the two. Otherwise it replaces the highest kept one if lower (or fills a free slot).
+  int slot = -1;
+  for (int k = 0; k < screened_; ++k) {
+    if (((top_q_.col(k) - q).array().abs() <= 0.1).all()) {
+      if (c < top_cost_[k]) slot = k;
+      else return;
+      break;
+    }
+  }
+  if (slot < 0 && screened_ < kRefined) slot = screened_++;
+  if (slot < 0) {
+    int worst = 0;
+    for (int k = 1; k < screened_; ++k) worst = top_cost_[k] > top_cost_[worst] ? k : worst;
+    if (!(c < top_cost_[worst])) return;
+    slot = worst;
+  }
+  top_q_.col(slot) = q;
+  top_cost_[slot] = c;
 }
 
 void ObjectiveRefinement::tangent_point(SearchRun& run, int t, double h, const Eigen::VectorXd& best_q) const {

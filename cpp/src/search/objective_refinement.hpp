@@ -63,6 +63,14 @@ class ObjectiveRefinement {
   Eigen::MatrixXd task_rows_t_, null_;  ///< (n x 6) transposed task rows, (n x n) Q of their QR
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
   Eigen::VectorXd qr_work_;
+  // Function: the lowest screened configurations (columns), their costs, and the one refined.
+  static constexpr int kRefined = 4;
+  Eigen::MatrixXd top_q_;
+  double top_cost_[kRefined] = {};
+  int screened_ = 0;
+  Eigen::VectorXd start_q_;
+  /// Keeps q (cost c) among the kRefined lowest distinct screened configurations.
+  void keep_screened(const Eigen::VectorXd& q, double c);
   int null_count_ = 0;  ///< usable columns of null_ (from null_first_)
   int null_first_ = 0;
   /// Fills null_ with a basis of the directions that keep the task to first order at q.
