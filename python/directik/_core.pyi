@@ -50,6 +50,11 @@ class Link:
     """
     One link: a fixed rigid transform followed by one joint motion about/along local z.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __getstate__(self) -> tuple:
         ...
     def __init__(self, fixed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], type: JointType = JointType.Revolute, joint_name: str = '') -> None:
@@ -84,6 +89,11 @@ class Inertia:
     """
     Rigid-body inertia of one link in its own frame.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __getstate__(self) -> tuple:
         ...
     def __init__(self, mass: typing.SupportsFloat | typing.SupportsIndex, com: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], inertia_com: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> None:
@@ -112,6 +122,11 @@ class DHRow:
     """
     One Denavit-Hartenberg row (meaning depends on the DHConvention).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __getstate__(self) -> tuple[float, float, float, float, JointType]:
         ...
     def __init__(self, a: typing.SupportsFloat | typing.SupportsIndex, alpha: typing.SupportsFloat | typing.SupportsIndex, d: typing.SupportsFloat | typing.SupportsIndex, theta_offset: typing.SupportsFloat | typing.SupportsIndex, type: JointType = JointType.Revolute) -> None:
@@ -139,6 +154,11 @@ class Robot:
     
     Flange pose = base * prod_i(links[i].fixed * Motion_i(q_i)) * tool.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     @staticmethod
     def from_file(path: str) -> Robot:
         """
@@ -834,6 +854,11 @@ class Task:
         def __new__(cls, value):
             ...
     @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
+    @staticmethod
     def pointing(p: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], direction: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], axis: typing.Annotated[numpy.typing.ArrayLike, numpy.float64] = (0, 0, 1)) -> Task:
         """
         The flange origin at p and the flange's axis (flange frame) parallel to direction (base frame);
@@ -891,6 +916,11 @@ class SolverOptions:
     scaling: JointScaling
     search_step: SearchStep
     strategy: Strategy
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __getstate__(self) -> typing.Any:
         ...
     def __init__(self, **kwargs) -> None:
@@ -1087,6 +1117,11 @@ class SolveResult:
     """
     Outcome of one solve.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __getstate__(self) -> typing.Any:
         ...
     def __repr__(self) -> str:
@@ -1220,6 +1255,11 @@ class Sphere:
     
     As link geometry it is given in the link frame, as an obstacle in the base frame.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __copy__(self) -> Sphere:
         ...
     def __deepcopy__(self, memo: typing.Any) -> Sphere:
@@ -1272,6 +1312,11 @@ class Capsule:
     """
     A capsule: the segment a-b swept by a ball of the given radius (m). Immutable.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __copy__(self) -> Capsule:
         ...
     def __deepcopy__(self, memo: typing.Any) -> Capsule:
@@ -1332,6 +1377,11 @@ class Cylinder:
     A solid circular cylinder along the z axis of pose, centred at its origin (URDF's
     <cylinder>: length along z). Immutable.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __copy__(self) -> Cylinder:
         ...
     def __deepcopy__(self, memo: typing.Any) -> Cylinder:
@@ -1391,6 +1441,11 @@ class Box:
     """
     A solid box centred at pose's origin, edges along pose's axes (half extents in m). Immutable.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __copy__(self) -> Box:
         ...
     def __deepcopy__(self, memo: typing.Any) -> Box:
@@ -1445,6 +1500,11 @@ class HalfSpace:
     everything below z = 0. Immutable; the normal is stored normalised (and the offset
     divided by its length, so the set is the one given).
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __copy__(self) -> HalfSpace:
         ...
     def __deepcopy__(self, memo: typing.Any) -> HalfSpace:
@@ -1497,6 +1557,11 @@ class Scene:
     """
     Obstacles in the robot's base frame: a fixed sequence of shapes.
     """
+    @staticmethod
+    def __reduce_ex__(*args, **kwargs):
+        """
+        (self: object, protocol: typing.SupportsInt | typing.SupportsIndex) -> object
+        """
     def __getitem__(self, i: typing.SupportsInt | typing.SupportsIndex) -> Sphere | Capsule | Cylinder | Box | HalfSpace:
         ...
     def __getstate__(self) -> tuple[list[Sphere | Capsule | Cylinder | Box | HalfSpace]]:
@@ -1525,6 +1590,10 @@ class Scene:
         """
         The obstacles (a list copy).
         """
+def _restore(arg0: type, arg1: typing.Any) -> typing.Any:
+    """
+    Unpickling below protocol 2: cls.__new__(cls), then __setstate__(state).
+    """
 def bounding_shape(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Sphere | Capsule | Cylinder | Box | HalfSpace:
     """
     A bounded shape containing every point (so their convex hull, e.g. a mesh given by its vertices):
