@@ -369,7 +369,8 @@ void bind_search(py::module_& m) {
           },
           "Objective.Function: the cost f(q) -> float minimised (None: unset); objective=f sets it")
       .def_readwrite("objective_starts", &SolverOptions::objective_starts,
-                     "Objective.Function: further starts refined after the first solution, the best kept")
+                     "further solutions screened before the refinement, the lowest cost refined; -1: per objective "
+                     "(16 for Distance and Manipulability, 0 otherwise)")
       .def_readwrite("self_collision", &SolverOptions::self_collision,
                      "also keep the robot's links clear of each other (its collision shapes)")
       .def_readwrite("clearance", &SolverOptions::clearance, "m: distance a collision-free q keeps (>= 0)")

@@ -80,8 +80,10 @@ class Solver(_core.Solver):
           ``rng_seed`` [0]: same inputs and seed give the same result, unless cut off by max_time.
         * Objective (after the first solution): ``objective`` [``"none"``; ``"distance"``,
           ``"manipulability"``, ``"joint_centering"``, or a callable ``f(q) -> float`` to
-          minimise]; ``objective_weights`` [all 1]; ``objective_starts`` [0]: with a callable,
-          further solutions refined as well, the lowest f kept.
+          minimise]; ``objective_weights`` [all 1]; ``objective_starts`` [-1]: further solutions
+          screened (solved, the objective evaluated once), the refinement run from the best; -1:
+          16 for ``"distance"`` (half of them near the seed) and ``"manipulability"``, 0 for
+          ``"joint_centering"`` and a callable.
         * Goals known by their values (docs/search.md): ``constraints`` [none]: callables
           ``g(q) -> float``, feasible when ``g(q) >= 0``; ``scene`` [None]: a `Scene` of obstacles
           (base frame); ``self_collision`` [False]: the robot's links against each other;

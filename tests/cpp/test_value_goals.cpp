@@ -76,7 +76,7 @@ TEST_CASE("options of the value-only goals are checked") {
   o.objective = Objective::Function;
   CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);  // no objective_function
   o.objective_function = [](const Eigen::Ref<const Eigen::VectorXd>& q) { return q.sum(); };
-  o.objective_starts = -1;
+  o.objective_starts = -2;  // -1 is the default per objective
   CHECK_THROWS_AS(Solver(robot, o), InvalidArgument);
   o.objective_starts = 0;
   o.clearance = -0.01;

@@ -154,11 +154,13 @@ struct SolverOptions {
   Objective objective = Objective::First;  ///< what the remaining freedom is used for
   Eigen::VectorXd objective_weights;       ///< Distance: per-joint weights w_i >= 0 (empty: all 1)
   ValueFunction objective_function;        ///< Function: the cost minimised (required by it, unused otherwise)
-  /// Function: further starts screened before the refinement: each is solved to the task (and
-  /// made feasible), f is evaluated once there, and the refinement runs from the lowest f found
-  /// (the first solution included). 0 refines the first solution only. A user's cost has no
-  /// structure that tells the search on which branch of the self-motion it is lowest.
-  int objective_starts = 0;
+  /// Further starts screened before the refinement: each is solved to the task (and made
+  /// feasible), the objective is evaluated once there, and the refinement runs from the lowest
+  /// cost found (the first solution included). 0 refines the first solution only. -1 (the
+  /// default): 16 for Distance (half of them near the seed) and Manipulability, 0 for
+  /// JointCentering and Function. Nothing tells the search on which branch of the self-motion an
+  /// objective is best (docs/search.md, "Tasks and objectives").
+  int objective_starts = -1;
   // --- Value-only goals: collisions and constraints (docs/search.md, "Goals known by their values") ---
   /// Success also needs the returned q to be feasible: clear of collisions (when scene or
   /// self_collision is set: Robot::distance(q) >= clearance) and g(q) >= 0 for every constraint.

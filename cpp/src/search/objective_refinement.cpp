@@ -41,6 +41,15 @@ double centering_cost(const Eigen::VectorXd& q, const Robot& robot) {
   return count > 0 ? cost / count : 0.0;
 }
 
+// The screen's size: objective_starts when set (>= 0); by default (-1) 16 for Distance and
+// Manipulability, 0 for JointCentering and Function. Measured with
+// benchmarks/objective_protocol.py (5 ms): Manipulability on the iiwa met 95% of solve_all's best
+// on 40/60 targets with 0, 58/60 with 4, 59/60 with 8 and 16, 60/60 with 32 (median 2.9 ms at 16).
+int screened_starts(Objective objective, int objective_starts) {
+  if (objective_starts >= 0) return objective_starts;
+  return objective == Objective::Distance || objective == Objective::Manipulability ? 16 : 0;
+}
+
 }  // namespace
 
 ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions& options)
@@ -48,12 +57,15 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
       weights_(options.objective_weights.size() == robot.dof() ? options.objective_weights
                                                                 : Eigen::VectorXd::Ones(robot.dof())),
       function_(options.objective_function),
-      extra_starts_(options.objective == Objective::Function ? options.objective_starts : 0),
+      extra_starts_(screened_starts(options.objective, options.objective_starts)),
+      expand_(options.objective == Objective::Function || options.objective == Objective::Distance),
       jacobian_(6, robot.dof()),
       task_rows_t_(robot.dof(), 6),
       null_(robot.dof(), robot.dof()),
       qr_(robot.dof(), 6),
-      qr_work_(robot.dof())
+      qr_work_(robot.dof()),
+      diff_(robot.dof()),
+      step_(robot.dof())
        {}
 
 void ObjectiveRefinement::null_directions(const SearchRun& run, const Eigen::VectorXd& q) {
@@ -74,6 +86,18 @@ void ObjectiveRefinement::null_directions(const SearchRun& run, const Eigen::Vec
   qr_.householderQ().evalTo(null_, qr_work_);
   null_first_ = static_cast<int>(qr_.rank());  // columns beyond the rank: orthogonal to every task row
   null_count_ = static_cast<int>(null_.cols()) - null_first_;
+}
+
+void ObjectiveRefinement::projected_seed_step(const SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                              const Eigen::VectorXd& q) {
+  const int n = run.robot.dof();
+  for (int i = 0; i < n; ++i) {
+    double d = seed[i] - q[i];
+    if (run.ws.continuous[static_cast<std::size_t>(i)]) d = wrap_angle(d);
+    diff_[i] = weights_[i] * d;
+  }
+  step_.setZero();
+  for (int c = null_first_; c < n; ++c) step_ += null_.col(c).dot(diff_) * null_.col(c);
 }
 
 double ObjectiveRefinement::cost(const Robot& robot, const Eigen::VectorXd& q,
@@ -138,19 +162,48 @@ void ObjectiveRefinement::trial_point(SearchRun& run, int t, double h, const Eig
   }
 }
 
+// Trial t of a round of refine_one into run.q: t < 0 (Distance, t = -2, -1) best_q plus all, then
+// half, of the seed step projected onto the tangent space; t < 2 null_count_ best_q moved by +-h
+// along tangent direction t / 2; then the coordinate trials (trial_point).
+void ObjectiveRefinement::tangent_trial(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                        const Eigen::VectorXd& best_q, std::mt19937_64& rng) const {
+  const int n = run.robot.dof();
+  if (t < 0) {
+    const double f = t == -2 ? 1.0 : 0.5;
+    for (int i = 0; i < n; ++i) run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q[i] + f * step_[i]);
+  } else if (t < 2 * null_count_) {
+    const double sign = t % 2 == 0 ? h : -h;
+    for (int i = 0; i < n; ++i) run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q[i] + sign * null_(i, null_first_ + t / 2));
+  } else {
+    trial_point(run, t - 2 * null_count_, h, seed, best_q, rng);
+  }
+}
+
+// Start k of the screen into run.q: for Distance, even k near the seed (within 0.3, 0.6, 0.9 rad
+// per joint in turn: another branch close to it), odd k uniform within the limits; otherwise uniform.
+void ObjectiveRefinement::screen_start(SearchRun& run, int k, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                       std::mt19937_64& rng) const {
+  if (objective_ == Objective::Distance && k % 2 == 0) {
+    const double r = 0.3 * static_cast<double>(1 + (k / 2) % 3);
+    for (int i = 0; i < run.robot.dof(); ++i) run.q[i] = seed[i] + r * (2.0 * uniform01(rng) - 1.0);
+  } else {
+    uniform_start(run.robot, run.q, rng);
+  }
+  for (int i = 0; i < run.robot.dof(); ++i) run.q[i] = trial_coordinate(run.robot, run.ws, i, run.q[i]);
+}
+
 double ObjectiveRefinement::refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                                    Eigen::VectorXd& best_q, std::mt19937_64& rng) {
-  // Function: first a screen of objective_starts further solutions (each start solved to the task
-  // and made feasible, f evaluated once), then the refinement from the lowest. Nothing tells the
-  // search which branch of the self-motion f is lowest on; a screen is cheap (a solve and one
-  // call each), a refinement is not.
+  // First a screen of extra_starts_ further solutions (objective_starts, or its default per
+  // objective; each start solved to the task and made feasible, the cost evaluated once), then the
+  // refinement from the lowest. Nothing tells the search which branch of the self-motion the cost
+  // is lowest on; a screen is cheap (a solve and one evaluation each), a refinement is not.
   double best = cost(run.robot, best_q, seed);
   for (int k = 0; k < extra_starts_; ++k) {
     run.begin_start();
     if (run.budget_spent()) break;
     ++extra_starts_run_;
-    uniform_start(run.robot, run.q, rng);
-    for (int i = 0; i < run.robot.dof(); ++i) run.q[i] = trial_coordinate(run.robot, run.ws, i, run.q[i]);
+    screen_start(run, k, seed, rng);
     run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
     if (local_search(run) != Status::Converged) continue;
     double violation = 0.0;
@@ -170,30 +223,28 @@ double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const 
   // (or, for Distance, towards the seed), a short solve projects back onto the task; the
   // configuration is kept only if it meets the task, the objective improved and (with value-only
   // goals) it is feasible: infeasible trials are rejected, not weighed (the extreme barrier).
-  // Function: the move doubles after a success (up to 0.5) and ends below 1e-4, a pattern search
-  // on the set; the built-in objectives keep the fixed schedule (0.25 halved down to 1e-3).
-  const bool expand = objective_ == Objective::Function;
+  // Function and Distance: the move doubles after a success (up to 0.5) and ends below 1e-4, a
+  // pattern search on the set; Manipulability and JointCentering keep the fixed schedule (0.25
+  // halved down to 1e-3: the doubling bought nothing on the manipulability protocol and took the
+  // whole budget).
+  const bool expand = expand_;
   const double smallest = expand ? 1e-4 : 1e-3;
   const int coordinate_trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
   double best = cost(run.robot, best_q, seed);
   for (double h = 0.25; h >= smallest;) {
     bool improved = false;
-    // Function: first +-h along each direction of the task-satisfying set at best_q (its tangent
-    // space), then the coordinate moves.
+    // Function and Distance: first (Distance) the step towards the seed projected onto the
+    // task-satisfying set's tangent space at best_q, all and half of it, then +-h along each
+    // tangent direction, then the coordinate moves.
     null_count_ = 0;
     if (expand) null_directions(run, best_q);
-    const int trials = 2 * null_count_ + coordinate_trials;
-    for (int t = 0; t < trials && !improved; ++t) {
+    const int proj = (objective_ == Objective::Distance && null_count_ > 0) ? 2 : 0;
+    if (proj > 0) projected_seed_step(run, seed, best_q);
+    const int trials = proj + 2 * null_count_ + coordinate_trials;
+    for (int tt = 0; tt < trials && !improved; ++tt) {
       run.begin_start();  // uncapped while the budget is checked
       if (run.budget_spent()) return best;
-      if (t < 2 * null_count_) {
-        const double sign = t % 2 == 0 ? h : -h;
-        for (int i = 0; i < run.robot.dof(); ++i) {
-          run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q[i] + sign * null_(i, null_first_ + t / 2));
-        }
-      } else {
-        trial_point(run, t - 2 * null_count_, h, seed, best_q, rng);
-      }
+      tangent_trial(run, tt - proj, h, seed, best_q, rng);
       run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
       run.begin_start(20);  // a short projection back onto the task
       if (local_search(run) != Status::Converged) continue;

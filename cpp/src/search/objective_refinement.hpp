@@ -30,12 +30,13 @@ class ObjectiveRefinement {
 
   /// Moves best_q (meeting the task, and the value-only goals when goals.active()) to a
   /// task-satisfying, feasible configuration of lower cost, until the move length falls below 1e-3
-  /// or the budget is spent; for Function, from the lowest of objective_starts further screened
-  /// solutions (SolverOptions::objective_starts).
+  /// (1e-4 for Function and Distance) or the budget is spent; from the lowest of the screened
+  /// further solutions (SolverOptions::objective_starts, by default 16 for Distance and
+  /// Manipulability, 0 otherwise).
   /// Returns the cost at best_q.
   double refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                 Eigen::VectorXd& best_q, std::mt19937_64& rng);
-  /// Further starts run by the last refine() calls (Function's objective_starts), summed.
+  /// Further starts run by the last refine() calls (the screen), summed.
   int extra_starts_run() const { return extra_starts_run_; }
   void reset() { extra_starts_run_ = 0; }
 
@@ -43,6 +44,11 @@ class ObjectiveRefinement {
   /// The coordinate moves from one configuration (see refine in the .cpp); returns the cost.
   double refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                     Eigen::VectorXd& best_q, std::mt19937_64& rng);
+  /// Trial t of a round of refine_one, tangent moves first (see the .cpp).
+  void tangent_trial(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                     const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
+  /// Start k of the screen into run.q, within the limits (see the .cpp).
+  void screen_start(SearchRun& run, int k, const Eigen::Ref<const Eigen::VectorXd>& seed, std::mt19937_64& rng) const;
   /// Trial t of a round with move length h into run.q (see refine in the .cpp).
   void trial_point(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
                    const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
@@ -50,14 +56,18 @@ class ObjectiveRefinement {
   Objective objective_;
   Eigen::VectorXd weights_;
   ValueFunction function_;  ///< Function: a copy of the options' objective_function
-  int extra_starts_ = 0;           ///< Function: objective_starts
+  int extra_starts_ = 0;           ///< the screen's size (objective_starts, or its default per objective)
   int extra_starts_run_ = 0;
+  bool expand_ = false;            ///< Function and Distance: tangent moves, h doubled after a success
   Matrix6Xd jacobian_;  ///< Manipulability scoring; Function: the task rows of the null-space moves
   // Function: directions along the task-satisfying set at the current point, the null space of the
   // task's rows of the pose Jacobian (a pose derivative, as the lever arms are; never of f).
   Eigen::MatrixXd task_rows_t_, null_;  ///< (n x 6) transposed task rows, (n x n) Q of their QR
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
   Eigen::VectorXd qr_work_;
+  Eigen::VectorXd diff_, step_;  ///< Distance: weighted (seed - q), and its part along the tangent space
+  /// Distance: step_ = the projection of W (seed - q) onto the tangent space at q (null_ filled there).
+  void projected_seed_step(const SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed, const Eigen::VectorXd& q);
   int null_count_ = 0;  ///< usable columns of null_ (from null_first_)
   int null_first_ = 0;
   /// Fills null_ with a basis of the directions that keep the task to first order at q.

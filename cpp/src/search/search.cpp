@@ -75,8 +75,9 @@ void check_starts_and_objective(const SolverOptions& o, int n) {
   require(o.max_restarts >= 0, "max_restarts: expected >= 0, got " + count(o.max_restarts));
   require(o.objective != Objective::Function || static_cast<bool>(o.objective_function),
           "objective Function: expected an objective_function, got none");
-  require(o.objective_starts >= 0 && o.objective_starts <= 100000,
-          "objective_starts: expected a value in [0, 100000], got " + count(o.objective_starts));
+  require(o.objective_starts >= -1 && o.objective_starts <= 100000,
+          "objective_starts: expected a value in [0, 100000] or -1 (the default per objective), got " +
+              count(o.objective_starts));
 }
 
 void check_value_goals(const SolverOptions& o, const Robot& robot) {
