@@ -223,12 +223,18 @@ double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const 
   // (or, for Distance, towards the seed), a short solve projects back onto the task; the
   // configuration is kept only if it meets the task, the objective improved and (with value-only
   // goals) it is feasible: infeasible trials are rejected, not weighed (the extreme barrier).
-  // Function and Distance: the move doubles after a success (up to 0.5) and ends below 1e-4, a
-  // pattern search on the set; Manipulability and JointCentering keep the fixed schedule (0.25
+  // Function and Distance: the move doubles after a success (up to 0.5) and ends below 1e-4
+  // (Distance: 1e-2, below), a pattern search on the set; Manipulability and JointCentering keep the fixed schedule (0.25
   // halved down to 1e-3: the doubling bought nothing on the manipulability protocol and took the
   // whole budget).
   const bool expand = expand_;
-  const double smallest = expand ? 1e-4 : 1e-3;
+  // Distance ends at h < 1e-2 and needs a gain above 1e-7 (1 + cost): the projected seed step,
+  // tried whatever h is, does the fine work. On benchmarks/objective_protocol.py's targets this
+  // ends at median 2.3-3.8 ms instead of the whole 5 ms with the distances within 1e-6 rad (median)
+  // of the 1e-4 / 1e-12 ends.
+  const bool distance = objective_ == Objective::Distance;
+  const double smallest = distance ? 1e-2 : expand ? 1e-4 : 1e-3;
+  const double gain = distance ? 1e-7 : 1e-12;
   const int coordinate_trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
   double best = cost(run.robot, best_q, seed);
   for (double h = 0.25; h >= smallest;) {
@@ -249,7 +255,7 @@ double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const 
       run.begin_start(20);  // a short projection back onto the task
       if (local_search(run) != Status::Converged) continue;
       const double c = cost(run.robot, run.q, seed);
-      if (c < best - 1e-12 * (1.0 + std::abs(best)) && !(goals.active() && goals.violation(run.q) > 0.0)) {
+      if (c < best - gain * (1.0 + std::abs(best)) && !(goals.active() && goals.violation(run.q) > 0.0)) {
         best = c;
         best_q = run.q;
         improved = true;

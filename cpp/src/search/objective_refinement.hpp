@@ -30,7 +30,7 @@ class ObjectiveRefinement {
 
   /// Moves best_q (meeting the task, and the value-only goals when goals.active()) to a
   /// task-satisfying, feasible configuration of lower cost, until the move length falls below 1e-3
-  /// (1e-4 for Function and Distance) or the budget is spent; from the lowest of the screened
+  /// (1e-4 for Function, 1e-2 for Distance) or the budget is spent; from the lowest of the screened
   /// further solutions (SolverOptions::objective_starts, by default 16 for Distance and
   /// Manipulability, 0 otherwise).
   /// Returns the cost at best_q.
