@@ -223,51 +223,56 @@ double ObjectiveRefinement::refine_one(SearchRun& run, ValueGoals& goals, const 
   // (or, for Distance, towards the seed), a short solve projects back onto the task; the
   // configuration is kept only if it meets the task, the objective improved and (with value-only
   // goals) it is feasible: infeasible trials are rejected, not weighed (the extreme barrier).
-  // Function and Distance: the move doubles after a success (up to 0.5) and ends below 1e-4
-  // (Distance: 1e-2, below), a pattern search on the set; Manipulability and JointCentering keep the fixed schedule (0.25
-  // halved down to 1e-3: the doubling bought nothing on the manipulability protocol and took the
-  // whole budget).
-  const bool expand = expand_;
+  // Function and Distance: the move doubles after a success (up to 0.5), a pattern search on the
+  // set, ending below 1e-4 (Function) or 1e-2 (Distance); Manipulability and JointCentering keep
+  // the fixed schedule (0.25 halved down to 1e-3: on the manipulability protocol the doubling
+  // bought nothing and took the whole budget).
   // Distance ends at h < 1e-2 and needs a gain above 1e-7 (1 + cost): the projected seed step,
   // tried whatever h is, does the fine work. On benchmarks/objective_protocol.py's targets this
-  // ends at median 2.3-3.8 ms instead of the whole 5 ms with the distances within 1e-6 rad (median)
-  // of the 1e-4 / 1e-12 ends.
+  // ends at median 2.2-3.7 ms instead of the whole 5 ms, the distances within 1e-6 rad (median)
+  // of those of a 1e-4 / 1e-12 end.
   const bool distance = objective_ == Objective::Distance;
-  const double smallest = distance ? 1e-2 : expand ? 1e-4 : 1e-3;
+  const double smallest = distance ? 1e-2 : expand_ ? 1e-4 : 1e-3;
   const double gain = distance ? 1e-7 : 1e-12;
-  const int coordinate_trials = 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
   double best = cost(run.robot, best_q, seed);
   for (double h = 0.25; h >= smallest;) {
-    bool improved = false;
-    // Function and Distance: first (Distance) the step towards the seed projected onto the
-    // task-satisfying set's tangent space at best_q, all and half of it, then +-h along each
-    // tangent direction, then the coordinate moves.
-    null_count_ = 0;
-    if (expand) null_directions(run, best_q);
-    const int proj = (objective_ == Objective::Distance && null_count_ > 0) ? 2 : 0;
-    if (proj > 0) projected_seed_step(run, seed, best_q);
-    const int trials = proj + 2 * null_count_ + coordinate_trials;
-    for (int tt = 0; tt < trials && !improved; ++tt) {
-      run.begin_start();  // uncapped while the budget is checked
-      if (run.budget_spent()) return best;
-      tangent_trial(run, tt - proj, h, seed, best_q, rng);
-      run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
-      run.begin_start(20);  // a short projection back onto the task
-      if (local_search(run) != Status::Converged) continue;
-      const double c = cost(run.robot, run.q, seed);
-      if (c < best - gain * (1.0 + std::abs(best)) && !(goals.active() && goals.violation(run.q) > 0.0)) {
-        best = c;
-        best_q = run.q;
-        improved = true;
-      }
-    }
-    if (!improved) {
+    const int improved = refine_round(run, goals, seed, best_q, rng, h, gain, best);
+    if (improved < 0) return best;  // the budget is spent
+    if (improved == 0) {
       h *= 0.5;
-    } else if (expand) {
+    } else if (expand_) {
       h = std::min(2.0 * h, 0.5);
     }
   }
   return best;
+}
+
+int ObjectiveRefinement::refine_round(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                                      Eigen::VectorXd& best_q, std::mt19937_64& rng, double h, double gain,
+                                      double& best) {
+  // Function and Distance: first (Distance) the step towards the seed projected onto the
+  // task-satisfying set's tangent space at best_q, all and half of it, then +-h along each
+  // tangent direction; then the coordinate moves. The first improving trial ends the round.
+  null_count_ = 0;
+  if (expand_) null_directions(run, best_q);
+  const int proj = (objective_ == Objective::Distance && null_count_ > 0) ? 2 : 0;
+  if (proj > 0) projected_seed_step(run, seed, best_q);
+  const int trials = proj + 2 * null_count_ + 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
+  for (int t = 0; t < trials; ++t) {
+    run.begin_start();  // uncapped while the budget is checked
+    if (run.budget_spent()) return -1;
+    tangent_trial(run, t - proj, h, seed, best_q, rng);
+    run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
+    run.begin_start(20);  // a short projection back onto the task
+    if (local_search(run) != Status::Converged) continue;
+    const double c = cost(run.robot, run.q, seed);
+    if (c < best - gain * (1.0 + std::abs(best)) && !(goals.active() && goals.violation(run.q) > 0.0)) {
+      best = c;
+      best_q = run.q;
+      return 1;
+    }
+  }
+  return 0;
 }
 
 }  // namespace directik::detail

@@ -44,6 +44,10 @@ class ObjectiveRefinement {
   /// The coordinate moves from one configuration (see refine in the .cpp); returns the cost.
   double refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                     Eigen::VectorXd& best_q, std::mt19937_64& rng);
+  /// One round of trials with move length h (see the .cpp): 1 when one improved best (best_q and
+  /// best updated), 0 when none did, -1 when the budget is spent.
+  int refine_round(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                   Eigen::VectorXd& best_q, std::mt19937_64& rng, double h, double gain, double& best);
   /// Trial t of a round of refine_one, tangent moves first (see the .cpp).
   void tangent_trial(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
                      const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
