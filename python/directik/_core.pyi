@@ -7,7 +7,7 @@ import enum
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Box', 'Capsule', 'Cylinder', 'DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'HalfSpace', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'Scene', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Sphere', 'Status', 'Strategy', 'Task', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'shape_distance', 'solve_all_classes', 'solve_batch', 'solve_path']
+__all__: list[str] = ['Box', 'Capsule', 'Cylinder', 'DHConvention', 'DHRow', 'Decision', 'ErrorFunction', 'HalfSpace', 'Inertia', 'InvalidArgumentError', 'JointScaling', 'JointType', 'Link', 'MissingDataError', 'ModelFile', 'ModelWarning', 'Objective', 'Pattern', 'RATE_RANK_TOLERANCE', 'ROTATION_TOLERANCE', 'Robot', 'Scene', 'SearchStep', 'SingularJacobianError', 'SolveResult', 'Solver', 'SolverOptions', 'Sphere', 'Status', 'Strategy', 'Task', 'bounding_shape', 'checked_pose', 'inertias_to_link_frames', 'links_from_dh', 'min_joint_acceleration', 'min_joint_speed', 'min_joint_torque', 'min_kinetic_energy', 'nearest_rotation', 'orthonormalize', 'read_model_file', 'shape_distance', 'solve_all_classes', 'solve_batch', 'solve_path']
 class InvalidArgumentError(ValueError):
     pass
 class MissingDataError(RuntimeError):
@@ -150,20 +150,23 @@ class Robot:
             Unreadable file, malformed JSON, a schema violation or an invalid robot.
         """
     @staticmethod
-    def from_urdf(path_or_xml: str, base_link: str | None = None, tip_link: str | None = None) -> Robot:
+    def from_urdf(path_or_xml: str, base_link: str | None = None, tip_link: str | None = None, srdf: str | None = None) -> Robot:
         """
         The serial chain base_link -> tip_link of a URDF (a file path, or the XML text itself). base_link defaults to the root link, tip_link to the one leaf below the base (an error lists the roots and leaves when that is ambiguous).
         
+        Collision geometry from <collision> (STL meshes as bounding shapes), srdf (a path or the XML text) for
+        the disabled pairs (Robot.from_urdf documents the rules).
+        
         <mimic> joints couple: a mimic joint moves by multiplier * q_master + offset, and the master is the robot's coordinate (on the chain or not; see Robot::from_urdf).
         
-        Warns (ModelWarning) for joints with lower == upper, coupled coordinates held at one value by their joints' limits, and link inertias unusable for dynamics.
+        Warns (ModelWarning) for joints with lower == upper, coupled coordinates held at one value by their joints' limits, link inertias unusable for dynamics and STL meshes replaced by bounding shapes.
         
         Raises
         ------
         InvalidArgumentError
             Malformed or unsafe XML (entity declarations, external DTD), xacro input, a missing link, no serial chain, an unsupported joint, a <mimic> joint whose master is missing, itself a mimic or followed with multiplier 0, a malformed number.
         """
-    def __getstate__(self) -> tuple[int, tuple, dict, typing.Any]:
+    def __getstate__(self) -> tuple[int, tuple, tuple, dict, typing.Any]:
         ...
     @typing.overload
     def __init__(self, links: collections.abc.Sequence[Link], lower: typing.Any = None, upper: typing.Any = None, base: typing.Any = None, tool: typing.Any = None, gravity: typing.Any = None, inertias: collections.abc.Sequence[Inertia] | None = None, name: str = 'robot', couplings: collections.abc.Sequence[tuple[typing.SupportsInt | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex, typing.SupportsFloat | typing.SupportsIndex]] | None = None, joint_names: collections.abc.Sequence[str] | None = None) -> None:
@@ -225,6 +228,28 @@ class Robot:
         MissingDataError
             The robot has no link inertias.
         """
+    def distance(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: typing.Any = None, self_collision: bool = True) -> float:
+        """
+        Signed minimum distance (m, negative when penetrating) at q over the self-collision pairs
+        (self_collision_pairs, when self_collision) and every robot shape against every obstacle of
+        scene (world frame, as fk); inf when nothing is checked (no scene and no pairs: a robot
+        without geometry gives inf, not an error). C++: Robot::distance.
+        
+        Parameters
+        ----------
+        q : (n,) array
+        scene : Scene or None
+        self_collision : bool
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Wrong size or non-finite q.
+        TypeError
+            scene is not a Scene or None.
+        MissingDataError
+            The geometry is incomplete (collision_problem).
+        """
     def fk(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4] or [N, 4, 4]"]:
         """
         Flange pose T_base_flange(q).
@@ -283,6 +308,15 @@ class Robot:
             Wrong shape or non-finite values, or a result that overflows.
         MissingDataError
             The robot has no link inertias.
+        """
+    def in_collision(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], scene: typing.Any = None, self_collision: bool = True, clearance: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
+        """
+        True when distance(q, scene, self_collision) < clearance (m). Exact pair distances whose bounding
+        spheres are already clearance apart are skipped.
+        
+        Raises
+        ------
+        As distance, and InvalidArgumentError for a non-finite clearance.
         """
     def inverse_dynamics(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], qdd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[n]"]:
         """
@@ -375,6 +409,30 @@ class Robot:
         MissingDataError
             The robot has no link inertias.
         """
+    def with_collision_shapes(self, body: typing.Any, shapes: typing.Any) -> Robot:
+        """
+        A copy of the robot whose body `body` has these shapes (this robot is unchanged: a Robot is
+        immutable, so a Solver or thread using it keeps what it had).
+        
+        Parameters
+        ----------
+        body : int or str
+            Body index (0 = base, i = moved by link i) or name.
+        shapes : sequence of Sphere, Capsule, Cylinder or Box
+            In that body's frame (link_frames(q)[body]).
+        
+        Raises
+        ------
+        InvalidArgumentError
+            Unknown body, or a HalfSpace (an obstacle, not robot geometry).
+        TypeError
+            Something other than a shape.
+        """
+    def with_disabled_collisions(self, pairs: collections.abc.Iterable) -> Robot:
+        """
+        A copy of the robot with these body pairs (indices or names) excluded from self-collision
+        (replacing the disabled pairs it had; adjacent bodies are never checked).
+        """
     def within_limits(self, q: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], tol: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> bool:
         """
         True when lower - tol <= q <= upper + tol.
@@ -383,6 +441,24 @@ class Robot:
     def base(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4) world_T_frame0.
+        """
+    @property
+    def body_names(self) -> list[str]:
+        """
+        Names of the bodies (links + 1): body 0 is the base (frame link_frames(q)[0]), body i moves with
+        link i (frame link_frames(q)[i]); the tool belongs to the last body. URDF: the link each moving
+        joint moves (the base link for body 0); other robots: 'base', 'link1', ...
+        """
+    @property
+    def collision_problem(self) -> str:
+        """
+        Why the geometry is incomplete (a URDF mesh that is not STL or was not found), '' when complete;
+        distance and in_collision raise MissingDataError with it.
+        """
+    @property
+    def collision_shapes(self) -> dict:
+        """
+        dict body name -> list of shapes in that body's frame, in body order (a copy).
         """
     @property
     def coupled(self) -> bool:
@@ -394,6 +470,11 @@ class Robot:
         """
         Per link, (coordinate, multiplier, offset): link i moves by multiplier * q[coordinate] + offset
         ((i, 1.0, 0.0) for every link of a robot without coupled (mimic) joints).
+        """
+    @property
+    def disabled_collisions(self) -> list:
+        """
+        Body pairs (names) excluded from self-collision besides the adjacent ones (SRDF, or set).
         """
     @property
     def dof(self) -> int:
@@ -458,6 +539,11 @@ class Robot:
         (inf for an unlimited prismatic joint). A target beyond it is Status.OutOfReach.
         """
     @property
+    def self_collision_pairs(self) -> list:
+        """
+        The body pairs self-collision checks: both have shapes, not adjacent, not disabled.
+        """
+    @property
     def tool(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
         """
         (4, 4) frame_n_T_flange.
@@ -469,7 +555,7 @@ class Robot:
         """
 class ModelWarning(UserWarning):
     """
-    A robot loaded, but part of its data is unusable or suspicious: link inertias unusable for dynamics (kinematics and IK are unaffected; dynamics raise MissingDataError naming the link) or a joint whose lower and upper limits are equal.
+    A robot loaded, but part of its data is unusable, approximate or suspicious: link inertias unusable for dynamics (kinematics and IK are unaffected; dynamics raise MissingDataError naming the link), STL collision meshes replaced by conservative bounding shapes, or a joint whose lower and upper limits are equal.
     """
 class ModelFile:
     """
@@ -485,6 +571,11 @@ class ModelFile:
         (4, 4) base_transform as written, or None.
         """
     @property
+    def collision_shapes(self) -> list[tuple[str, list[Sphere | Capsule | Cylinder | Box | HalfSpace]]]:
+        """
+        'collision' 'shapes': (body name, shapes in the convention's frame) pairs in file order.
+        """
+    @property
     def convention(self) -> DHConvention:
         """
         DH convention of the rows.
@@ -493,6 +584,11 @@ class ModelFile:
     def couplings(self) -> typing.Any:
         """
         Per row (coordinate, multiplier, offset) of coupled (mimic) joints, or None.
+        """
+    @property
+    def disabled_collisions(self) -> list[tuple[str, str]]:
+        """
+        'collision' 'disabled': (body name, body name) pairs.
         """
     @property
     def gravity(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[3, 1]"] | None:
@@ -645,9 +741,12 @@ class Objective(enum.Enum):
         largest sqrt(det(J J^T)) (J for scoring only)
     JointCentering
         farthest from the joint limits
+    Function
+        smallest objective_function(q), a callable used by its values only (objective=f sets both)
     """
     Distance: typing.ClassVar[Objective]
     First: typing.ClassVar[Objective]
+    Function: typing.ClassVar[Objective]
     JointCentering: typing.ClassVar[Objective]
     Manipulability: typing.ClassVar[Objective]
     @classmethod
@@ -691,8 +790,14 @@ class Status(enum.Enum):
         not reached: stopped by the caller (Ctrl-C)
     OutOfReach
         beyond the robot's reach bound (Robot.reach_radius around Robot.reach_center): no search ran
+    InCollision
+        reached, but only in collision: q meets the task, its clearance is below the option clearance
+    ConstraintViolated
+        reached, but only violating a constraint: q meets the task, some constraint g(q) < 0
     """
+    ConstraintViolated: typing.ClassVar[Status]
     Converged: typing.ClassVar[Status]
+    InCollision: typing.ClassVar[Status]
     Interrupted: typing.ClassVar[Status]
     LocalMinimum: typing.ClassVar[Status]
     MaxEvaluations: typing.ClassVar[Status]
@@ -811,6 +916,22 @@ class SolverOptions:
     def annealing_step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def clearance(self) -> float:
+        """
+        m: distance a collision-free q keeps (>= 0)
+        """
+    @clearance.setter
+    def clearance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def constraints(self) -> list:
+        """
+        callables g(q) -> float; a returned q is feasible when g(q) >= 0 for each
+        """
+    @constraints.setter
+    def constraints(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def contraction(self) -> float:
         ...
     @contraction.setter
@@ -873,6 +994,22 @@ class SolverOptions:
     def max_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
+    def objective_function(self) -> typing.Any:
+        """
+        Objective.Function: the cost f(q) -> float minimised (None: unset); objective=f sets it
+        """
+    @objective_function.setter
+    def objective_function(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def objective_starts(self) -> int:
+        """
+        further solutions screened before the refinement, the lowest cost refined; -1: per objective (16 for Distance and Manipulability, 0 otherwise)
+        """
+    @objective_starts.setter
+    def objective_starts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
     def objective_weights(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         """
         Distance: per-joint weights >= 0 (empty: all 1)
@@ -903,12 +1040,28 @@ class SolverOptions:
     def rng_seed(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
         ...
     @property
+    def scene(self) -> typing.Any:
+        """
+        obstacles (directik.Scene, base frame) the returned q must keep clearance from; None: none
+        """
+    @scene.setter
+    def scene(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def search_switch(self) -> float:
         """
         the SEARCH step joins once a sweep lowers the error by less than this factor
         """
     @search_switch.setter
     def search_switch(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def self_collision(self) -> bool:
+        """
+        also keep the robot's links clear of each other (its collision shapes)
+        """
+    @self_collision.setter
+    def self_collision(self, arg0: bool) -> None:
         ...
     @property
     def stall_factor(self) -> float:
@@ -940,6 +1093,16 @@ class SolveResult:
         ...
     def __setstate__(self, arg0: typing.Any) -> None:
         ...
+    @property
+    def clearance(self) -> float:
+        """
+        m: the robot's distance at q (negative: penetration) when scene or self_collision is set, else NaN
+        """
+    @property
+    def constraint_value(self) -> float:
+        """
+        the smallest constraint value g(q) (>= 0: every constraint met); NaN without constraints
+        """
     @property
     def elapsed(self) -> float:
         """
@@ -1362,6 +1525,25 @@ class Scene:
         """
         The obstacles (a list copy).
         """
+def bounding_shape(points: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> Sphere | Capsule | Cylinder | Box | HalfSpace:
+    """
+    A bounded shape containing every point (so their convex hull, e.g. a mesh given by its vertices):
+    the smallest by volume of a sphere, the box along the principal axes and a capsule along the
+    major axis, grown by 1e-9 of the extent. What Robot.from_urdf makes of an STL mesh.
+    
+    Parameters
+    ----------
+    points : (N, 3) array
+    
+    Returns
+    -------
+    Sphere, Box or Capsule
+    
+    Raises
+    ------
+    InvalidArgumentError
+        No points, a wrong shape or a non-finite value.
+    """
 def checked_pose(T: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], what: str = 'pose') -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[4, 4]"]:
     """
     The (4, 4) pose as every function taking a pose accepts it: a rotation block within

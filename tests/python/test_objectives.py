@@ -76,6 +76,26 @@ def test_manipulability_rises_at_least_ten_percent(cases):
         assert r.objective_value == pytest.approx(manipulability(robot, r.q), rel=1e-9)
 
 
+def test_manipulability_is_near_the_best_that_solve_all_samples():
+    # The reference: the largest manipulability over the solutions solve_all returns for T (400
+    # starts, a dense sample of the self-motion), recomputed with numpy. The screen of the default
+    # objective_starts (16) reaches 95% of it on at least 18 of 20 targets; the control, no screen
+    # (objective_starts=0), falls short on more targets (16/20 when measured).
+    robot = directik.robots.load("kuka_iiwa14")
+    qs = random_configurations(robot, 20, seed=9)
+    best = [max(manipulability(robot, s) for s in
+                directik.solve_all(robot, robot.fk(q), max_time=60.0, max_starts=400, patience=400)) for q in qs]
+    bounded = dict(tolerance=1e-6, max_time=float("inf"), max_evaluations=400_000)
+
+    def near_best(**options):
+        res = [directik.solve(robot, robot.fk(q), objective="manipulability", **bounded, **options) for q in qs]
+        assert all(r.success and within_tolerance(robot, robot.fk(q), r.q, 1e-6) for r, q in zip(res, qs))
+        return sum(manipulability(robot, r.q) >= 0.95 * b for r, b in zip(res, best))
+
+    assert near_best() >= 18
+    assert near_best(objective_starts=0) < 18
+
+
 def test_joint_centering_moves_away_from_the_limits(cases):
     robot = cases[0]
     first = solve_all_cases(cases)
