@@ -1,7 +1,7 @@
 """The built-in objectives within a 5 ms budget: distance on 7-9 joints, manipulability on 7.
 
     PYTHONPATH=build/dev/site python3 benchmarks/objective_protocol.py [--count 100] [--manip-count 20]
-        [--budget 0.005] [--starts S]
+        [--budget 0.005] [--starts S] [--draw 3,1,17]
 
 distance: per arm (kuka_iiwa14, panda, the test suite's nine-joint arm), targets T = fk(q) for q
 uniform within the limits, seed = q + N(0, 0.3) per joint clipped to the limits; a result counts
@@ -10,8 +10,9 @@ when it meets the task (pose error components below 1e-6, by FK) and |q_result -
 manipulability: on kuka_iiwa14, from the mid-point seed; a result counts when it meets the task
 and its manipulability sqrt(det(J J^T)) is at least 95% of the largest over the solutions
 solve_all returns for T (max_starts 400, patience 400: a dense sample of the self-motion).
---starts sets objective_starts (default: the option's default). Prints the rate and the median
-time per solve.
+--starts sets objective_starts (default: the option's default); --draw the random draws (the
+distance targets' offset from the protocol's TARGET_SEED, the seed noise's seed, the
+manipulability targets' seed). Prints the rate and the median time per solve.
 """
 
 from __future__ import annotations
@@ -48,15 +49,17 @@ def main(argv=None) -> int:
     ap.add_argument("--manip-count", type=int, default=20)
     ap.add_argument("--budget", type=float, default=0.005)
     ap.add_argument("--starts", type=int, default=None)
+    ap.add_argument("--draw", default="3,1,17")
     args = ap.parse_args(argv)
+    target_offset, noise_seed, manip_seed = (int(v) for v in args.draw.split(","))
     extra = {} if args.starts is None else {"objective_starts": args.starts}
     print("| objective | arm | rate | median ms |")
     print("|---|---|---|---|")
     arms = {"kuka_iiwa14 (7)": directik.robots.load("kuka_iiwa14"), "panda (7)": directik.robots.load("panda"),
             "9 joints": nine_joint_arm()}
     for name, robot in arms.items():
-        qs = make_targets(robot, args.count, TARGET_SEED + 3)[0]
-        seeds = np.clip(qs + np.random.default_rng(1).normal(0, 0.3, qs.shape), robot.lower, robot.upper)
+        qs = make_targets(robot, args.count, TARGET_SEED + target_offset)[0]
+        seeds = np.clip(qs + np.random.default_rng(noise_seed).normal(0, 0.3, qs.shape), robot.lower, robot.upper)
         solver = directik.Solver(robot, objective="distance", tolerance=1e-6, max_time=args.budget, **extra)
         ok, times = 0, []
         for q, s in zip(qs, seeds):
@@ -68,7 +71,7 @@ def main(argv=None) -> int:
         print(f"| distance | {name} | {100.0 * ok / args.count:.1f}% | {1e3 * np.median(times):.2f} |", flush=True)
 
     robot = arms["kuka_iiwa14 (7)"]
-    qs = np.random.default_rng(17).uniform(robot.lower, robot.upper, size=(args.manip_count, robot.dof))
+    qs = np.random.default_rng(manip_seed).uniform(robot.lower, robot.upper, size=(args.manip_count, robot.dof))
     solver = directik.Solver(robot, objective="manipulability", tolerance=1e-6, max_time=args.budget, **extra)
     ok, times = 0, []
     for q in qs:
