@@ -1034,7 +1034,7 @@ class SolverOptions:
     @property
     def objective_starts(self) -> int:
         """
-        Objective.Function: further starts refined after the first solution, the best kept
+        further solutions screened before the refinement, the lowest cost refined; -1: per objective (16 for Distance and Manipulability, 0 otherwise)
         """
     @objective_starts.setter
     def objective_starts(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:

@@ -30,12 +30,13 @@ class ObjectiveRefinement {
 
   /// Moves best_q (meeting the task, and the value-only goals when goals.active()) to a
   /// task-satisfying, feasible configuration of lower cost, until the move length falls below 1e-3
-  /// or the budget is spent; for Function, from the lowest of objective_starts further screened
-  /// solutions (SolverOptions::objective_starts).
+  /// (1e-4 for Function, 1e-2 for Distance) or the budget is spent; from the lowest of the screened
+  /// further solutions (SolverOptions::objective_starts, by default 16 for Distance and
+  /// Manipulability, 0 otherwise).
   /// Returns the cost at best_q.
   double refine(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                 Eigen::VectorXd& best_q, std::mt19937_64& rng);
-  /// Further starts run by the last refine() calls (Function's objective_starts), summed.
+  /// Further starts run by the last refine() calls (the screen), summed.
   int extra_starts_run() const { return extra_starts_run_; }
   void reset() { extra_starts_run_ = 0; }
 
@@ -43,11 +44,24 @@ class ObjectiveRefinement {
   /// The coordinate moves from one configuration (see refine in the .cpp); returns the cost.
   double refine_one(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                     Eigen::VectorXd& best_q, std::mt19937_64& rng);
-  /// Tangent trial t (t < 2 null_count_): best_q moved by +-h along null-space direction t / 2.
-  void tangent_point(SearchRun& run, int t, double h, const Eigen::VectorXd& best_q) const;
-  /// Projects the trial run.q onto the task (a short local search); the cost there when it meets
-  /// the task, improves on best and meets the value-only goals, else +inf (the trial is rejected).
-  double projected_cost(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed, double best);
+  /// One round of trials with move length h (see the .cpp): 1 when one improved best (best_q and
+  /// best updated), 0 when none did, -1 when the budget is spent.
+  int refine_round(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                   Eigen::VectorXd& best_q, std::mt19937_64& rng, double h, double gain, double& best);
+  /// Trial t of a round of refine_one, tangent moves first (see the .cpp).
+  void tangent_trial(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                     const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
+  /// Screen start k (screen_start) solved to the task and made feasible into run.q; false when it
+  /// is not (or the budget is spent).
+  bool screened_solution(SearchRun& run, ValueGoals& goals, int k, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                         std::mt19937_64& rng);
+  /// Function: the screen, then refine_one from each of the kRefined lowest distinct solutions.
+  double refine_several(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
+                        Eigen::VectorXd& best_q, std::mt19937_64& rng);
+  /// Keeps q (cost c) among the kRefined lowest distinct screened configurations.
+  void keep_screened(const Eigen::VectorXd& q, double c);
+  /// Start k of the screen into run.q, within the limits (see the .cpp).
+  void screen_start(SearchRun& run, int k, const Eigen::Ref<const Eigen::VectorXd>& seed, std::mt19937_64& rng) const;
   /// Trial t of a round with move length h into run.q (see refine in the .cpp).
   void trial_point(SearchRun& run, int t, double h, const Eigen::Ref<const Eigen::VectorXd>& seed,
                    const Eigen::VectorXd& best_q, std::mt19937_64& rng) const;
@@ -55,22 +69,24 @@ class ObjectiveRefinement {
   Objective objective_;
   Eigen::VectorXd weights_;
   ValueFunction function_;  ///< Function: a copy of the options' objective_function
-  int extra_starts_ = 0;           ///< Function: objective_starts
+  int extra_starts_ = 0;           ///< the screen's size (objective_starts, or its default per objective)
   int extra_starts_run_ = 0;
+  bool expand_ = false;            ///< Function and Distance: tangent moves, h doubled after a success
   Matrix6Xd jacobian_;  ///< Manipulability scoring; Function: the task rows of the null-space moves
   // Function: directions along the task-satisfying set at the current point, the null space of the
   // task's rows of the pose Jacobian (a pose derivative, as the lever arms are; never of f).
   Eigen::MatrixXd task_rows_t_, null_;  ///< (n x 6) transposed task rows, (n x n) Q of their QR
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr_;
   Eigen::VectorXd qr_work_;
-  // Function: the lowest screened configurations (columns), their costs, and the one refined.
+  Eigen::VectorXd diff_, step_;  ///< Distance: weighted (seed - q), and its part along the tangent space
+  // Function: the kept screened configurations (columns), their costs, the one being refined.
   static constexpr int kRefined = 4;
-  Eigen::MatrixXd top_q_;
+  Eigen::MatrixXd top_q_;  ///< the kept screened configurations (columns)
   double top_cost_[kRefined] = {};
   int screened_ = 0;
-  Eigen::VectorXd start_q_;
-  /// Keeps q (cost c) among the kRefined lowest distinct screened configurations.
-  void keep_screened(const Eigen::VectorXd& q, double c);
+  Eigen::VectorXd start_q_;  ///< the configuration being refined
+  /// Distance: step_ = the projection of W (seed - q) onto the tangent space at q (null_ filled there).
+  void projected_seed_step(const SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed, const Eigen::VectorXd& q);
   int null_count_ = 0;  ///< usable columns of null_ (from null_first_)
   int null_first_ = 0;
   /// Fills null_ with a basis of the directions that keep the task to first order at q.
