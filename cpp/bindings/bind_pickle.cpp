@@ -33,7 +33,7 @@ py::tuple link_state(const Link& l) { return py::make_tuple(to_array(l.fixed), l
 
 Link link_from_state(const py::object& state) {
   py::tuple t = check_tuple(state, 3, "Link");
-  return Link{to_transform(state_array(t[0], "Link.fixed", {4, 4}), "Link.fixed"), t[1].cast<JointType>(), t[2].cast<std::string>()};
+  return Link{to_transform(state_array(t[0], "Link.fixed", {4, 4}), "Link.fixed"), t[1].cast<JointType>(), state_string(t[2], "Link.joint_name")};
 }
 
 py::tuple inertia_state(const Inertia& I) {
@@ -61,13 +61,13 @@ py::tuple geometry_state(const CollisionGeometry& g) {
 CollisionGeometry geometry_from_state(const py::object& state) {
   py::tuple t = check_tuple(state, 4, "Robot collision geometry");
   CollisionGeometry g;
-  g.body_names = t[0].cast<std::vector<std::string>>();
+  g.body_names = state_strings(t[0], "Robot collision geometry body_names");
   g.shapes = t[1].cast<std::vector<std::vector<Shape>>>();
   for (py::handle p : t[2].cast<py::list>()) {
     py::tuple pair = check_tuple(py::reinterpret_borrow<py::object>(p), 2, "Robot disabled collision pair");
     g.disabled.emplace_back(pair[0].cast<int>(), pair[1].cast<int>());
   }
-  g.problems = t[3].cast<std::vector<std::string>>();
+  g.problems = state_strings(t[3], "Robot collision geometry problems");
   return g;
 }
 
@@ -94,7 +94,7 @@ std::pair<std::vector<Coupling>, std::vector<std::string>> couplings_from_state(
     throw InvalidArgument("Robot pickle state: expected " + std::to_string(links) + " couplings (one per link), got " +
                           std::to_string(couplings.size()));
   }
-  return {std::move(couplings), t[1].cast<std::vector<std::string>>()};
+  return {std::move(couplings), state_strings(t[1], "Robot coordinate names")};
 }
 
 }  // namespace
@@ -207,7 +207,7 @@ void bind_pickle(py::module_& m) {
                                              to_transform(state_array(c[4], "Robot.tool", {4, 4}), "Robot.tool"),
                                              to_vector(state_array(c[5], "Robot.gravity", {3}), 3, "Robot.gravity"),
                                              std::move(inertias),
-                                             c[7].cast<std::string>());
+                                             state_string(c[7], "Robot.name"));
         auto robot = std::make_shared<Robot>(bare.with_collision_geometry(geometry_from_state(t[2])));
         return std::make_pair(std::move(robot), t[3].cast<py::dict>());
       })));

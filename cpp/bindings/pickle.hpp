@@ -61,6 +61,31 @@ inline py::dict state_dict(const py::object& state, const char* what) {
 }
 
 /// The tuple a __setstate__ received, of exactly `size` entries (TypeError / InvalidArgument otherwise).
+/// A text field of a pickle state: a Python str (bytes, whose text may not be UTF-8 and would then
+/// fail every later read of the name, are refused), as UTF-8.
+inline std::string state_string(py::handle value, const std::string& what) {
+  if (!py::isinstance<py::str>(value)) {
+    throw InvalidArgument(what + " pickle state: expected a str, got " +
+                          py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  }
+  try {
+    return value.cast<std::string>();
+  } catch (const std::exception&) {  // a str with lone surrogates has no UTF-8 form (cast_error)
+    throw InvalidArgument(what + " pickle state: expected text that UTF-8 can hold, got " + py::repr(value).cast<std::string>());
+  }
+}
+
+/// A list of text fields (state_string each).
+inline std::vector<std::string> state_strings(py::handle value, const std::string& what) {
+  if (!py::isinstance<py::list>(value) && !py::isinstance<py::tuple>(value)) {
+    throw InvalidArgument(what + " pickle state: expected a list of str, got " +
+                          py::str(py::type::of(value).attr("__name__")).cast<std::string>());
+  }
+  std::vector<std::string> out;
+  for (py::handle item : value) out.push_back(state_string(item, what));
+  return out;
+}
+
 inline py::tuple check_tuple(const py::object& state, std::size_t size, const char* what) {
   if (!py::isinstance<py::tuple>(state)) {
     throw py::type_error(std::string(what) + " pickle state: expected a tuple, got " +

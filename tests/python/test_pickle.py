@@ -328,3 +328,20 @@ def test_protocols_below_2_would_abort_without_the_module_reduce():
     code = "import copyreg, directik; copyreg._reduce_ex(directik.Sphere([0, 0, 0], 1.0), 1)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
     assert out.returncode != 0 and "pybind11-registered base types" in out.stderr
+
+
+@pytest.mark.parametrize("bad", ["\udcff", b"\xff"])
+def test_pickled_names_must_be_text_utf8_can_hold(bad):
+    # Found by scripts/fuzz.py: a name given as bytes (or a str with a lone surrogate) loaded, and
+    # then every later read of the state raised UnicodeDecodeError.
+    robot = directik.robots.load("puma560")
+    version, core, geometry, extra, couplings = robot.__getstate__()
+    fresh = directik.Robot.__new__(directik.Robot)
+    with pytest.raises(InvalidArgumentError, match="Robot.name pickle state"):
+        fresh.__setstate__((version, core[:7] + (bad,), geometry, extra, couplings))
+    names = list(geometry[0])
+    names[1] = bad
+    with pytest.raises(InvalidArgumentError, match="body_names pickle state"):
+        fresh.__setstate__((version, core, (names,) + tuple(geometry[1:]), extra, couplings))
+    fresh.__setstate__((version, core, geometry, extra, couplings))  # the untampered state loads
+    assert fresh.name == robot.name
