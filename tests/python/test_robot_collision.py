@@ -431,3 +431,17 @@ def test_model_file_collision(tmp_path, convention):
         path.write_text(json.dumps(dict(data, collision=bad)))
         with pytest.raises(InvalidArgumentError, match=message):
             directik.Robot.from_file(path)
+
+
+def test_a_collision_aware_solver_refuses_incomplete_geometry(tmp_path):
+    # The guard in the Solver's option checks (search.cpp, check_value_goals): a mesh that could not
+    # be read makes scene / self_collision solves raise MissingDataError at construction.
+    (tmp_path / "r.urdf").write_text(_one_joint_urdf('<geometry><mesh filename="part.dae"/></geometry>'))
+    robot = directik.Robot.from_urdf(tmp_path / "r.urdf")
+    with pytest.raises(MissingDataError, match="link 'b'"):
+        directik.Solver(robot, self_collision=True)
+    with pytest.raises(MissingDataError, match="link 'b'"):
+        directik.Solver(robot, scene=directik.Scene([Sphere([1, 0, 0], 0.1)]))
+    directik.Solver(robot)  # control: without collision checks the robot solves
+    fixed = robot.with_collision_shapes("b", [Sphere([0, 0, 0], 0.1)])
+    directik.Solver(fixed, self_collision=True)  # and with the geometry completed, so does the check

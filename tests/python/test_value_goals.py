@@ -126,3 +126,13 @@ def test_a_satisfied_constraint_changes_nothing(iiwa):
         a = directik.solve(iiwa, T, **BUDGET)
         b = directik.solve(iiwa, T, constraints=[lambda q: 1.0], **BUDGET)
         assert np.array_equal(a.q, b.q) and a.evaluations == b.evaluations and b.constraint_value == 1.0
+
+
+def test_value_only_goals_are_refused_on_coupled_robots():
+    links = directik.Robot.from_modified_dh([(0, 0, 0.1, 0, "R")] * 3).links
+    coupled = directik.Robot(links, [-1, -2], [1, 2], couplings=[(0, 1, 0), (1, 1, 0), (0, -1, 0.5)])
+    for goal in (dict(constraints=[module_level_cost]), dict(objective=module_level_cost), dict(self_collision=True)):
+        with pytest.raises(InvalidArgumentError, match="coupled|drives several links"):
+            directik.Solver(coupled, **goal)
+    directik.Solver(coupled)  # control: the coupled robot itself solves
+    directik.Solver(directik.robots.load("ur5"), constraints=[module_level_cost])  # and an uncoupled one takes goals
