@@ -32,61 +32,6 @@ struct RobotAccess {
 /// The cached DH form of each link's fixed transform (see LinkForm).
 inline const std::vector<LinkForm>& link_forms(const Robot& robot) { return RobotAccess::link_forms(robot); }
 
-/// T <- T * Motion(q) with c = cos q and s = sin q already known (revolute; prismatic uses q).
-inline void apply_joint_motion_cs(Transform& T, JointType type, double q, double c, double s) {
-  if (type == JointType::Revolute) {
-    const Vector3 x = T.R.col(0);
-    T.R.col(0) = c * x + s * T.R.col(1);
-    T.R.col(1) = c * T.R.col(1) - s * x;
-  } else {
-    T.p += q * T.R.col(2);
-  }
-}
-
-/// Motion of one joint: rotation about / translation along local z by q.
-/// Applies T <- T * Motion(q) in place (only two rotation columns or p change).
-inline void apply_joint_motion(Transform& T, JointType type, double q) {
-  if (type == JointType::Revolute) {
-    detail::apply_joint_motion_cs(T, type, q, std::cos(q), std::sin(q));
-  } else {
-    T.p += q * T.R.col(2);
-  }
-}
-
-/// S <- Motion(q) * S (the joint motion applied on the left), c = cos q and s = sin q known.
-inline void premultiply_joint_motion_cs(JointType type, double q, double c, double s, Transform& S) {
-  if (type == JointType::Revolute) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = S.R(0, k), y = S.R(1, k);
-      S.R(0, k) = c * x - s * y;
-      S.R(1, k) = s * x + c * y;
-    }
-    const double x = S.p.x(), y = S.p.y();
-    S.p.x() = c * x - s * y;
-    S.p.y() = s * x + c * y;
-  } else {
-    S.p.z() += q;
-  }
-}
-
-/// S <- Motion(q) * S (the joint motion applied on the left).
-inline void premultiply_joint_motion(JointType type, double q, Transform& S) {
-  if (type == JointType::Revolute) {
-    premultiply_joint_motion_cs(type, q, std::cos(q), std::sin(q), S);
-  } else {
-    S.p.z() += q;
-  }
-}
-
-/// S <- F * S.
-inline void premultiply(const Transform& F, Transform& S) {
-  Transform out;
-  out.R.noalias() = F.R * S.R;
-  out.p.noalias() = F.R * S.p;
-  out.p += F.p;
-  S = out;
-}
-
 /// sin and cos of x with absolute error <= 2.3e-16 for |x| <= 1e5 (checked against glibc on
 /// 3.5e7 points; typically within 2 ulp, but the relative error grows near the zeros of sin
 /// and cos at large |x|), inlinable and about twice as fast as libm's sincos: Cody-Waite
@@ -124,6 +69,65 @@ inline void fast_sincos(double x, double& s, double& c) {
     case 2: s = -sr; c = -cr; break;
     default: s = -cr; c = sr; break;
   }
+}
+
+/// T <- T * Motion(q) with c = cos q and s = sin q already known (revolute; prismatic uses q).
+inline void apply_joint_motion_cs(Transform& T, JointType type, double q, double c, double s) {
+  if (type == JointType::Revolute) {
+    const Vector3 x = T.R.col(0);
+    T.R.col(0) = c * x + s * T.R.col(1);
+    T.R.col(1) = c * T.R.col(1) - s * x;
+  } else {
+    T.p += q * T.R.col(2);
+  }
+}
+
+/// Motion of one joint: rotation about / translation along local z by q.
+/// Applies T <- T * Motion(q) in place (only two rotation columns or p change).
+inline void apply_joint_motion(Transform& T, JointType type, double q) {
+  if (type == JointType::Revolute) {
+    double s, c;
+    fast_sincos(q, s, c);
+    detail::apply_joint_motion_cs(T, type, q, c, s);
+  } else {
+    T.p += q * T.R.col(2);
+  }
+}
+
+/// S <- Motion(q) * S (the joint motion applied on the left), c = cos q and s = sin q known.
+inline void premultiply_joint_motion_cs(JointType type, double q, double c, double s, Transform& S) {
+  if (type == JointType::Revolute) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = S.R(0, k), y = S.R(1, k);
+      S.R(0, k) = c * x - s * y;
+      S.R(1, k) = s * x + c * y;
+    }
+    const double x = S.p.x(), y = S.p.y();
+    S.p.x() = c * x - s * y;
+    S.p.y() = s * x + c * y;
+  } else {
+    S.p.z() += q;
+  }
+}
+
+/// S <- Motion(q) * S (the joint motion applied on the left).
+inline void premultiply_joint_motion(JointType type, double q, Transform& S) {
+  if (type == JointType::Revolute) {
+    double s, c;
+    fast_sincos(q, s, c);
+    premultiply_joint_motion_cs(type, q, c, s, S);
+  } else {
+    S.p.z() += q;
+  }
+}
+
+/// S <- F * S.
+inline void premultiply(const Transform& F, Transform& S) {
+  Transform out;
+  out.R.noalias() = F.R * S.R;
+  out.p.noalias() = F.R * S.p;
+  out.p += F.p;
+  S = out;
 }
 
 /// cos and sin of a joint angle of link f: RotZ(theta0) RotZ(q) as one rotation (c, s).

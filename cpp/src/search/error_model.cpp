@@ -9,70 +9,6 @@
 
 namespace directik::detail {
 
-namespace {
-
-/// Shift of joint j for the mixed curvatures. Any value is exact (see the header); a quarter
-/// turn keeps the divisor 2 sin h large, so rounding in the slopes is not amplified.
-constexpr double revolute_shift = M_PI / 4;
-constexpr double prismatic_shift = 0.1;  // m
-
-/// dE/dq_i of the pose A * Motion(q_i) * S (cos q_i = c, sin q_i = s): the slope of the
-/// one-joint closed form (JointErrorTerms) without its other coefficients. Position:
-/// 2 r . dr with r = A.p + A.R Rz(q) u - p_D; rotation: 2 weight (D_1 . x0 - D_0 . x1) with
-/// x0, x1 the rotated first two columns of A.R and D = R_D S.R^T.
-inline double joint_slope(const Transform& A, JointType type, const Transform& S, const ErrorTarget& error_target, double q,
-                          double c, double s, double weight) {
-  const Transform& target = error_target.target;
-  const Vector3& u = S.p;
-  if (type == JointType::Prismatic) {
-    const Vector3 r = A.p + A.R * u + q * A.R.col(2) - target.p;
-    return 2.0 * r.dot(A.R.col(2));
-  }
-  const Vector3 x0 = c * A.R.col(0) + s * A.R.col(1), x1 = c * A.R.col(1) - s * A.R.col(0);
-  const Vector3 r = A.p + x0 * u.x() + x1 * u.y() + A.R.col(2) * u.z() - target.p;
-  const Vector3 dr = x1 * u.x() - x0 * u.y();
-  double slope = 2.0 * r.dot(dr);
-  if (error_target.goal == Goal::Pose) {
-    Vector3 D0, D1;
-    D0.noalias() = target.R * S.R.row(0).transpose();
-    D1.noalias() = target.R * S.R.row(1).transpose();
-    slope += 2.0 * weight * (D1.dot(x0) - D0.dot(x1));
-  } else if (error_target.goal == Goal::Pointing) {
-    const Vector3 v = S.R * error_target.axis;  // 2 |x - d|^2 with x = A.R Rz(q) v
-    const Vector3 x = x0 * v.x() + x1 * v.y() + A.R.col(2) * v.z() - error_target.direction;
-    const Vector3 dx = x1 * v.x() - x0 * v.y();
-    slope += 4.0 * weight * x.dot(dx);
-  }
-  return slope;
-}
-
-/// Slopes g_i (i > j) at q with q_j replaced by theta_j, reusing the pass at q: the poses before
-/// joints 0..j and after joints i > j do not depend on q_j. (The slopes g_i, i < j, would give
-/// the same mixed curvatures H_ij = H_ji a second time.)
-void shifted_slopes(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, int j, double theta_j,
-                    SearchWorkspace& ws, Eigen::VectorXd& g) {
-  const auto& links = robot.links();
-  const int n = ws.n;
-  const double weight = error_target.weight();
-  const auto uj = static_cast<std::size_t>(j);
-  const double cj = std::cos(theta_j), sj = std::sin(theta_j);
-  const Eigen::VectorXd& cq = ws.cos_q;
-  const Eigen::VectorXd& sq = ws.sin_q;
-  if (j + 1 < n) {
-    Transform A = ws.before[uj];
-    apply_joint_motion_cs(A, links[uj].type, theta_j, cj, sj);
-    for (int i = j + 1; i < n; ++i) {
-      const auto ui = static_cast<std::size_t>(i);
-      A = A * links[ui].fixed;
-      g[i] = joint_slope(A, links[ui].type, ws.after[ui], error_target, q[i], cq[i], sq[i], weight);
-      apply_joint_motion_cs(A, links[ui].type, q[i], cq[i], sq[i]);
-    }
-    ws.link_products += 2L * (n - 1 - j);
-    ws.evaluations += n - 1 - j;
-  }
-}
-
-}  // namespace
 
 double error_slopes(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Eigen::VectorXd& g, Eigen::VectorXd& diag) {
@@ -95,22 +31,77 @@ double error_slopes(const Robot& robot, const ErrorTarget& error_target, const E
 double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                      Eigen::VectorXd& g, Eigen::MatrixXd& H) {
   const int n = ws.n;
-  const double value = error_slopes(robot, error_target, q, ws, g, ws.model_diag);
+  const auto& links = robot.links();
+  const auto& forms = link_forms(robot);
+  const double weight = error_target.weight();
+  // One forward pass: joint i's axis z_i and origin o_i are those of the frame after its motion
+  // (a rotation about z_i or a translation along it moves neither z_i nor, for a rotation, o_i).
+  Transform T = robot.base();
   for (int i = 0; i < n; ++i) {
-    ws.cos_q[i] = std::cos(q[i]);
-    ws.sin_q[i] = std::sin(q[i]);
+    const auto ui = static_cast<std::size_t>(i);
+    apply_link(T, links[ui], forms[ui], q[i]);
+    ws.axis[ui] = T.R.col(2);
+    ws.motion[ui] = T.p;
   }
+  T = T * robot.tool();
+  ws.link_products += n + 1;
+  ws.evaluations += n;
+  const Vector3 r = T.p - error_target.target.p;
+  const bool pose = error_target.goal == Goal::Pose, pointing = error_target.goal == Goal::Pointing;
+  // Orientation residual: Pose, M = R R_D^T with E_o = |R - R_D|^2 = 6 - 2 tr M, whose slope
+  // along joint i is -2 z_i . v (v the axial vector of M - M^T); Pointing, e = R a - d with
+  // x = R a moving as z_i x x.
+  Matrix3 M = Matrix3::Zero();
+  Vector3 v = Vector3::Zero(), x = Vector3::Zero(), e = Vector3::Zero();
+  double trace = 0.0, value = r.squaredNorm();
+  if (pose) {
+    M.noalias() = T.R * error_target.target.R.transpose();
+    v = Vector3(M(1, 2) - M(2, 1), M(2, 0) - M(0, 2), M(0, 1) - M(1, 0));
+    trace = M.trace();
+    value += weight * (T.R - error_target.target.R).squaredNorm();
+  } else if (pointing) {
+    x = T.R * error_target.axis;
+    e = x - error_target.direction;
+    value += weight * 2.0 * e.squaredNorm();
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const Vector3& z = ws.axis[ui];
+    const bool revolute = links[ui].type == JointType::Revolute;
+    ws.motion[ui] = revolute ? Vector3(z.cross(T.p - ws.motion[ui])) : z;  // dp/dq_i
+    ws.lever[ui] = r.cross(z);  // r . (z_i x u) = (r x z_i) . u
+    g[i] = 2.0 * r.dot(ws.motion[ui]);
+    if (!revolute) continue;
+    if (pose) {
+      g[i] -= 2.0 * weight * z.dot(v);
+      ws.turned[ui].noalias() = M * z;
+    } else if (pointing) {
+      ws.turned[ui] = z.cross(x);  // dx/dq_i
+      g[i] += 4.0 * weight * e.dot(ws.turned[ui]);
+    }
+  }
+  // H_ij for i <= j (joint i nearer the base): the second derivatives of the flange along joints
+  // i and j are z_i x (dp/dq_j) and, for the rotation, [z_i]x [z_j]x R (zero when i is prismatic).
   for (int j = 0; j < n; ++j) {
-    const bool revolute = robot.links()[static_cast<std::size_t>(j)].type == JointType::Revolute;
-    const double h = revolute ? revolute_shift : prismatic_shift;
-    shifted_slopes(robot, error_target, q, j, q[j] + h, ws, ws.slopes_plus);
-    shifted_slopes(robot, error_target, q, j, q[j] - h, ws, ws.slopes_minus);
-    const double divisor = revolute ? 2.0 * std::sin(h) : 2.0 * h;
-    H(j, j) = ws.model_diag[j];
-    for (int i = j + 1; i < n; ++i) {
-      const double v = (ws.slopes_plus[i] - ws.slopes_minus[i]) / divisor;
-      H(i, j) = v;
-      H(j, i) = v;
+    const auto uj = static_cast<std::size_t>(j);
+    const bool revolute_j = links[uj].type == JointType::Revolute;
+    for (int i = 0; i <= j; ++i) {
+      const auto ui = static_cast<std::size_t>(i);
+      const bool revolute_i = links[ui].type == JointType::Revolute;
+      double h = ws.motion[ui].dot(ws.motion[uj]);
+      if (revolute_i) h += ws.lever[ui].dot(ws.motion[uj]);
+      h *= 2.0;
+      if (revolute_i && revolute_j) {
+        const Vector3& zi = ws.axis[ui];
+        const Vector3& zj = ws.axis[uj];
+        if (pose) {
+          h += 2.0 * weight * (zi.dot(zj) * trace - zi.dot(ws.turned[uj]));
+        } else if (pointing) {
+          h += 4.0 * weight * (ws.turned[ui].dot(ws.turned[uj]) + e.cross(zi).dot(ws.turned[uj]));
+        }
+      }
+      H(i, j) = h;
+      H(j, i) = h;
     }
   }
   return value;

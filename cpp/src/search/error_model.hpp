@@ -1,23 +1,25 @@
 #pragma once
 /// @file search/error_model.hpp
-/// A quadratic model of the squared error E(q) = |p - p_D|^2 + (c^2 / 2) |R - R_D|_F^2 built
-/// from the per-joint closed forms alone (docs/search.md, "The curvature model").
+/// A quadratic model of the squared error E(q) = |p - p_D|^2 + (c^2 / 2) |R - R_D|_F^2: its
+/// slopes g and its exact Hessian H (docs/search.md, "The curvature model").
 ///
-/// Along one joint, E is k0 + kc cos(theta) + ks sin(theta) (JointErrorTerms), so one
-/// prefix/suffix pass gives every joint's value, slope g_i = dE/dq_i and curvature H_ii. The
-/// mixed curvatures come from the same closed forms at shifted points: with every other joint
-/// fixed, E(q_i, q_j) is bilinear in (1, cos q_i, sin q_i) x (1, cos q_j, sin q_j) (the flange
-/// position's squared norm and the trace term are), so the slope g_i is an exact sinusoid
-/// b0 + b1 cos q_j + b2 sin q_j of q_j, and
-///     H_ij = (g_i(q + h e_j) - g_i(q - h e_j)) / (2 sin h)      (revolute j)
-///     H_ij = (g_i(q + h e_j) - g_i(q - h e_j)) / (2 h)          (prismatic j: g_i is affine in d_j)
-/// holds exactly for any h, without the truncation error of a finite difference.
+/// error_slopes: along one joint E is k0 + kc cos(theta) + ks sin(theta) (JointErrorTerms), so
+/// one prefix/suffix pass gives every joint's value, slope g_i = dE/dq_i and curvature H_ii
+/// (the secant model's start).
 ///
-/// These are derivatives of the scalar error, evaluated explicitly: each slope is the residual
-/// dotted with the derivative of the flange pose along one joint (dr = c Q - s P, i.e.
-/// z_i x (p - o_i), and the derivatives of the rotated frame columns: Jacobian column i in
-/// another form), computed one joint at a time. No 6 x n Jacobian is assembled, and the n x n H
-/// is the exact Hessian of E, residual-curvature terms included (Gauss-Newton drops them).
+/// error_hessian: one forward pass gives each joint's world axis z_i and origin o_i and the flange
+/// pose (p, R). The flange moves along joint i by dp_i = z_i x (p - o_i) (z_i for a prismatic
+/// joint) and dR_i = [z_i]x R; for i <= j (i nearer the base) its second derivatives are
+/// z_i x dp_j and [z_i]x [z_j]x R (zero when joint i is prismatic). With r = p - p_D and
+/// M = R R_D^T these give, in closed form,
+///     g_i  = 2 r . dp_i - c^2 z_i . v                       (v the axial vector of M - M^T)
+///     H_ij = 2 (dp_i . dp_j + (r x z_i) . dp_j) + c^2 ((z_i . z_j) tr M - z_i . M z_j)
+/// (pointing goals: the same with the axis residual R a - d), O(n^2) dot products of 3-vectors.
+///
+/// These are derivatives of the scalar error, evaluated explicitly. The n vectors z_i and dp_i
+/// are the columns of the geometric Jacobian, held as 3-vectors; no 6 x n matrix is formed or
+/// factorised, and H is the exact Hessian of E, residual-curvature terms included (Gauss-Newton
+/// drops them).
 
 #include <Eigen/Core>
 
@@ -31,9 +33,8 @@ namespace directik::detail {
 double error_slopes(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                     Eigen::VectorXd& g, Eigen::VectorXd& diag);
 
-/// Value, slopes g and the full model Hessian H (n x n, symmetric) of E at q: one pass at q plus,
-/// per joint j, the slopes of the joints after it at q +- h e_j (from the shared prefix and suffix):
-/// n (n - 1) single-joint slopes in all.
+/// Value, slopes g and the exact Hessian H (n x n, symmetric) of E at q, from one forward pass
+/// (counted as n evaluations and n + 1 link products) and O(n^2) products of 3-vectors.
 double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                      Eigen::VectorXd& g, Eigen::MatrixXd& H);
 

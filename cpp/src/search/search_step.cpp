@@ -58,8 +58,45 @@ void mark_held(const Robot& robot, const Eigen::VectorXd& q, const Eigen::Vector
   }
 }
 
-/// Factorises H + damping * diag|H| with the held joints' rows and columns removed; false when it
-/// is not positive definite.
+/// L L^T = A in place (the lower triangle of A becomes L; the strict upper one is not read):
+/// the plain column Cholesky, a few hundred flops at these sizes, where Eigen's LLT spends more
+/// on its block expressions than on the arithmetic (measured: 11% of a median solve on the Panda
+/// before). False when a pivot is not positive (or NaN): A is not positive definite.
+bool cholesky_in_place(Eigen::MatrixXd& A) {
+  const Eigen::Index n = A.rows();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    double d = A(j, j);
+    for (Eigen::Index k = 0; k < j; ++k) d -= A(j, k) * A(j, k);
+    if (!(d > 0.0)) return false;
+    d = std::sqrt(d);
+    A(j, j) = d;
+    const double inverse = 1.0 / d;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      double s = A(i, j);
+      for (Eigen::Index k = 0; k < j; ++k) s -= A(i, k) * A(j, k);
+      A(i, j) = s * inverse;
+    }
+  }
+  return true;
+}
+
+/// x <- (L L^T)^-1 x with L the lower triangle of a cholesky_in_place factor.
+void cholesky_solve_in_place(const Eigen::MatrixXd& L, Eigen::VectorXd& x) {
+  const Eigen::Index n = L.rows();
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double s = x[i];
+    for (Eigen::Index k = 0; k < i; ++k) s -= L(i, k) * x[k];
+    x[i] = s / L(i, i);
+  }
+  for (Eigen::Index i = n - 1; i >= 0; --i) {
+    double s = x[i];
+    for (Eigen::Index k = i + 1; k < n; ++k) s -= L(k, i) * x[k];
+    x[i] = s / L(i, i);
+  }
+}
+
+/// Factorises H + damping * diag|H| with the held joints' rows and columns removed, into
+/// ws.damped; false when it is not positive definite.
 bool factorise_damped(double damping, double scale, SearchWorkspace& ws) {
   const Eigen::MatrixXd& H = ws.hessian;
   ws.damped = H;
@@ -70,15 +107,14 @@ bool factorise_damped(double damping, double scale, SearchWorkspace& ws) {
     ws.damped.col(i).setZero();
     ws.damped(i, i) = 1.0;
   }
-  ws.cholesky.compute(ws.damped);
-  return ws.cholesky.info() == Eigen::Success;
+  return cholesky_in_place(ws.damped);
 }
 
 /// Solves the factorised system for the step into ws.model_step; returns the model's predicted decrease.
 double model_step_from_factor(SearchWorkspace& ws) {
   const Eigen::VectorXd& g = ws.gradient;
   for (int i = 0; i < ws.n; ++i) ws.model_step[i] = ws.held[i] != 0.0 ? 0.0 : g[i];
-  ws.cholesky.solveInPlace(ws.model_step);
+  cholesky_solve_in_place(ws.damped, ws.model_step);
   ws.model_step = -ws.model_step;
   ws.slopes_plus.noalias() = ws.hessian * ws.model_step;
   return -(g.dot(ws.model_step) + 0.5 * ws.model_step.dot(ws.slopes_plus));

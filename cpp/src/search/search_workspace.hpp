@@ -2,7 +2,6 @@
 /// @file search/search_workspace.hpp
 /// Buffers of one solver (one per thread), allocated once; the search loop allocates nothing.
 
-#include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <vector>
 
@@ -25,6 +24,10 @@ struct SearchWorkspace {
         before(static_cast<std::size_t>(n)),
         after(static_cast<std::size_t>(n)),
         stack(static_cast<std::size_t>(n)),
+        axis(static_cast<std::size_t>(n)),
+        motion(static_cast<std::size_t>(n)),
+        lever(static_cast<std::size_t>(n)),
+        turned(static_cast<std::size_t>(n)),
         terms(static_cast<std::size_t>(n)),
         continuous(static_cast<std::size_t>(n)),
         trial(n),
@@ -47,20 +50,19 @@ struct SearchWorkspace {
         sin_q(n),
         held(n),
         hessian(n, n),
-        damped(n, n),
-        cholesky(n) {
+        damped(n, n) {
     for (int i = 0; i < n; ++i) continuous[static_cast<std::size_t>(i)] = robot.is_continuous(i) ? 1 : 0;
-    // A computed factorisation: Eigen's LLT leaves its status uninitialised until compute(), and
-    // copying or moving a Solver (std::vector<Solver>) copies it (UBSan).
-    hessian.setIdentity();
-    cholesky.compute(hessian);
     hessian.setZero();
+    damped.setZero();
   }
 
   int n;
   std::vector<Transform> before;         ///< before[i]: world pose just before joint i's motion
   std::vector<Transform> after;          ///< after[i]: chain after joint i's motion, tool included
   std::vector<Transform> stack;          ///< tree explorations: before[i] along the current branch
+  /// Curvature model (error_hessian): per joint, the axis z_i and the flange's motion along it
+  /// (z_i x (p - o_i), or z_i for a prismatic joint), and two cross products with the residual.
+  std::vector<Vector3> axis, motion, lever, turned;
   std::vector<JointErrorTerms> terms;    ///< per-joint closed-form terms
   std::vector<char> continuous;          ///< joint i wraps (no finite limits)
   Eigen::VectorXd trial, best, base, previous, direction, step, scale, line;
@@ -68,8 +70,8 @@ struct SearchWorkspace {
   Eigen::VectorXd gradient, model_diag, slopes_plus, slopes_minus, model_step, previous_gradient, secant_point,
       gradient_change, cos_q, sin_q;
   Eigen::VectorXd held;  ///< SEARCH step: 1 for a joint held at a limit by its slope, else 0
-  Eigen::MatrixXd hessian, damped;
-  Eigen::LLT<Eigen::MatrixXd> cholesky;
+  Eigen::MatrixXd hessian;
+  Eigen::MatrixXd damped;  ///< SEARCH step: the damped system, then its Cholesky factor L (lower triangle)
   long evaluations = 0;    ///< error values computed (trial points)
   long link_products = 0;  ///< rigid-transform compositions and closed-form term evaluations
 
