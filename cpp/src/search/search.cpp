@@ -167,6 +167,7 @@ struct Solver::Impl {
         starts(o, robot.dof()),
         refinement(robot, o),
         goals(robot, o),
+        seeded(o.rng_seed),
         seed_links(robot.dof()) {}
 
   detail::SearchWorkspace ws;
@@ -174,6 +175,9 @@ struct Solver::Impl {
   std::vector<double> history;  ///< the exact-coordinate progress window
   double length;                ///< characteristic length (m)
   std::mt19937_64 rng;
+  /// The generator as seeded by rng_seed, copied into rng at each solve: a copy of its state
+  /// costs about a tenth of reseeding (0.66 us, 5% of a median solve).
+  std::mt19937_64 seeded;
   detail::StartStrategy starts;
   detail::ObjectiveRefinement refinement;
   detail::ValueGoals goals;
@@ -310,7 +314,7 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
 
   detail::SearchRun run(robot, options_, c_, im.length, control, task, im.ws, im.q, im.history);
   im.ws.reset_counters();
-  im.rng.seed(options_.rng_seed);
+  im.rng = im.seeded;
   for (int i = 0; i < robot.dof(); ++i) im.q[i] = detail::trial_coordinate(robot, im.ws, i, search_seed[i]);
   if (out_of_reach(robot, task, options_.tolerance)) {
     report_out_of_reach(run, task, result);
