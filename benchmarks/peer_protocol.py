@@ -129,7 +129,7 @@ def exploration_cost(ns=range(2, 9)):
 
 
 # --------------------------------------------------------------------------- run
-def run_robot(name: str, count: int, seed_rules, log=print):
+def run_robot(name: str, count: int, seed_rules, log=print, solvers=None):
     """Protocol results (mid-point seed, then random seeds) of every solver on one robot."""
     robot = directik.robots.load(name)
     _, targets = make_targets(robot, count)
@@ -140,6 +140,8 @@ def run_robot(name: str, count: int, seed_rules, log=print):
     for rule, seeds in seed_sets.items():
         kdl = peers.run_kdl(robot, targets, seeds, fk_calls=0)
         for solver, solve in peers.protocol_solvers(robot, targets, seeds, kdl_run=kdl).items():
+            if solvers is not None and solver not in solvers:
+                continue
             if not solve:
                 skipped[solver] = solve.reason
                 continue
@@ -147,7 +149,7 @@ def run_robot(name: str, count: int, seed_rules, log=print):
             res.seed_rule = rule
             results.append(res)
             log(f"{name:<12} {rule:<6} {SOLVER_LABELS[solver]:<36} {100 * res.rate:6.1f}% "
-                f"{res.mean_us:9.1f} {res.median_us:9.1f}")
+                f"{res.mean_us:9.1f} {res.median_us:9.1f} {res.p99_us:9.1f}")
     return results, skipped
 
 
@@ -155,7 +157,7 @@ def markdown(results, skipped, fk, count, machine) -> str:
     robots = list(dict.fromkeys(r.robot for r in results)) or list(fk)
     solvers = list(dict.fromkeys(r.solver for r in results))
     lines = [f"Peer protocol, {count} targets per robot, 5 ms budget, success = every pose-error component",
-             "< 1e-5 and within limits (benchmarks/protocol.py). Cell: solve rate / mean µs / median µs.",
+             "< 1e-5 and within limits (benchmarks/protocol.py). Cell: solve rate / mean µs / median µs / p99 µs.",
              f"Machine: {machine}.", ""]
     for rule in ("mid", "random"):
         rows = [r for r in results if r.seed_rule == rule]
@@ -169,23 +171,33 @@ def markdown(results, skipped, fk, count, machine) -> str:
             cells = []
             for rb in robots:
                 hit = [r for r in rows if r.solver == s and r.robot == rb]
-                cells.append(f"{100 * hit[0].rate:.1f}% / {hit[0].mean_us:.0f} / {hit[0].median_us:.0f}" if hit else "–")
+                cells.append(f"{100 * hit[0].rate:.1f}% / {hit[0].mean_us:.0f} / {hit[0].median_us:.0f} / "
+                             f"{hit[0].p99_us:.0f}" if hit else "–")
             lines.append(f"| {SOLVER_LABELS.get(s, s)} | " + " | ".join(cells) + " |")
+        ratios = []
+        for rb in robots:
+            ours = [r for r in rows if r.solver == "directik" and r.robot == rb]
+            peer = [r for r in rows if r.solver == "rtb_ik_LM" and r.robot == rb]
+            ratios.append(f"{ours[0].median_us / peer[0].median_us:.2f} / {ours[0].p99_us / peer[0].p99_us:.2f}"
+                          if ours and peer else "–")
+        if any(r != "–" for r in ratios):
+            lines.append("| directik / ik_LM (median / p99, same run) | " + " | ".join(ratios) + " |")
         lines.append("")
-    lines.append("**Forward kinematics, ns per call** (best short block of calls over 5 interleaved rounds; "
-                 "Pinocchio's Python API has no batch FK, so it is per call)")
-    lines.append("")
-    lines.append("| robot | n | directik C++ loop | directik batch (per config) | directik per call (Python) | "
-                 "Pinocchio C++ | Pinocchio per call (Python) | KDL C++ | directik C++ / Pinocchio C++ | "
-                 "directik C++ / KDL C++ | batch / C++ loop | per call − C++ loop |")
-    lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
-    for rb, f in fk.items():
-        g = {k: f.get(k, np.nan) for k in ("directik_cpp", "directik_batch", "directik_py", "pin_cpp", "pin_py",
-                                           "kdl_cpp")}  # nan: not measured (peer not installed)
-        lines.append(f"| {rb} | {f['dof']} | {g['directik_cpp']:.0f} | {g['directik_batch']:.0f} | "
-                     f"{g['directik_py']:.0f} | {g['pin_cpp']:.0f} | {g['pin_py']:.0f} | {g['kdl_cpp']:.0f} | "
-                     f"{g['directik_cpp'] / g['pin_cpp']:.2f} | {g['directik_cpp'] / g['kdl_cpp']:.2f} | "
-                     f"{g['directik_batch'] / g['directik_cpp']:.2f} | {g['directik_py'] - g['directik_cpp']:.0f} ns |")
+    if fk:
+        lines.append("**Forward kinematics, ns per call** (best short block of calls over 5 interleaved rounds; "
+                     "Pinocchio's Python API has no batch FK, so it is per call)")
+        lines.append("")
+        lines.append("| robot | n | directik C++ loop | directik batch (per config) | directik per call (Python) | "
+                     "Pinocchio C++ | Pinocchio per call (Python) | KDL C++ | directik C++ / Pinocchio C++ | "
+                     "directik C++ / KDL C++ | batch / C++ loop | per call − C++ loop |")
+        lines.append("|---|---|---|---|---|---|---|---|---|---|---|---|")
+        for rb, f in fk.items():
+            g = {k: f.get(k, np.nan) for k in ("directik_cpp", "directik_batch", "directik_py", "pin_cpp", "pin_py",
+                                               "kdl_cpp")}  # nan: not measured (peer not installed)
+            lines.append(f"| {rb} | {f['dof']} | {g['directik_cpp']:.0f} | {g['directik_batch']:.0f} | "
+                         f"{g['directik_py']:.0f} | {g['pin_cpp']:.0f} | {g['pin_py']:.0f} | {g['kdl_cpp']:.0f} | "
+                         f"{g['directik_cpp'] / g['pin_cpp']:.2f} | {g['directik_cpp'] / g['kdl_cpp']:.2f} | "
+                         f"{g['directik_batch'] / g['directik_cpp']:.2f} | {g['directik_py'] - g['directik_cpp']:.0f} ns |")
     if skipped:
         lines.append("")
         lines.append("Skipped: " + "; ".join(f"{k}: {v}" for k, v in skipped.items()))
@@ -252,21 +264,28 @@ def main(argv=None) -> int:
     p.add_argument("--out", default=str(peers.ROOT / "build" / "peer_protocol"), help="output folder")
     p.add_argument("--no-random", action="store_true", help="skip the random-seed run")
     p.add_argument("--no-plot", action="store_true")
+    p.add_argument("--solvers", default=None,
+                   help="only these solvers, comma-separated (directik, kdl_nr_jl, kdl_lma, ..., pin_dnewton_py, "
+                        "rtb_ik_LM); default: all")
+    p.add_argument("--no-fk", action="store_true", help="skip the forward-kinematics timings")
     args = p.parse_args(argv)
+    solvers = None if args.solvers is None else set(args.solvers.split(","))
     count = args.count or (1000 if args.full else COUNT)
     out = pathlib.Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     seed_rules = ("mid",) if args.no_random else ("mid", "random")
 
-    print(f"{'robot':<12} {'seed':<6} {'solver':<36} {'rate':>7} {'mean µs':>9} {'median µs':>9}", flush=True)
+    print(f"{'robot':<12} {'seed':<6} {'solver':<36} {'rate':>7} {'mean µs':>9} {'median µs':>9} {'p99 µs':>9}",
+          flush=True)
     results, skipped, fk = [], {}, {}
     for name in args.robots.split(","):
-        r, s = run_robot(name, count, seed_rules, log=lambda line: print(line, flush=True))
+        r, s = run_robot(name, count, seed_rules, log=lambda line: print(line, flush=True), solvers=solvers)
         results += r
         skipped.update(s)
-    print("timing forward kinematics ...", flush=True)
-    for name in args.robots.split(","):
-        fk[name] = fk_figures(directik.robots.load(name))
+    if not args.no_fk:
+        print("timing forward kinematics ...", flush=True)
+        for name in args.robots.split(","):
+            fk[name] = fk_figures(directik.robots.load(name))
     machine = machine_note()
     md = markdown(results, skipped, fk, count, machine)
     print()

@@ -99,6 +99,11 @@ class ProtocolResult:
     def median_us(self) -> float:
         return float(np.median(self.times_s) * 1e6)
 
+    @property
+    def p99_us(self) -> float:
+        """The 99th percentile of the solve times (failures included), µs."""
+        return float(np.percentile(self.times_s, 99) * 1e6)
+
     def row(self) -> str:
         return f"{self.robot:<12} {self.solver:<28} {100 * self.rate:6.1f}% {self.mean_us:9.1f} {self.median_us:9.1f}"
 
