@@ -55,7 +55,7 @@ def search_steps(args: argparse.Namespace) -> None:
         robot = directik.robots.load(name)
         targets = seeded_targets(robot, args.count)
         for eps in (float(e) for e in args.eps.split(",")):
-            for step in ("curvature", "secant", "off"):
+            for step in ("gauss_newton", "curvature", "secant", "off"):
                 solver = directik.Solver(robot, tolerance=eps, max_time=float("inf"), max_evaluations=2_000_000,
                                          search_step=step)
                 res = [solver.solve(T) for T in targets]

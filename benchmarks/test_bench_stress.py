@@ -63,7 +63,7 @@ def test_stress(benchmark, robot_name, kind, eps, solver_name):
     benchmark.extra_info.update({"set": kind, "eps": eps, **info})
 
 
-@pytest.mark.parametrize("search_step", ["curvature", "secant", "off"])
+@pytest.mark.parametrize("search_step", ["gauss_newton", "curvature", "secant", "off"])
 @pytest.mark.parametrize("robot_name", ROBOTS)
 def test_search_step(benchmark, robot_name, search_step):
     robot, T = targets(robot_name, "near-singular")

@@ -213,13 +213,15 @@ void bind_search(py::module_& m) {
       .value("SumXYZAngles", ErrorFunction::SumXYZAngles, "E_p + c E_o, E_o of eq. 3.49 / 3.53")
       .finalize();
   py::native_enum<SearchStep>(m, "SearchStep", "enum.Enum",
-                              "SEARCH step of the exact-coordinate search (search/poll). Curvature and Secant\n"
-                              "evaluate derivatives of the scalar error (per joint, from the closed forms) and solve\n"
+                              "SEARCH step of the exact-coordinate search (search/poll). GaussNewton, Curvature and\n"
+                              "Secant evaluate derivatives of the scalar error (slopes and a Hessian model) and solve\n"
                               "an n x n system by Cholesky; Off evaluates none.")
       .value("Off", SearchStep::Off, "poll only: coordinate sweeps and the decision's move; no derivative evaluated")
       .value("Curvature", SearchStep::Curvature,
-             "damped Newton step on the error's gradient and exact Hessian, from the per-joint closed forms")
+             "damped Newton step on the error's gradient and exact Hessian, from one forward pass")
       .value("Secant", SearchStep::Secant, "quasi-Newton step: the error's gradient and exact curvatures, BFGS-updated")
+      .value("GaussNewton", SearchStep::GaussNewton,
+             "damped Gauss-Newton step (the default): the error's gradient and the first-derivative part of its Hessian")
       .finalize();
   py::native_enum<Strategy>(m, "Strategy", "enum.Enum", "How a new start is chosen after a local minimum or a stall.")
       .value("Restarts", Strategy::Restarts, "uniformly within the limits")

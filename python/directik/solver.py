@@ -69,8 +69,9 @@ class Solver(_core.Solver):
           [0: automatic, 0.2 x (the summed link offsets + the tool offset)].
         * Search: ``pattern`` [``"exact_coordinate"``; ``"simple"``, ``"factorial"``,
           ``"exhaustive"``]; ``decision`` [``"pattern_move"``; ``"steepest_descent"``,
-          ``"opportunistic"``]; ``search_step`` [``"curvature"``; ``"secant"``, ``"off"``: the
-          SEARCH step of the exact-coordinate pattern; ``"off"`` evaluates no derivative];
+          ``"opportunistic"``]; ``search_step`` [``"gauss_newton"``; ``"curvature"`` (the exact
+          Hessian), ``"secant"``, ``"off"``: the SEARCH step of the exact-coordinate pattern;
+          ``"off"`` evaluates no derivative];
           ``search_switch`` [0.3].
         * Step control of the tree patterns: ``initial_step`` [0.25] rad; ``contraction`` [0.5];
           ``expansion`` [1.0]; ``scaling`` [``"lever_arm"``; ``"uniform"``];

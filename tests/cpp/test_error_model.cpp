@@ -101,3 +101,55 @@ TEST_CASE("model Hessian is exact to rounding: independent of the shift, and rig
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(H);
   CHECK(eig.eigenvalues().minCoeff() > -1e-13 * eig.eigenvalues().maxCoeff());
 }
+
+TEST_CASE("Gauss-Newton model: the exact slopes, and 2 Jv^T Jv + c^2 Jw^T Jw from Robot::jacobian") {
+  // An independent route to the first-derivative part of the Hessian: the geometric Jacobian
+  // (Robot::jacobian, built column by column from the link frames). At a solution the residual
+  // terms vanish, so the Gauss-Newton model equals the exact Hessian there.
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (const int n : {6, 7, 9}) {
+    for (const bool prismatic : {false, true}) {
+      const Robot m = arm(prismatic, n);
+      detail::SearchWorkspace ws(m);
+      for (int trial = 0; trial < 6; ++trial) {
+        Eigen::VectorXd q(n), qt(n);
+        for (int i = 0; i < n; ++i) {
+          q[i] = u(rng);
+          qt[i] = u(rng);
+        }
+        detail::ErrorTarget o{m.fk(qt), ErrorFunction::Squared, 0.3};
+        o.goal = static_cast<detail::Goal>(trial % 3);  // pose, position, pointing
+        o.axis = Vector3(0.2, 0.5, -0.8).normalized();
+        o.direction = Vector3(-0.3, 0.1, 0.9).normalized();
+        Eigen::VectorXd g(n), g_exact(n);
+        Eigen::MatrixXd H(n, n), H_exact(n, n);
+        const double E = detail::error_gauss_newton(m, o, q, ws, g, H);
+        const double E_exact = detail::error_hessian(m, o, q, ws, g_exact, H_exact);
+        CHECK(E == E_exact);
+        CHECK((g - g_exact).cwiseAbs().maxCoeff() == 0.0);
+        Matrix6Xd J(6, n);
+        m.jacobian(q, J);
+        const double w = o.weight();
+        Eigen::MatrixXd reference = 2.0 * J.topRows<3>().transpose() * J.topRows<3>();
+        if (o.goal == detail::Goal::Pose) {
+          reference += 4.0 * w * J.bottomRows<3>().transpose() * J.bottomRows<3>();
+        } else if (o.goal == detail::Goal::Pointing) {
+          const Vector3 x = m.fk(q).R * o.axis;
+          Eigen::MatrixXd dx(3, n);
+          for (int i = 0; i < n; ++i) dx.col(i) = Vector3(J.block<3, 1>(3, i)).cross(x);
+          reference += 4.0 * w * dx.transpose() * dx;
+        }
+        INFO("n = " << n << ", prismatic = " << prismatic << ", goal " << trial % 3);
+        CHECK((H - reference).cwiseAbs().maxCoeff() < 1e-12 * (1.0 + reference.cwiseAbs().maxCoeff()));
+        CHECK((H - H.transpose()).cwiseAbs().maxCoeff() == 0.0);
+        // At the solution qt: the Gauss-Newton model and the exact Hessian agree.
+        detail::error_gauss_newton(m, o, qt, ws, g, H);
+        detail::error_hessian(m, o, qt, ws, g_exact, H_exact);
+        if (o.goal != detail::Goal::Pointing) {  // the pointing target here is not met at qt
+          CHECK((H - H_exact).cwiseAbs().maxCoeff() < 1e-12 * (1.0 + H_exact.cwiseAbs().maxCoeff()));
+        }
+      }
+    }
+  }
+}

@@ -48,7 +48,7 @@ inline std::vector<SearchScenario> search_scenarios(const Robot& robot, const Tr
   std::vector<SearchScenario> out;
   const Task tasks[] = {Task::pose(target), Task::position(target.p), Task::pointing(target.p, target.R.col(2)),
                         Task::pose(target, (Vector6() << 0, 0, 0, 0, 0, INFINITY).finished())};
-  for (const SearchStep step : {SearchStep::Curvature, SearchStep::Secant}) {
+  for (const SearchStep step : {SearchStep::GaussNewton, SearchStep::Curvature, SearchStep::Secant}) {
     for (const Task& task : tasks) {
       SolverOptions o;
       o.search_step = step;

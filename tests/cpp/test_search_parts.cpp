@@ -71,15 +71,15 @@ TEST_CASE("SEARCH step: lowers the error of fk near a solution, and changes noth
   const double c = 0.3;
   const detail::ErrorTarget et{target, ErrorFunction::Squared, c};
   detail::SearchWorkspace ws(*robot);
-  for (const SearchStep kind : {SearchStep::Curvature, SearchStep::Secant}) {
+  for (const SearchStep kind : {SearchStep::GaussNewton, SearchStep::Curvature, SearchStep::Secant}) {
     q = qt + Eigen::VectorXd::Constant(n, 0.02);
     detail::PointError e = detail::evaluate(*robot, et, q, ws);
     const double before = squared_error(*robot, target, c, q);
     detail::ModelStepState state;
     const Eigen::VectorXd q0 = q;
     const bool accepted = detail::search_step(kind, *robot, et, q, e, state, ws);
-    if (kind == SearchStep::Curvature) {
-      REQUIRE(accepted);  // the exact-Hessian Newton step removes most of the error near a solution
+    if (kind != SearchStep::Secant) {
+      REQUIRE(accepted);  // the Newton and Gauss-Newton steps remove most of the error near a solution
       CHECK(squared_error(*robot, target, c, q) < 0.1 * before);
     }
     if (accepted) {

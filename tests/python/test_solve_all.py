@@ -119,11 +119,19 @@ def test_deterministic_for_a_given_rng_seed(puma):
 
 def test_separation_merges_close_solutions(puma):
     """With a separation larger than the joint ranges every solution is a duplicate of the
-    first: one row. With the default, rows differ by more than it."""
+    first: one class, returned with its 2π twins within the limits (rows equal modulo 2π). With
+    the default there are several classes."""
     T = random_targets(puma, 1, seed=16)[1][0]
-    assert len(directik.solve_all(puma, T, max_time=0.5)) > 1
+    assert len(_classes(directik.solve_all(puma, T, max_time=0.5))) > 1
     one = directik.solve_all(puma, T, max_time=0.5, separation=100.0)
-    assert one.shape == (1, 6) and within_tolerance(puma, T, one[0], 1e-6)
+    assert len(one) >= 1 and len(_classes(one)) == 1
+    for row in one:
+        assert within_tolerance(puma, T, row, 1e-6)
+
+
+def _classes(rows):
+    """The rows' distinct classes modulo 2π (to 1e-6 rad)."""
+    return {tuple(np.round(_wrap(np.asarray(r)), 6)) for r in rows}
 
 
 def test_unreachable_target_gives_no_rows(puma):

@@ -467,7 +467,7 @@ def test_tight_tolerance_and_near_singular_targets(name):
     assert np.mean(ok) >= 19 / 20
 
 
-@pytest.mark.parametrize("search_step", ["curvature", "secant", "off"])
+@pytest.mark.parametrize("search_step", ["gauss_newton", "curvature", "secant", "off"])
 def test_every_search_step_solves_and_only_the_model_steps_take_model_steps(search_step):
     # How many iterations each step saves is a cost, reported by benchmarks/search_counts.py --search-steps.
     robot = directik.robots.load("ur5")
@@ -502,7 +502,7 @@ def test_continuous_joint_never_returns_minus_pi():
     arm = directik.Robot.from_modified_dh([(0, 0, 0, 0, "R")], lower=[-np.inf], upper=[np.inf])
     T = np.eye(4)
     T[:2, :2] = -np.eye(2)
-    for step in ["curvature", "off"]:
+    for step in ["gauss_newton", "curvature", "off"]:
         res = directik.solve(arm, T, search_step=step)
         assert res.success
         assert -np.pi < res.q[0] <= np.pi, res.q

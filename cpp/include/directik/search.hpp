@@ -11,9 +11,9 @@
 ///   the error;
 /// - the exact-coordinate sweeps and the PARTAN move (SearchStep::Off) use error values and the
 ///   exact minimiser of the error along one joint, from its closed form; no derivative;
-/// - SearchStep::Curvature (the default) and SearchStep::Secant evaluate derivatives of the
-///   scalar error (slopes, curvatures), one joint at a time from the closed forms, and solve an
-///   n x n system by Cholesky. That is outside the source's definition of direct search (a
+/// - SearchStep::GaussNewton (the default), SearchStep::Curvature and SearchStep::Secant
+///   evaluate derivatives of the scalar error (slopes and a Hessian model: the Gauss-Newton
+///   part, the exact Hessian, or BFGS) and solve an n x n system by Cholesky. That is outside the source's definition of direct search (a
 ///   method that does not explicitly evaluate derivatives).
 /// No mode forms or inverts the 6 x n Jacobian; Objective::Manipulability computes it to score
 /// candidates, never to step.

@@ -31,15 +31,18 @@ enum class Decision {
 
 /// The SEARCH step of the exact-coordinate search (Torczon's search/poll framework): a trial
 /// point proposed by a quadratic model of the squared error, accepted only if its error is
-/// lower; when it fails the POLL step (the coordinate sweeps of the pattern) runs. Curvature and
-/// Secant evaluate the error's derivatives: its slopes dE/dq_i (the residual dotted with the
-/// derivative of the flange pose along joint i, i.e. with Jacobian column i, computed one joint
-/// at a time and never assembled into a matrix) and curvatures, from the per-joint closed forms
-/// (cpp/src/search/error_model.hpp); the step solves (H + lambda diag|H|) s = -g, n x n, by Cholesky.
+/// lower; when it fails the POLL step (the coordinate sweeps of the pattern) runs. GaussNewton,
+/// Curvature and Secant evaluate the error's derivatives: its slopes dE/dq_i (the residual
+/// dotted with the derivative of the flange pose along joint i, i.e. with Jacobian column i,
+/// held as 3-vectors, never assembled into a 6 x n matrix) and a model of its Hessian
+/// (cpp/src/search/error_model.hpp); the step solves (H + lambda diag|H|) s = -g, n x n, by
+/// Cholesky. Measured (docs/search.md, "The SEARCH step: designs compared"), GaussNewton is the
+/// fastest of the three on the peer and stress protocols.
 enum class SearchStep {
-  Off,        ///< poll only: exact coordinate sweeps and the decision's move; no derivative evaluated
-  Curvature,  ///< damped Newton step: gradient and exact Hessian of E from the closed forms (2n + 1 passes)
-  Secant,     ///< quasi-Newton step: gradient and exact curvatures H_ii each step, BFGS-updated (1 pass)
+  Off,          ///< poll only: exact coordinate sweeps and the decision's move; no derivative evaluated
+  Curvature,    ///< damped Newton step: gradient and exact Hessian of E, from one forward pass
+  Secant,       ///< quasi-Newton step: gradient and exact curvatures H_ii each step, BFGS-updated (1 pass)
+  GaussNewton,  ///< damped Gauss-Newton step (the default): gradient and the Hessian's first-derivative part (1 pass)
 };
 
 /// What the freedom the task leaves (redundant arms, partial tasks, several solutions) is used for.
@@ -115,7 +118,7 @@ struct SolverOptions {
   Pattern pattern = Pattern::ExactCoordinate;   ///< exploration pattern
   Decision decision = Decision::PatternMove;    ///< decision rule
   /// SEARCH step of the exact-coordinate search (the tree patterns are the source's pure polls).
-  SearchStep search_step = SearchStep::Curvature;
+  SearchStep search_step = SearchStep::GaussNewton;
   /// Each start begins with sweeps alone (cheap while they cut the error fast); the SEARCH step
   /// joins from the first iteration that lowers the error by less than this factor
   /// (0: from the second iteration on; 1: only once an iteration makes no progress at all).

@@ -28,14 +28,23 @@ double error_slopes(const Robot& robot, const ErrorTarget& error_target, const E
   return last.position_sq(q[ws.n - 1]) + weight * last.rotation_sq(q[ws.n - 1]);
 }
 
-double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
-                     Eigen::VectorXd& g, Eigen::MatrixXd& H) {
+namespace {
+
+/// The model at q, exact (Newton) or Gauss-Newton: g and H of E from one forward pass.
+///
+/// Joint i's axis z_i and origin o_i are those of the frame after its motion (a rotation about
+/// z_i or a translation along it moves neither z_i nor, for a rotation, o_i). The flange moves
+/// along joint i by dp_i = z_i x (p - o_i) (z_i for a prismatic joint) and turns by
+/// dR_i = [z_i]x R; for i <= j (joint i nearer the base) its second derivatives are z_i x dp_j
+/// and [z_i]x [z_j]x R (zero when joint i is prismatic). The Gauss-Newton model keeps the
+/// products of first derivatives only, 2 sum_k dr_k/dq_i dr_k/dq_j over the residuals r_k.
+template <bool GaussNewton>
+double model_at(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
+                Eigen::VectorXd& g, Eigen::MatrixXd& H) {
   const int n = ws.n;
   const auto& links = robot.links();
   const auto& forms = link_forms(robot);
   const double weight = error_target.weight();
-  // One forward pass: joint i's axis z_i and origin o_i are those of the frame after its motion
-  // (a rotation about z_i or a translation along it moves neither z_i nor, for a rotation, o_i).
   Transform T = robot.base();
   for (int i = 0; i < n; ++i) {
     const auto ui = static_cast<std::size_t>(i);
@@ -48,9 +57,9 @@ double error_hessian(const Robot& robot, const ErrorTarget& error_target, const 
   ws.evaluations += n;
   const Vector3 r = T.p - error_target.target.p;
   const bool pose = error_target.goal == Goal::Pose, pointing = error_target.goal == Goal::Pointing;
-  // Orientation residual: Pose, M = R R_D^T with E_o = |R - R_D|^2 = 6 - 2 tr M, whose slope
-  // along joint i is -2 z_i . v (v the axial vector of M - M^T); Pointing, e = R a - d with
-  // x = R a moving as z_i x x.
+  // Orientation residual: Pose, M = R R_D^T with |R - R_D|_F^2 = 6 - 2 tr M, whose slope along
+  // joint i is -2 z_i . v (v the axial vector of M - M^T); Pointing, e = R a - d, x = R a moving
+  // by z_i x x.
   Matrix3 M = Matrix3::Zero();
   Vector3 v = Vector3::Zero(), x = Vector3::Zero(), e = Vector3::Zero();
   double trace = 0.0, value = r.squaredNorm();
@@ -80,8 +89,6 @@ double error_hessian(const Robot& robot, const ErrorTarget& error_target, const 
       g[i] += 4.0 * weight * e.dot(ws.turned[ui]);
     }
   }
-  // H_ij for i <= j (joint i nearer the base): the second derivatives of the flange along joints
-  // i and j are z_i x (dp/dq_j) and, for the rotation, [z_i]x [z_j]x R (zero when i is prismatic).
   for (int j = 0; j < n; ++j) {
     const auto uj = static_cast<std::size_t>(j);
     const bool revolute_j = links[uj].type == JointType::Revolute;
@@ -89,15 +96,18 @@ double error_hessian(const Robot& robot, const ErrorTarget& error_target, const 
       const auto ui = static_cast<std::size_t>(i);
       const bool revolute_i = links[ui].type == JointType::Revolute;
       double h = ws.motion[ui].dot(ws.motion[uj]);
-      if (revolute_i) h += ws.lever[ui].dot(ws.motion[uj]);
+      if (!GaussNewton && revolute_i) h += ws.lever[ui].dot(ws.motion[uj]);
       h *= 2.0;
       if (revolute_i && revolute_j) {
         const Vector3& zi = ws.axis[ui];
         const Vector3& zj = ws.axis[uj];
         if (pose) {
-          h += 2.0 * weight * (zi.dot(zj) * trace - zi.dot(ws.turned[uj]));
+          // Exact: 2 w (<dR_i, dR_j> + <R - R_D, [z_i]x [z_j]x R>) with <dR_i, dR_j> = 2 z_i . z_j.
+          h += GaussNewton ? 4.0 * weight * zi.dot(zj) : 2.0 * weight * (zi.dot(zj) * trace - zi.dot(ws.turned[uj]));
         } else if (pointing) {
-          h += 4.0 * weight * (ws.turned[ui].dot(ws.turned[uj]) + e.cross(zi).dot(ws.turned[uj]));
+          double rotation = ws.turned[ui].dot(ws.turned[uj]);
+          if (!GaussNewton) rotation += e.cross(zi).dot(ws.turned[uj]);
+          h += 4.0 * weight * rotation;
         }
       }
       H(i, j) = h;
@@ -105,6 +115,18 @@ double error_hessian(const Robot& robot, const ErrorTarget& error_target, const 
     }
   }
   return value;
+}
+
+}  // namespace
+
+double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
+                     Eigen::VectorXd& g, Eigen::MatrixXd& H) {
+  return model_at<false>(robot, error_target, q, ws, g, H);
+}
+
+double error_gauss_newton(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q,
+                          SearchWorkspace& ws, Eigen::VectorXd& g, Eigen::MatrixXd& H) {
+  return model_at<true>(robot, error_target, q, ws, g, H);
 }
 
 }  // namespace directik::detail

@@ -16,10 +16,15 @@
 ///     H_ij = 2 (dp_i . dp_j + (r x z_i) . dp_j) + c^2 ((z_i . z_j) tr M - z_i . M z_j)
 /// (pointing goals: the same with the axis residual R a - d), O(n^2) dot products of 3-vectors.
 ///
+/// error_gauss_newton: the same pass and slopes, and the Gauss-Newton model of E's Hessian,
+/// 2 sum_k (dr_k/dq_i)(dr_k/dq_j) over the residuals r_k (position, and the rotation elements
+/// weighted by c^2 / 2): H_ij = 2 dp_i . dp_j + c^2 z_i . z_j. It drops the residual-curvature
+/// terms, so it equals the exact Hessian at a solution and is positive semi-definite everywhere.
+///
 /// These are derivatives of the scalar error, evaluated explicitly. The n vectors z_i and dp_i
 /// are the columns of the geometric Jacobian, held as 3-vectors; no 6 x n matrix is formed or
-/// factorised, and H is the exact Hessian of E, residual-curvature terms included (Gauss-Newton
-/// drops them).
+/// factorised. error_hessian's H is the exact Hessian of E, residual-curvature terms included;
+/// error_gauss_newton's drops them.
 
 #include <Eigen/Core>
 
@@ -37,5 +42,9 @@ double error_slopes(const Robot& robot, const ErrorTarget& error_target, const E
 /// (counted as n evaluations and n + 1 link products) and O(n^2) products of 3-vectors.
 double error_hessian(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q, SearchWorkspace& ws,
                      Eigen::VectorXd& g, Eigen::MatrixXd& H);
+
+/// Value, slopes g and the Gauss-Newton model H of E at q, from the same one forward pass.
+double error_gauss_newton(const Robot& robot, const ErrorTarget& error_target, const Eigen::VectorXd& q,
+                          SearchWorkspace& ws, Eigen::VectorXd& g, Eigen::MatrixXd& H);
 
 }  // namespace directik::detail

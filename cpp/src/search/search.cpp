@@ -164,10 +164,10 @@ struct Solver::Impl {
         mid(robot.mid_configuration()),
         history(static_cast<std::size_t>(o.stall_iterations), 0.0),
         length(characteristic_length(robot)),
+        seeded(o.rng_seed),
         starts(o, robot.dof()),
         refinement(robot, o),
         goals(robot, o),
-        seeded(o.rng_seed),
         seed_links(robot.dof()) {}
 
   detail::SearchWorkspace ws;

@@ -133,7 +133,9 @@ void shrink_damping(double rho, ModelStepState& state) {
 
 bool search_step(SearchStep kind, const Robot& robot, const ErrorTarget& error_target, Eigen::VectorXd& q,
                  PointError& e, ModelStepState& state, SearchWorkspace& ws) {
-  if (kind == SearchStep::Curvature) {
+  if (kind == SearchStep::GaussNewton) {
+    error_gauss_newton(robot, error_target, q, ws, ws.gradient, ws.hessian);
+  } else if (kind == SearchStep::Curvature) {
     error_hessian(robot, error_target, q, ws, ws.gradient, ws.hessian);
   } else {
     secant_model(robot, error_target, q, state, ws);
