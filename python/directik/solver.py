@@ -132,7 +132,19 @@ def solve(robot: _core.Robot, target: np.ndarray, seed: Optional[np.ndarray] = N
         when collisions or constraints are checked.
     """
     robot = require_robot(robot, "solve")
-    solver = _cached_solver(robot, options)
+    # Fast path: the same robot and options as this thread's last call (the common loop).
+    cache = getattr(_solvers, "cache", None)
+    last = None if cache is None else cache.last
+    try:
+        hit = (last is not None and last[0]() is robot and last[1] == options and not last[3].busy
+               and last[2] == tuple(map(type, options.values())))
+    except (TypeError, ValueError):  # a value whose == is not a bool (an array beside a tuple)
+        hit = False
+    if hit:
+        solver = last[3]
+        solver.busy = True
+    else:
+        solver = _cached_solver(robot, options)
     if solver is None:  # options not hashable (e.g. an array of objective weights), or this thread's solver busy
         return Solver(robot, **options).solve(target, seed)
     try:
@@ -150,6 +162,13 @@ class _CachedSolver(_core.Solver):
     the robot weakly), a busy flag (one solve at a time)."""
 
     busy = False
+
+
+class _SolverCache(collections.OrderedDict):
+    """One thread's Solvers, least recently used first, and `last`: the entry of the most recent
+    call, which `solve` compares with first (None when none, or when its robot was freed)."""
+
+    last: Optional[tuple] = None
 
 
 _solvers = threading.local()
@@ -177,11 +196,11 @@ def _cached_solver(robot: _core.Robot, options: dict) -> Optional[_CachedSolver]
         return None
     cache = getattr(_solvers, "cache", None)
     if cache is None:
-        cache = _solvers.cache = collections.OrderedDict()
+        cache = _solvers.cache = _SolverCache()
     entry_key = (id(robot), key)
     entry = cache.get(entry_key)
     if entry is not None and entry[0]() is robot:
-        solver = entry[1]
+        ref, solver = entry
         cache.move_to_end(entry_key)
     else:
         try:
@@ -195,10 +214,13 @@ def _cached_solver(robot: _core.Robot, options: dict) -> Optional[_CachedSolver]
     if solver.busy:
         return None
     solver.busy = True
+    # The fast path's entry: a weak reference (the robot stays freeable), the options as given
+    # (a copy) and their types (rng_seed=True is not rng_seed=1, though they compare equal).
+    cache.last = (ref, dict(options), tuple(map(type, options.values())), solver)
     return solver
 
 
-def _forget(cache: "collections.OrderedDict", entry_key: tuple) -> Any:
+def _forget(cache: _SolverCache, entry_key: tuple) -> Any:
     """A weakref callback dropping the cache entry of a robot that was freed."""
     cache_ref = weakref.ref(cache)
 
@@ -207,5 +229,7 @@ def _forget(cache: "collections.OrderedDict", entry_key: tuple) -> Any:
         entry = None if c is None else c.get(entry_key)
         if entry is not None and entry[0] is dead:
             del c[entry_key]
+        if c is not None and c.last is not None and c.last[0] is dead:
+            c.last = None
 
     return callback

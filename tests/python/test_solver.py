@@ -673,6 +673,24 @@ def test_solve_cache_does_not_keep_the_robot_alive():
     gc.collect()
     assert ref() is None
     assert all(ref() is not None for ref, _ in solver_module._solvers.cache.values())
+    assert solver_module._solvers.cache.last is None  # the last call's entry went too
+
+
+def test_solve_fast_path_tells_option_sets_apart():
+    """The last call's Solver is reused only for the same robot and equal options: a changed
+    value, another robot, or an array where a tuple was (whose == is not a bool) takes the
+    keyed path, and every result equals a fresh Solver's."""
+    puma, ur5 = directik.robots.load("puma560"), directik.robots.load("ur5")
+    calls = [(puma, dict(tolerance=1e-6)), (puma, dict(tolerance=1e-6)), (puma, dict(tolerance=1e-8)),
+             (ur5, dict(tolerance=1e-8)), (puma, dict(objective="joint_centering", objective_weights=(1.0,) * 6)),
+             (puma, dict(objective="joint_centering", objective_weights=np.full(6, 2.0)))]
+    for robot, opts in calls:
+        T = robot.fk(robot.mid_configuration() + 0.3)
+        opts = dict(opts, max_time=math.inf, max_evaluations=5000)
+        a = directik.solve(robot, T, **opts)
+        b = directik.Solver(robot, **opts).solve(T)
+        np.testing.assert_array_equal(a.q, b.q)
+        assert a.evaluations == b.evaluations
 
 
 def test_solve_with_unhashable_options_still_solves():
