@@ -98,14 +98,20 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
   if (watch.interrupted) throw py::error_already_set();
 }
 
-/// The option names: the fields SolverOptions binds (its properties).
-std::vector<std::string> option_names(const py::handle& cls) {
-  std::vector<std::string> names;
-  const py::object property = py::module_::import("builtins").attr("property");
-  for (const py::handle name : py::module_::import("builtins").attr("dir")(cls)) {
-    if (py::isinstance(cls.attr(name), property)) names.push_back(name.cast<std::string>());
-  }
-  return names;
+/// The option names: the fields SolverOptions binds (its properties), read once (dir() of the
+/// class cost about 12 us per SolverOptions(**options), most of its cost).
+const std::vector<std::string>& option_names(const py::handle& cls) {
+  PYBIND11_CONSTINIT static py::gil_safe_call_once_and_store<std::vector<std::string>> storage;
+  return storage
+      .call_once_and_store_result([&cls] {
+        std::vector<std::string> names;
+        const py::object property = py::module_::import("builtins").attr("property");
+        for (const py::handle name : py::module_::import("builtins").attr("dir")(cls)) {
+          if (py::isinstance(cls.attr(name), property)) names.push_back(name.cast<std::string>());
+        }
+        return names;
+      })
+      .get_stored();
 }
 
 /// An enum option from a member of its enum or the member's name in any case, '_' and '-'
@@ -137,7 +143,7 @@ py::object enum_option(const std::string& name, const py::object& current, const
 /// value of the wrong kind raises InvalidArgumentError; value ranges are the Solver's to check.
 SolverOptions options_from_keywords(const py::kwargs& options) {
   py::object out = py::cast(SolverOptions());
-  const std::vector<std::string> names = option_names(py::type::of(out));
+  const std::vector<std::string>& names = option_names(py::type::of(out));
   for (const auto& item : options) {
     const std::string name = item.first.cast<std::string>();
     if (std::find(names.begin(), names.end(), name) == names.end()) {

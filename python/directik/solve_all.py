@@ -584,7 +584,7 @@ def solve_all(
     options = dict(options)
     # The value-only goals filter the solutions found (_feasible); the search itself finds them all.
     goals = {k: options.pop(k) for k in _VALUE_GOALS if k in options}
-    goal_options = make_options(**goals)  # checks their types
+    goal_options = _solver_options(goals) if goals else None  # checks their types
     options.setdefault("max_restarts", 0)
     options.setdefault("max_iterations", 500)
     # No time budget per start: the deadline is checked between starts (module docstring).

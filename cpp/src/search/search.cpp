@@ -20,13 +20,17 @@
 #include "robot/kinematics_kernels.hpp"
 #include "directik/error.hpp"
 
+/// Throws InvalidArgument(message) unless ok; the message is built only then (formatting the
+/// numbers of every check eagerly cost a few microseconds per Solver).
+#define DIRECTIK_REQUIRE(ok, message)              \
+  do {                                             \
+    if (!(ok)) throw ::directik::InvalidArgument(message); \
+  } while (false)
+
 namespace directik {
 
 namespace {
 
-void require(bool ok, const std::string& message) {
-  if (!ok) throw InvalidArgument(message);
-}
 
 std::string number(double v) { return detail::format_number(v); }
 std::string count(long v) { return std::to_string(v); }
@@ -38,50 +42,50 @@ const Robot& checked_robot(const std::shared_ptr<const Robot>& robot) {
 }
 
 void check_tolerance_and_steps(const SolverOptions& o) {
-  require(std::isfinite(o.tolerance) && o.tolerance > 0, "tolerance: expected a finite value > 0, got " + number(o.tolerance));
-  require(std::isfinite(o.orientation_scale), "orientation_scale: expected a finite value, got " + number(o.orientation_scale));
-  require(std::isfinite(o.initial_step) && o.initial_step > 0,
+  DIRECTIK_REQUIRE(std::isfinite(o.tolerance) && o.tolerance > 0, "tolerance: expected a finite value > 0, got " + number(o.tolerance));
+  DIRECTIK_REQUIRE(std::isfinite(o.orientation_scale), "orientation_scale: expected a finite value, got " + number(o.orientation_scale));
+  DIRECTIK_REQUIRE(std::isfinite(o.initial_step) && o.initial_step > 0,
           "initial_step: expected a finite value > 0, got " + number(o.initial_step));
-  require(o.contraction > 0 && o.contraction < 1, "contraction: expected a value in (0, 1), got " + number(o.contraction));
-  require(std::isfinite(o.expansion) && o.expansion >= 1, "expansion: expected a finite value >= 1, got " + number(o.expansion));
-  require(std::isfinite(o.resolution) && o.resolution > 0, "resolution: expected a finite value > 0, got " + number(o.resolution));
-  require(o.resolution < o.initial_step, "resolution: expected a value below initial_step, got " + number(o.resolution));
-  require(o.max_scale_adaptations >= 0, "max_scale_adaptations: expected >= 0, got " + count(o.max_scale_adaptations));
+  DIRECTIK_REQUIRE(o.contraction > 0 && o.contraction < 1, "contraction: expected a value in (0, 1), got " + number(o.contraction));
+  DIRECTIK_REQUIRE(std::isfinite(o.expansion) && o.expansion >= 1, "expansion: expected a finite value >= 1, got " + number(o.expansion));
+  DIRECTIK_REQUIRE(std::isfinite(o.resolution) && o.resolution > 0, "resolution: expected a finite value > 0, got " + number(o.resolution));
+  DIRECTIK_REQUIRE(o.resolution < o.initial_step, "resolution: expected a value below initial_step, got " + number(o.resolution));
+  DIRECTIK_REQUIRE(o.max_scale_adaptations >= 0, "max_scale_adaptations: expected >= 0, got " + count(o.max_scale_adaptations));
 }
 
 void check_progress_and_budget(const SolverOptions& o) {
-  require(o.stall_iterations >= 1, "stall_iterations: expected >= 1, got " + count(o.stall_iterations));
-  require(o.stall_iterations <= max_stall_iterations,
+  DIRECTIK_REQUIRE(o.stall_iterations >= 1, "stall_iterations: expected >= 1, got " + count(o.stall_iterations));
+  DIRECTIK_REQUIRE(o.stall_iterations <= max_stall_iterations,
           "stall_iterations: expected <= " + count(max_stall_iterations) + ", got " + count(o.stall_iterations));
-  require(o.stall_factor > 0 && o.stall_factor <= 1, "stall_factor: expected a value in (0, 1], got " + number(o.stall_factor));
-  require(o.max_evaluations >= 1, "max_evaluations: expected >= 1, got " + count(o.max_evaluations));
-  require(o.max_iterations >= 1, "max_iterations: expected >= 1, got " + count(o.max_iterations));
-  require(!std::isnan(o.max_time) && o.max_time > 0, "max_time: expected a value > 0 (s), got " + number(o.max_time));
-  require(o.search_switch >= 0 && o.search_switch <= 1,
+  DIRECTIK_REQUIRE(o.stall_factor > 0 && o.stall_factor <= 1, "stall_factor: expected a value in (0, 1], got " + number(o.stall_factor));
+  DIRECTIK_REQUIRE(o.max_evaluations >= 1, "max_evaluations: expected >= 1, got " + count(o.max_evaluations));
+  DIRECTIK_REQUIRE(o.max_iterations >= 1, "max_iterations: expected >= 1, got " + count(o.max_iterations));
+  DIRECTIK_REQUIRE(!std::isnan(o.max_time) && o.max_time > 0, "max_time: expected a value > 0 (s), got " + number(o.max_time));
+  DIRECTIK_REQUIRE(o.search_switch >= 0 && o.search_switch <= 1,
           "search_switch: expected a value in [0, 1], got " + number(o.search_switch));
 }
 
 void check_starts_and_objective(const SolverOptions& o, int n) {
   if (o.objective_weights.size() != 0) {
-    require(o.objective_weights.size() == n, "objective_weights: expected " + count(n) + " values (or none), got " +
+    DIRECTIK_REQUIRE(o.objective_weights.size() == n, "objective_weights: expected " + count(n) + " values (or none), got " +
                                                   count(o.objective_weights.size()));
-    require(o.objective_weights.allFinite() && (o.objective_weights.array() >= 0).all(),
+    DIRECTIK_REQUIRE(o.objective_weights.allFinite() && (o.objective_weights.array() >= 0).all(),
             "objective_weights: expected finite values >= 0");
   }
-  require(std::isfinite(o.annealing_step) && o.annealing_step > 0 && o.annealing_step <= 1,
+  DIRECTIK_REQUIRE(std::isfinite(o.annealing_step) && o.annealing_step > 0 && o.annealing_step <= 1,
           "annealing_step: expected a value in (0, 1], got " + number(o.annealing_step));
-  require(o.annealing_cooling > 0 && o.annealing_cooling < 1,
+  DIRECTIK_REQUIRE(o.annealing_cooling > 0 && o.annealing_cooling < 1,
           "annealing_cooling: expected a value in (0, 1), got " + number(o.annealing_cooling));
-  require(o.max_restarts >= 0, "max_restarts: expected >= 0, got " + count(o.max_restarts));
-  require(o.objective != Objective::Function || static_cast<bool>(o.objective_function),
+  DIRECTIK_REQUIRE(o.max_restarts >= 0, "max_restarts: expected >= 0, got " + count(o.max_restarts));
+  DIRECTIK_REQUIRE(o.objective != Objective::Function || static_cast<bool>(o.objective_function),
           "objective Function: expected an objective_function, got none");
-  require(o.objective_starts >= -1 && o.objective_starts <= 100000,
+  DIRECTIK_REQUIRE(o.objective_starts >= -1 && o.objective_starts <= 100000,
           "objective_starts: expected a value in [0, 100000] or -1 (the default per objective), got " +
               count(o.objective_starts));
 }
 
 void check_value_goals(const SolverOptions& o, const Robot& robot) {
-  require(std::isfinite(o.clearance) && o.clearance >= 0,
+  DIRECTIK_REQUIRE(std::isfinite(o.clearance) && o.clearance >= 0,
           "clearance: expected a finite distance >= 0 (m), got " + number(o.clearance));
   const bool collisions = o.self_collision || (o.scene && !o.scene->empty());
   if (robot.coupled() && (collisions || !o.constraints.empty() || o.objective == Objective::Function)) {
@@ -92,21 +96,21 @@ void check_value_goals(const SolverOptions& o, const Robot& robot) {
     throw MissingData("scene / self_collision: the robot's collision geometry is incomplete: " + robot.collision_problem());
   }
   for (std::size_t k = 0; k < o.constraints.size(); ++k) {
-    require(static_cast<bool>(o.constraints[k]), "constraints[" + count(static_cast<long>(k)) + "]: expected a function, got none");
+    DIRECTIK_REQUIRE(static_cast<bool>(o.constraints[k]), "constraints[" + count(static_cast<long>(k)) + "]: expected a function, got none");
   }
 }
 
 void check_pattern(const SolverOptions& o, int n) {
   if (o.pattern == Pattern::Factorial) {
-    require(n <= max_factorial_dof, "pattern Factorial: 2^n trials per exploration; expected n <= " +
+    DIRECTIK_REQUIRE(n <= max_factorial_dof, "pattern Factorial: 2^n trials per exploration; expected n <= " +
                                         count(max_factorial_dof) + ", got n = " + count(n));
   }
   if (o.pattern == Pattern::Exhaustive) {
-    require(n <= max_exhaustive_dof, "pattern Exhaustive: 3^n - 1 trials per exploration; expected n <= " +
+    DIRECTIK_REQUIRE(n <= max_exhaustive_dof, "pattern Exhaustive: 3^n - 1 trials per exploration; expected n <= " +
                                          count(max_exhaustive_dof) + ", got n = " + count(n));
   }
   if (o.pattern == Pattern::ExactCoordinate) {
-    require(o.error_function == ErrorFunction::Squared,
+    DIRECTIK_REQUIRE(o.error_function == ErrorFunction::Squared,
             "pattern ExactCoordinate: expected error_function Squared (its closed-form minimiser is that of the squared "
             "error), got a sum form");
   }
