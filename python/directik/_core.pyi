@@ -712,8 +712,8 @@ class ErrorFunction(enum.Enum):
         ...
 class SearchStep(enum.Enum):
     """
-    SEARCH step of the exact-coordinate search (search/poll). Curvature and Secant
-    evaluate derivatives of the scalar error (per joint, from the closed forms) and solve
+    SEARCH step of the exact-coordinate search (search/poll). GaussNewton, Curvature and
+    Secant evaluate derivatives of the scalar error (slopes and a Hessian model) and solve
     an n x n system by Cholesky; Off evaluates none.
     
     Members
@@ -721,11 +721,14 @@ class SearchStep(enum.Enum):
     Off
         poll only: coordinate sweeps and the decision's move; no derivative evaluated
     Curvature
-        damped Newton step on the error's gradient and exact Hessian, from the per-joint closed forms
+        damped Newton step on the error's gradient and exact Hessian, from one forward pass
     Secant
         quasi-Newton step: the error's gradient and exact curvatures, BFGS-updated
+    GaussNewton
+        damped Gauss-Newton step (the default): the error's gradient and the first-derivative part of its Hessian
     """
     Curvature: typing.ClassVar[SearchStep]
+    GaussNewton: typing.ClassVar[SearchStep]
     Off: typing.ClassVar[SearchStep]
     Secant: typing.ClassVar[SearchStep]
     @classmethod
