@@ -1,6 +1,6 @@
 """directik: inverse kinematics for any serial robot by search over joint vectors (the
-source's direct searches, and by default exact per-joint minimisation with a damped Newton step
-on the scalar error), with the classical analytic rate-level solutions beside it.
+source's direct searches, and by default exact per-joint minimisation with a damped Gauss-Newton
+step on the scalar error), with the classical analytic rate-level solutions beside it.
 
 A `Robot` (one representation, loaded from modified/standard DH, a URDF chain or
 a model file) gives forward kinematics, the geometric Jacobian and J̇·q̇. See README.md

@@ -1,9 +1,10 @@
 """Inverse kinematics by search over joint vectors: `solve` and the reusable `Solver`.
 
 By default each joint in turn moves to the exact minimiser of the error along it (closed form),
-and a damped Newton SEARCH step on the scalar error joins once those sweeps slow down; that step
-evaluates the error's gradient and Hessian (per joint, from the closed forms; no 6 x n Jacobian)
-and solves an n x n system by Cholesky. The source's direct searches (``pattern="simple"``,
+and a damped Gauss-Newton SEARCH step on the scalar error joins once those sweeps slow down; that
+step evaluates the error's gradient and the Gauss-Newton part of its Hessian (from the flange's
+derivatives along each joint, held as 3-vectors; no 6 x n matrix is formed or factorised) and
+solves an n x n system by Cholesky. The source's direct searches (``pattern="simple"``,
 ``"factorial"``, ``"exhaustive"``), and the sweeps with ``search_step="off"``, decide from error
 values and evaluate no derivative of the error. docs/search.md says what each mode evaluates.
 
