@@ -315,7 +315,10 @@ double ObjectiveRefinement::refine_several(SearchRun& run, ValueGoals& goals,
   screened_ = 0;
   run.q = best_q;
   keep_with_images(run, goals, seed);
-  for (int k = 0; k < extra_starts_; ++k) {
+  // The screen stops at half the time budget: the refinements need the rest (a screen of 200 took
+  // the whole 20 ms on the protocol's iiwa targets, leaving 93% no worse than solve_all's best).
+  const double screen_time = 0.5 * run.options.max_time;
+  for (int k = 0; k < extra_starts_ && run.elapsed() < screen_time; ++k) {
     if (screened_solution(run, goals, k, seed, rng)) keep_with_images(run, goals, seed);
   }
   int order[kRefined];
@@ -401,7 +404,13 @@ int ObjectiveRefinement::refine_round(SearchRun& run, ValueGoals& goals, const E
   if (expand_) null_directions(run, best_q);
   const int proj = (objective_ == Objective::Distance && null_count_ > 0) ? 2 : 0;
   if (proj > 0) projected_seed_step(run, seed, best_q);
-  const int trials = proj + 2 * null_count_ + 2 * run.robot.dof() + (objective_ == Objective::Distance ? 4 : 0);
+  // Function: the coordinate moves only where the tangent basis is empty. Projected back onto the
+  // task they move along the same set as the tangent moves, at 2n projections a round instead of
+  // 2 (n - rank): on benchmarks/user_objective_protocol.py (iiwa, 100 targets, 100 starts, 20 ms)
+  // 98% no worse than solve_all's best at median 12.7 ms, against 93% with them (the whole 20 ms).
+  const bool coordinates = objective_ != Objective::Function || null_count_ == 0;
+  const int trials = proj + 2 * null_count_ + (coordinates ? 2 * run.robot.dof() : 0) +
+                     (objective_ == Objective::Distance ? 4 : 0);
   for (int t = 0; t < trials; ++t) {
     run.begin_start();  // uncapped while the budget is checked
     if (run.budget_spent()) return -1;
