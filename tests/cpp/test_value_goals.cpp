@@ -87,3 +87,56 @@ TEST_CASE("options of the value-only goals are checked") {
   o.constraints.clear();
   CHECK_NOTHROW(Solver(robot, o));
 }
+
+namespace {
+/// Whether b is a's image under (q1 + pi, -q2, q3 + pi) (mod 2 pi on joints 1 and 3, to 1e-9).
+bool shoulder_image(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  const auto half_turn = [](double d) { return std::abs(std::remainder(d - M_PI, 2.0 * M_PI)) < 1e-9; };
+  if (!half_turn(b[0] - a[0]) || std::abs(b[1] + a[1]) > 1e-9 || !half_turn(b[2] - a[2])) return false;
+  return ((b.tail(4) - a.tail(4)).array().abs() < 1e-9).all();
+}
+
+/// Pairs (a, b) of the configurations the objective saw with b a's shoulder image.
+int shoulder_pairs(const std::shared_ptr<const Robot>& robot, const Transform& target, bool& all_meet_task) {
+  std::vector<Eigen::VectorXd> seen;
+  SolverOptions o;
+  o.tolerance = 1e-6;
+  o.max_time = INFINITY;
+  o.max_evaluations = 400000;
+  o.objective = Objective::Function;
+  o.objective_starts = 2;
+  o.objective_function = [&seen](const Eigen::Ref<const Eigen::VectorXd>& q) {
+    seen.emplace_back(q);
+    return std::sin(q[0] - 0.3) * std::sin(q[0] - 0.3) + 0.5 * q[3] * q[3];
+  };
+  Solver s(robot, o);
+  const SolveResult r = s.solve(target);
+  REQUIRE(r.success);
+  all_meet_task = true;
+  for (const Eigen::VectorXd& q : seen) all_meet_task = all_meet_task && Task::pose(target).satisfied(robot->fk(q), 1e-6);
+  int pairs = 0;
+  for (const Eigen::VectorXd& a : seen) {
+    for (const Eigen::VectorXd& b : seen) pairs += shoulder_image(a, b) ? 1 : 0;
+  }
+  return pairs;
+}
+}  // namespace
+
+TEST_CASE("a user's objective is screened at the exact branch images of each solution, and only where they are exact") {
+  // arm7's joints 1-3 meet in one point: (q1 + pi, -q2, q3 + pi) keeps the pose, and the screen
+  // evaluates f there without a search. Control: the shoulder offset 5 cm, the map is no longer
+  // exact and no such pair is evaluated (the trials' projections land elsewhere).
+  const auto robot = arm7();
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0.05, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
+                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.107, 0}};
+  const auto offset = std::make_shared<const Robot>(
+      Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8)));
+  Eigen::VectorXd q(7);
+  q << 0.7, 0.4, -0.5, -1.6, 0.3, 1.2, 0.2;
+  bool meet = false, meet_offset = false;
+  CHECK(shoulder_pairs(robot, robot->fk(q), meet) >= 2);  // the seed's end and the screened start's
+  CHECK(meet);
+  CHECK(shoulder_pairs(offset, offset->fk(q), meet_offset) == 0);
+  CHECK(meet_offset);
+}

@@ -64,17 +64,22 @@ def test_an_unsatisfiable_constraint_is_reported_with_a_configuration_that_meets
 
 
 def test_callable_objective_is_no_worse_than_the_best_sampled_solution(iiwa):
+    # With the exact branch flips of the iiwa's shoulder, elbow and wrist, each screened solution
+    # brings its 7 images: a screen of 8 reaches the best branch about as often as one of 200.
+    # Control: without a screen (objective_starts=0) the refinement stays on the first branch.
     qs = random_configurations(iiwa, 12, seed=21)
-    better_or_equal = 0
+    counts = {200: 0, 8: 0, 0: 0}
     for q in qs:
         T = iiwa.fk(q)
-        r = directik.solve(iiwa, T, objective=module_level_cost, objective_starts=200, **BUDGET)
-        assert r.success and within_tolerance(iiwa, T, r.q, 1e-6)
-        assert r.objective_value == pytest.approx(module_level_cost(r.q), rel=1e-12, abs=1e-15)
         sample = directik.solve_all(iiwa, T, max_time=60.0, max_starts=200, patience=200)
         best = min(module_level_cost(s) for s in sample)
-        better_or_equal += r.objective_value <= best + 1e-6
-    assert better_or_equal >= 11
+        for starts in counts:
+            r = directik.solve(iiwa, T, objective=module_level_cost, objective_starts=starts, **BUDGET)
+            assert r.success and within_tolerance(iiwa, T, r.q, 1e-6)
+            assert r.objective_value == pytest.approx(module_level_cost(r.q), rel=1e-12, abs=1e-15)
+            counts[starts] += r.objective_value <= best + 1e-6
+    assert counts[200] >= 11 and counts[8] >= 11
+    assert counts[0] <= 9  # negative control (6 of 12 when written)
 
 
 def test_objective_keyword_takes_a_callable_and_sets_the_function_objective(iiwa):
