@@ -64,11 +64,10 @@ def test_an_unsatisfiable_constraint_is_reported_with_a_configuration_that_meets
 
 
 def test_callable_objective_is_no_worse_than_the_best_sampled_solution(iiwa):
-    # With the exact branch flips of the iiwa's shoulder, elbow and wrist, each screened solution
-    # brings its 7 images: a screen of 8 reaches the best branch about as often as one of 200.
-    # Control: without a screen (objective_starts=0) the refinement stays on the first branch.
+    # Control: without a screen (objective_starts=0) the refinement stays on the first branch it
+    # reached. (That the screen evaluates the exact branch images: tests/cpp/test_value_goals.cpp.)
     qs = random_configurations(iiwa, 12, seed=21)
-    counts = {200: 0, 8: 0, 0: 0}
+    counts = {200: 0, 0: 0}
     for q in qs:
         T = iiwa.fk(q)
         sample = directik.solve_all(iiwa, T, max_time=60.0, max_starts=200, patience=200)
@@ -78,7 +77,7 @@ def test_callable_objective_is_no_worse_than_the_best_sampled_solution(iiwa):
             assert r.success and within_tolerance(iiwa, T, r.q, 1e-6)
             assert r.objective_value == pytest.approx(module_level_cost(r.q), rel=1e-12, abs=1e-15)
             counts[starts] += r.objective_value <= best + 1e-6
-    assert counts[200] >= 11 and counts[8] >= 11
+    assert counts[200] >= 11
     assert counts[0] <= 9  # negative control (6 of 12 when written)
 
 
