@@ -98,6 +98,23 @@ def test_a_scene_is_kept_clear_with_the_clearance_and_collided_without_it(ur5, u
         assert np.isnan(r.constraint_value)
 
 
+def test_the_clearance_of_a_far_scene_is_reported_exactly(ur5, ur5_cases):
+    # The search checks the clearance capped at 2 cm (a value >= the cap above it); the reported
+    # clearance is the exact distance: at the search's last checked point it reuses that query's
+    # frames, elsewhere (an objective moved the result) it is computed anew. Checked against the
+    # numpy distance: about 10 m, where the capped value would read 0.02.
+    for T, center, radius, _ in ur5_cases[:6]:
+        far = center + np.array([10.0, 0.0, 0.0])
+        scene = directik.Scene([directik.Sphere(far, radius)])
+        for objective in ("first", "distance"):
+            r = directik.solve(ur5, T, scene=scene, clearance=0.02, objective=objective, **BUDGET)
+            assert r.success
+            expected = clearance_to_sphere(ur5, r.q, far, radius)
+            assert expected > 9.0
+            assert r.clearance == pytest.approx(expected, abs=1e-9)
+            assert r.clearance == ur5.distance(r.q, scene=scene, self_collision=False)  # the same query, bit for bit
+
+
 def test_a_target_reached_only_in_collision_says_so(ur5):
     q = np.array([0.4, -2.2, -1.6, -0.9, 1.2, 0.3])
     T = ur5.fk(q)

@@ -86,6 +86,7 @@ struct CollisionData;  // validated geometry with its broad-phase data (internal
 std::shared_ptr<const CollisionData> default_collision_data(std::size_t links);
 struct LinkForm;     // the cached DH form of a link (internal)
 struct RobotAccess;  // the kernels' access to it (internal)
+struct CollisionAccess;  // the search's reuse of a distance query's placed frames (internal)
 }  // namespace detail
 struct DHRow;
 
@@ -380,6 +381,7 @@ class Robot {
 
  private:
   friend struct detail::RobotAccess;
+  friend struct detail::CollisionAccess;
   void set_reach();  ///< computes reach_center_ and reach_radius_ (robot.cpp, with the proof)
   void set_couplings(std::vector<Coupling> couplings, std::vector<std::string> names);  ///< checks them
   /// Link i's joint value at q: q[i], or m q[c] + b when coupled.

@@ -12,6 +12,7 @@
 
 #include "directik/error.hpp"
 #include "directik/robot.hpp"
+#include "robot/collision_access.hpp"
 
 namespace directik {
 
@@ -349,7 +350,15 @@ double Robot::distance(const Eigen::Ref<const Eigen::VectorXd>& q, const Scene* 
   if (!with_scene && !with_self) return kInf;
   link_frames(q, ws.frames.data());
   place_bounds(d, ws);
-  double best = cap;
+  return detail::CollisionAccess::placed_distance(*this, scene, self_collision, ws, cap);
+}
+
+double detail::CollisionAccess::placed_distance(const Robot& robot, const Scene* scene, bool self_collision,
+                                                CollisionWorkspace& ws, double cap) {
+  const detail::CollisionData& d = *robot.collision_;
+  const bool with_scene = scene != nullptr && !scene->empty() && !d.shapes.empty();
+  const bool with_self = self_collision && !d.pairs.empty();
+  double best = with_scene || with_self ? cap : kInf;
   if (with_scene) best = scene_distance(d, ws, *scene, best);
   if (with_self) best = self_distance(d, ws, best);
   return best;

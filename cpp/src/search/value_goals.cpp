@@ -7,6 +7,7 @@
 
 #include "search/exploration.hpp"
 #include "search/local_search.hpp"
+#include "robot/collision_access.hpp"
 
 namespace directik::detail {
 
@@ -44,7 +45,8 @@ ValueGoals::ValueGoals(const Robot& robot, const SolverOptions& options)
       has_constraints_(!options.constraints.empty()),
       clearance_(options.clearance),
       constraints_(options.constraints),
-      best_q_(robot.dof()) {
+      best_q_(robot.dof()),
+      placed_q_(robot.dof()) {
   if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot);
 }
 
@@ -56,7 +58,8 @@ ValueGoals::ValueGoals(const ValueGoals& other)
       has_constraints_(other.has_constraints_),
       clearance_(other.clearance_),
       constraints_(other.constraints_),
-      best_q_(other.best_q_.size()) {
+      best_q_(other.best_q_.size()),
+      placed_q_(other.placed_q_.size()) {  // placed_ false: the new workspace holds no frames
   if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot_);
 }
 
@@ -64,7 +67,12 @@ ValueGoals::~ValueGoals() = default;
 
 double ValueGoals::clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (!collisions_) return kInf;
-  return robot_.distance(q, scene_.get(), self_collision_, *collision_ws_);
+  if (placed_ && q == placed_q_) return CollisionAccess::placed_distance(robot_, scene_.get(), self_collision_, *collision_ws_);
+  placed_ = false;
+  const double d = robot_.distance(q, scene_.get(), self_collision_, *collision_ws_);
+  placed_ = true;
+  placed_q_ = q;
+  return d;
 }
 
 double ValueGoals::constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const {
@@ -79,7 +87,10 @@ double ValueGoals::violation(const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (collisions_) {
     // Exact below the clearance only: above it the value is not needed, and the pairs whose
     // bounding spheres are farther apart than the clearance are never measured.
+    placed_ = false;  // set again once the query returns (it may throw)
     const double d = robot_.distance(q, scene_.get(), self_collision_, *collision_ws_, clearance_);
+    placed_ = true;
+    placed_q_ = q;
     if (d < clearance_) {
       v += clearance_ - d;
       last_collides_ = true;

@@ -41,7 +41,9 @@ class ValueGoals {
   /// InCollision when the last violation() found the clearance violated, else ConstraintViolated.
   Status infeasible_status() const { return last_collides_ ? Status::InCollision : Status::ConstraintViolated; }
 
-  /// Robot::distance(q) in full (no cap); +inf when collisions are not checked.
+  /// Robot::distance(q) in full (no cap); +inf when collisions are not checked. At the q of the
+  /// last violation() (the search's last check, usually the result), only the distance phase
+  /// runs again: no checks, no forward kinematics.
   double clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q);
   /// The smallest g_k(q); +inf without constraints.
   double constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const;
@@ -64,6 +66,10 @@ class ValueGoals {
   std::unique_ptr<CollisionWorkspace> collision_ws_;
   bool last_collides_ = false;
   Eigen::VectorXd best_q_;  ///< restore(): the best configuration so far
+  /// The configuration of the last distance query (its frames are still in collision_ws_), and
+  /// whether there was one: clearance_at() there reuses them.
+  Eigen::VectorXd placed_q_;
+  bool placed_ = false;
 };
 
 /// Constrained task components (6 for a pose, fewer with free or slack components; 3 for a
