@@ -135,25 +135,32 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   CHECK(allocations > 0);
 }
 
-namespace {
-/// arm7() with a capsule per body along its link, two spheres on the base and a box on the
-/// flange body: every shape kind, several bodies, self pairs and a scene.
-Robot collision_arm(const Robot& arm) {
-  Robot r = arm;
-  r = r.with_collision_shapes(0, {Sphere(Vector3(0, 0, 0.05), 0.1), Sphere(Vector3(-0.1, 0, 0.05), 0.1)});
-  for (int b = 1; b < r.body_count(); ++b) {
-    r = r.with_collision_shapes(b, {Capsule(Vector3(0, 0, -0.1), Vector3(0, 0, 0.1), 0.05),
-                                    Cylinder(Transform::rot_x(0.3), 0.04, 0.05)});
+TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked target) makes no heap allocation") {
+  auto m = std::make_shared<const Robot>(test::collision_arm(arm7()));
+  Eigen::VectorXd q(7);
+  q << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, 0.2;
+  const Transform target = m->fk(q);
+  const Eigen::VectorXd seed = m->mid_configuration();
+  SolveResult result;
+  result.q.resize(7);
+  result.step.resize(7);
+  for (const test::SearchScenario& scenario : test::collision_scenarios(target)) {
+    INFO(scenario.name);
+    Solver s(m, scenario.options);
+    {
+      CountAllocations guard;
+      s.solve(scenario.task, seed, result);
+    }
+    CHECK(allocations == 0);
+    if (scenario.must_succeed) CHECK(result.success);
+    CHECK(scenario.ran(result));
   }
-  return r.with_collision_shapes(r.body_count() - 1, {Box(Transform::translation(0, 0, 0.1), Vector3(0.05, 0.04, 0.03))});
 }
-}  // namespace
 
 TEST_CASE("Robot::distance and in_collision make no heap allocation once the workspace exists") {
-  const Robot robot = collision_arm(arm7());
+  const Robot robot = test::collision_arm(arm7());
   CollisionWorkspace ws(robot);
-  const Scene scene({Sphere(Vector3(0.3, 0.1, 0.4), 0.1), Box(Transform::translation(0.5, 0, 0.2), Vector3(0.1, 0.3, 0.2)),
-                     HalfSpace(Vector3(0, 0, 1), -0.1)});
+  const Scene scene = test::collision_scene();
   Eigen::VectorXd q = Eigen::VectorXd::LinSpaced(7, -1.0, 1.0);
   double sum = 0.0;
   {

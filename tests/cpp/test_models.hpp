@@ -5,6 +5,7 @@
 #include <memory>
 #include <vector>
 
+#include "directik/collision.hpp"
 #include "directik/dh.hpp"
 #include "directik/search.hpp"
 #include "directik/task.hpp"
@@ -97,6 +98,50 @@ inline std::vector<SearchScenario> search_scenarios(const Robot& robot, const Tr
   function.max_time = INFINITY;
   out.push_back({"objective function", function, Task::pose(target), true,
                  [](const SolveResult& r) { return std::isfinite(r.objective_value) && r.restarts >= 2; }});
+  return out;
+}
+
+/// arm with a capsule and a cylinder per body along its link, two spheres on the base and a box
+/// on the flange body: every shape kind, several bodies, self pairs (the allocation checks).
+inline Robot collision_arm(const Robot& arm) {
+  Robot r = arm;
+  r = r.with_collision_shapes(0, {Sphere(Vector3(0, 0, 0.05), 0.1), Sphere(Vector3(-0.1, 0, 0.05), 0.1)});
+  for (int b = 1; b < r.body_count(); ++b) {
+    r = r.with_collision_shapes(b, {Capsule(Vector3(0, 0, -0.1), Vector3(0, 0, 0.1), 0.05),
+                                    Cylinder(Transform::rot_x(0.3), 0.04, 0.05)});
+  }
+  return r.with_collision_shapes(r.body_count() - 1, {Box(Transform::translation(0, 0, 0.1), Vector3(0.05, 0.04, 0.03))});
+}
+
+/// A sphere, a box and a half-space: the obstacles of the allocation checks.
+inline Scene collision_scene() {
+  return Scene({Sphere(Vector3(0.3, 0.1, 0.4), 0.1), Box(Transform::translation(0.5, 0, 0.2), Vector3(0.1, 0.3, 0.2)),
+                HalfSpace(Vector3(0, 0, 1), -0.1)});
+}
+
+/// Collision-aware solves of a collision_arm for `target`: a scene 10 m away (never active: the
+/// capped check per start, then SolveResult::clearance from that query's frames), the same with
+/// the Distance objective (the clearance computed anew at the refined point), and a sphere on the
+/// target's flange position (every solution collides: restoration, restarts, InCollision).
+inline std::vector<SearchScenario> collision_scenarios(const Transform& target) {
+  std::vector<SearchScenario> out;
+  SolverOptions far;
+  far.scene = std::make_shared<const Scene>(std::vector<Shape>{Sphere(Vector3(10, 0, 0), 0.1)});
+  far.clearance = 0.02;
+  far.max_evaluations = 100000;
+  far.max_time = INFINITY;
+  out.push_back({"far scene", far, Task::pose(target), true, [](const SolveResult& r) { return r.clearance > 9.0; }});
+  SolverOptions refined = far;
+  refined.objective = Objective::Distance;
+  out.push_back({"far scene, distance objective", refined, Task::pose(target), true,
+                 [](const SolveResult& r) { return r.clearance > 9.0 && std::isfinite(r.objective_value); }});
+  SolverOptions blocked;
+  blocked.scene = std::make_shared<const Scene>(std::vector<Shape>{Sphere(target.p, 0.2)});
+  blocked.clearance = 0.02;
+  blocked.max_evaluations = 20000;
+  blocked.max_time = INFINITY;
+  out.push_back({"blocked target", blocked, Task::pose(target), false,
+                 [](const SolveResult& r) { return r.status == Status::InCollision && r.restarts > 0; }});
   return out;
 }
 
