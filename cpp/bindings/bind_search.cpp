@@ -67,35 +67,17 @@ bool to_tasks(const py::handle& targets, std::vector<Task>& tasks) {
 namespace {
 
 /// Runs solver.solve(task, q0, result) with the GIL released. Every 10 ms of the solve the
-/// solving thread (the caller's) takes the GIL back for a Ctrl-C check (SolveControl::poll); a
-/// signal sets the call's stop flag, the solve returns within an iteration, and
-/// KeyboardInterrupt is raised. A solve shorter than 10 ms never checks. The control is this
-/// call's own: a concurrent call on the same Solver, rejected as busy, never touches it.
+/// solving thread (the caller's) takes the GIL back for a Ctrl-C check (InterruptWatch); a
+/// signal stops the solve within an iteration and KeyboardInterrupt is raised. A solve shorter
+/// than 10 ms never checks.
 void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd& q0, SolveResult& result) {
-  struct Watch {
-    std::atomic<bool> stop{false};
-    bool interrupted = false;
-    static void check(void* context) {
-      auto* watch = static_cast<Watch*>(context);
-      if (watch->interrupted) return;
-      const bool running = with_gil([watch] {
-        if (PyErr_CheckSignals() != 0) {  // the KeyboardInterrupt stays set for the raise below
-          watch->interrupted = true;
-          watch->stop.store(true);
-        }
-      });
-      if (!running) watch->stop.store(true);  // the interpreter is exiting: end the solve (its thread parks)
-    }
-  } watch;
-  SolveControl control;
-  control.stop = &watch.stop;
-  control.poll = &Watch::check;
-  control.poll_context = &watch;
+  InterruptWatch watch;
+  const SolveControl control = watch.control();
   {
     ReleasedGil release;
     solver.solve(task, q0, result, control);
   }
-  if (watch.interrupted) throw py::error_already_set();
+  watch.raise_if_interrupted();
 }
 
 /// The option names: the fields SolverOptions binds (its properties).

@@ -54,34 +54,16 @@ void bind_solve_all(py::module_& m) {
         s.start_hi = vector_arg(start_hi, n, "start_hi");
         const Transform T = to_transform(target, "target");
         const Eigen::VectorXd q0 = vector_arg(seed, n, "seed");
-        // Ctrl-C as in Solver.solve: the poll runs Python's signal handlers (with the GIL); a
-        // raised KeyboardInterrupt stops the loop and is raised here.
-        struct Watch {
-          std::atomic<bool> stop{false};
-          bool interrupted = false;
-          static void check(void* context) {
-            auto* watch = static_cast<Watch*>(context);
-            if (watch->interrupted) return;
-            const bool running = with_gil([watch] {
-              if (PyErr_CheckSignals() != 0) {
-                watch->interrupted = true;
-                watch->stop.store(true);
-              }
-            });
-            if (!running) watch->stop.store(true);  // the interpreter is exiting
-          }
-        } watch;
-        SolveControl control;
-        control.stop = &watch.stop;
-        control.poll = &Watch::check;
-        control.poll_context = &watch;
+        // Ctrl-C as in Solver.solve (InterruptWatch): checked between starts.
+        InterruptWatch watch;
+        const SolveControl control = watch.control();
         s.control = &control;
         SolveAllClasses r;
         {
           ReleasedGil release;
           r = solve_all_classes(robot, free, options, T, q0, s);
         }
-        if (watch.interrupted) throw py::error_already_set();
+        watch.raise_if_interrupted();
         py::dict d;
         Eigen::MatrixXd rows;
         if (place_classes(*robot, r.classes, T, options.tolerance, q0, max_twins, rows)) {

@@ -67,4 +67,24 @@ ReleasedGil::~ReleasedGil() {
   passed_gate();
 }
 
+SolveControl InterruptWatch::control() {
+  SolveControl c;
+  c.stop = &stop_;
+  c.poll = &InterruptWatch::check;
+  c.poll_context = this;
+  return c;
+}
+
+void InterruptWatch::check(void* context) {
+  auto* watch = static_cast<InterruptWatch*>(context);
+  if (watch->interrupted_) return;
+  const bool running = with_gil([watch] {
+    if (PyErr_CheckSignals() != 0) {  // the KeyboardInterrupt stays set for raise_if_interrupted
+      watch->interrupted_ = true;
+      watch->stop_.store(true);
+    }
+  });
+  if (!running) watch->stop_.store(true);  // the interpreter is exiting: end the call (its thread parks)
+}
+
 }  // namespace directik::bindings

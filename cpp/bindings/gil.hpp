@@ -12,7 +12,10 @@
 
 #include <pybind11/pybind11.h>
 
+#include <atomic>
 #include <utility>
+
+#include "directik/search.hpp"
 
 namespace directik::bindings {
 
@@ -50,5 +53,25 @@ bool with_gil(F&& f) {
   std::forward<F>(f)();
   return true;
 }
+
+/// Ctrl-C for one GIL-released core call that polls (SolveControl::poll, Solver.solve and
+/// solve_all): the poll takes the GIL and runs Python's signal handlers; a raised
+/// KeyboardInterrupt sets the stop flag (the call returns within an iteration or a start) and is
+/// raised by raise_if_interrupted() once the call is back; an exiting interpreter also stops it.
+/// The watch is the call's own: a concurrent call never touches it.
+class InterruptWatch {
+ public:
+  /// A control whose stop flag and poll hook are this watch's (other fields default).
+  SolveControl control();
+  /// With the GIL held, after the call: throws the pending KeyboardInterrupt, if any.
+  void raise_if_interrupted() const {
+    if (interrupted_) throw pybind11::error_already_set();
+  }
+
+ private:
+  static void check(void* context);
+  std::atomic<bool> stop_{false};
+  bool interrupted_ = false;
+};
 
 }  // namespace directik::bindings
