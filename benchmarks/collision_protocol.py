@@ -1,7 +1,7 @@
 """Collision-free IK: the scene and self-collision protocols of docs/benchmarks.md.
 
     PYTHONPATH=build/dev/site python3 benchmarks/collision_protocol.py [--count N] [--robots ur5,kuka_iiwa14]
-        [--self-count N] [--budget 0.005]
+        [--self-count N] [--budget 0.005] [--repeats 6]
 
 **Scene** (6- and 7-joint arms, each link a capsule from its frame's origin to the next one's,
 radius 4 cm): per target, a configuration q_gen uniform within the limits gives T = fk(q_gen);
@@ -15,7 +15,13 @@ point-to-segment distance. Reported: solved %, the median and p99 time of `Solve
 Solver built before the clock starts, the free one too, so the times compare the searches, not
 the construction), and the ratio of the median to the free solve's median on the same targets. A second run puts the same sphere 10 m
 away ("far"), so it is never active; its median against the free solve's is the cost of an
-inactive scene.
+inactive scene. Per target the three solves (free, scene, far) run back to back `--repeats`
+times (default 6; a fresh Solver each time), the order rotated each time so that each kind runs
+first, second and third equally often. The times are per-target medians of those; the medians and
+the scene p99 are taken over them, and "far / free" is the median over targets of the per-target
+ratio. Solved counts the first scene solve of each target. (A solve that follows another kind of
+solve runs colder: with one timing each in a fixed order, far always after the scene solve read
+1.04-1.17x, far always right after free 0.87-0.97x, on the same build.)
 
 **Self-collision** (Panda from example-robot-data's panda_collision.urdf + panda.srdf, chain
 panda_link0 -> panda_link8): targets from uniform configurations that are free of
@@ -42,13 +48,7 @@ CLEARANCE = 0.02
 
 def capsule_robot(name: str) -> directik.Robot:
     """A bundled robot with one capsule per link: from frame i's origin to frame i+1's (radius 4 cm)."""
-    robot = directik.robots.load(name)
-    links = robot.links
-    for i in range(robot.dof):
-        nxt = links[i + 1].fixed[:3, 3] if i + 1 < robot.dof else robot.tool[:3, 3]
-        if np.linalg.norm(nxt) > 1e-6:
-            robot = robot.with_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, RADIUS)])
-    return robot
+    return directik.collision.capsule_links(directik.robots.load(name), RADIUS)
 
 
 def segments(robot, q):
@@ -106,27 +106,40 @@ def scene_cases(robot, count, rng):
     return cases
 
 
-def run_scene(name, count, budget, rng):
+def timed_solve(robot, T, budget, kw):
+    solver = directik.Solver(robot, tolerance=TOL, max_time=budget, **kw)  # built outside the clock
+    t0 = time.perf_counter()
+    r = solver.solve(T)
+    return r, time.perf_counter() - t0
+
+
+def run_scene(name, count, budget, rng, repeats=6):
     robot = capsule_robot(name)
     cases = scene_cases(robot, count, rng)
-    t_free, t_scene, t_far, ok = [], [], [], 0
+    t_free, t_scene, t_far, paired, ok = [], [], [], [], 0
     for T, center, radius in cases:
         scene = directik.Scene([directik.Sphere(center, radius)])
         far = directik.Scene([directik.Sphere(center + np.array([10.0, 0, 0]), radius)])
-        for label, kw, times in (("free", {}, t_free), ("scene", dict(scene=scene, clearance=CLEARANCE), t_scene),
-                                 ("far", dict(scene=far, clearance=CLEARANCE), t_far)):
-            solver = directik.Solver(robot, tolerance=TOL, max_time=budget, **kw)  # built outside the clock
-            t0 = time.perf_counter()
-            r = solver.solve(T)
-            dt = time.perf_counter() - t0
-            times.append(dt)
-            if label == "scene":
-                clear = sphere_clearance(robot, r.q, center, radius)
-                ok += pose_ok(robot, T, r.q) and clear >= CLEARANCE - 1e-9 and dt <= budget
+        # The three solves of a target back to back, `repeats` times, the order rotated each time
+        # (a fresh Solver each time): a solve that follows another kind of solve runs colder, and
+        # one timing per target leaves the far/free ratio within +-5% noise.
+        kinds = [("free", {}), ("far", dict(scene=far, clearance=CLEARANCE)), ("scene", dict(scene=scene, clearance=CLEARANCE))]
+        times = {label: [] for label, _ in kinds}
+        for rep in range(repeats):
+            for label, kw in kinds[rep % 3:] + kinds[:rep % 3]:
+                r, dt = timed_solve(robot, T, budget, kw)
+                times[label].append(dt)
+                if label == "scene" and rep == 0:
+                    clear = sphere_clearance(robot, r.q, center, radius)
+                    ok += pose_ok(robot, T, r.q) and clear >= CLEARANCE - 1e-9 and dt <= budget
+        t_free.append(float(np.median(times["free"])))
+        t_far.append(float(np.median(times["far"])))
+        t_scene.append(float(np.median(times["scene"])))
+        paired.append(t_far[-1] / t_free[-1])
     us = lambda t: 1e6 * np.asarray(t)
     m_free, m_scene, m_far = (float(np.median(us(t))) for t in (t_free, t_scene, t_far))
     print(f"| {name} (scene) | {len(cases)} | {100.0 * ok / max(1, len(cases)):.1f}% | {m_free:.0f} | {m_scene:.0f} | "
-          f"{np.percentile(us(t_scene), 99):.0f} | {m_scene / m_free:.2f}x | {m_far:.0f} | {m_far / m_free:.3f}x |")
+          f"{np.percentile(us(t_scene), 99):.0f} | {m_scene / m_free:.2f}x | {m_far:.0f} | {np.median(paired):.3f}x |")
 
 
 def panda_collision_robot():
@@ -176,13 +189,14 @@ def main(argv=None) -> int:
     ap.add_argument("--robots", default="ur5,puma560,kuka_iiwa14,panda")
     ap.add_argument("--budget", type=float, default=0.005)
     ap.add_argument("--no-self", action="store_true")
+    ap.add_argument("--repeats", type=int, default=6, help="timings of each solve per target (the order rotated)")
     args = ap.parse_args(argv)
     rng = np.random.default_rng(7)
     print("| robot | targets | solved clear | free median µs | scene median µs | scene p99 µs | scene / free | "
           "far median µs | far / free |")
     print("|---|---|---|---|---|---|---|---|---|")
     for name in args.robots.split(","):
-        run_scene(name, args.count, args.budget, rng)
+        run_scene(name, args.count, args.budget, rng, args.repeats)
     if not args.no_self:
         run_self(args.self_count, args.budget, rng)
     return 0

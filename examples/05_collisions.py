@@ -18,10 +18,7 @@ args = p.parse_args()
 
 robot = directik.robots.load("ur5")
 # Link geometry for a robot loaded from a DH table: a capsule from each frame's origin to the next.
-for i in range(robot.dof):
-    nxt = robot.links[i + 1].fixed[:3, 3] if i + 1 < robot.dof else robot.tool[:3, 3]
-    if np.linalg.norm(nxt) > 1e-6:
-        robot = robot.with_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, 0.04)])
+robot = directik.collision.capsule_links(robot, 0.04)
 
 q_goal = np.array([0.4, -2.2, -1.6, -0.9, 1.2, 0.3])  # the configuration the target comes from
 T = robot.fk(q_goal)

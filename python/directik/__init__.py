@@ -34,6 +34,7 @@ from ._core import (
 from .robot import Robot
 from . import robots
 from . import rates
+from . import collision
 from .batch import BatchResult, PathResult, solve_batch, solve_path
 from .reach import ReachabilityMap, reachability_map
 from .pose import ROTATION_TOLERANCE, orthonormalize, pose

@@ -26,12 +26,9 @@ BUDGET = dict(tolerance=1e-6, max_time=math.inf, max_evaluations=300_000)
 
 
 def capsule_robot(name="ur5"):
-    robot = directik.robots.load(name)
-    for i in range(robot.dof):
-        nxt = robot.links[i + 1].fixed[:3, 3] if i + 1 < robot.dof else robot.tool[:3, 3]
-        if np.linalg.norm(nxt) > 1e-6:
-            robot = robot.with_collision_shapes(i + 1, [directik.Capsule(np.zeros(3), nxt, RADIUS)])
-    return robot
+    # directik.collision.capsule_links; its capsules are checked against `axes` (numpy, from the
+    # link frames) wherever a clearance is compared with clearance_to_sphere.
+    return directik.collision.capsule_links(directik.robots.load(name), RADIUS)
 
 
 def axes(robot, q):
@@ -113,6 +110,23 @@ def test_the_clearance_of_a_far_scene_is_reported_exactly(ur5, ur5_cases):
             assert expected > 9.0
             assert r.clearance == pytest.approx(expected, abs=1e-9)
             assert r.clearance == ur5.distance(r.q, scene=scene, self_collision=False)  # the same query, bit for bit
+
+
+def test_capsule_links_puts_one_capsule_on_each_link_and_refuses_a_bad_radius(ur5):
+    # The distance of a point-sized sphere from every capsule is the numpy distance from the
+    # segments of `axes` less RADIUS, on random configurations; a robot without them has none.
+    rng = np.random.default_rng(5)
+    bare = directik.robots.load("ur5")
+    assert bare.distance(np.zeros(6), scene=directik.Scene([directik.Sphere([0.3, 0.2, 0.4], 1e-9)]),
+                         self_collision=False) == math.inf  # control: no geometry before
+    for q in random_configurations(ur5, 5, seed=9):
+        p = rng.uniform(-0.5, 0.5, 3)
+        scene = directik.Scene([directik.Sphere(p, 1e-9)])
+        assert ur5.distance(q, scene=scene, self_collision=False) == pytest.approx(
+            clearance_to_sphere(ur5, q, p, 1e-9), abs=1e-9)
+    for bad in (0.0, -0.01, math.inf, math.nan):
+        with pytest.raises(ValueError, match="radius"):
+            directik.collision.capsule_links(bare, bad)
 
 
 def test_a_target_reached_only_in_collision_says_so(ur5):

@@ -55,7 +55,8 @@ class ObjectiveRefinement {
   /// is not (or the budget is spent).
   bool screened_solution(SearchRun& run, ValueGoals& goals, int k, const Eigen::Ref<const Eigen::VectorXd>& seed,
                          std::mt19937_64& rng);
-  /// Function: the screen, then refine_one from each of the kRefined lowest distinct solutions.
+  /// Function: the screen (each solution with its flip images; it stops at half of max_time), then
+  /// refine_one from each of the kRefined lowest distinct solutions.
   double refine_several(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed,
                         Eigen::VectorXd& best_q, std::mt19937_64& rng);
   /// Keeps q (cost c) among the kRefined lowest distinct screened configurations.
