@@ -312,7 +312,7 @@ double ObjectiveRefinement::refine_several(SearchRun& run, ValueGoals& goals,
                                            std::mt19937_64& rng) {
   // Measured on the iiwa (benchmarks/user_objective_protocol.py, 40 targets, 0.5 s): refining the
   // lowest of 200 screened solutions matched solve_all's best on 82.5%, the 4 lowest on 90%. With
-  // each screened solution's flip images (keep_with_images), on 100 targets, 100% at 20 ms (75%
+  // each screened solution's flip images (keep_with_images), on 100 targets, 100% at 20 ms (75-79%
   // without them and with the joint moves in every round; docs/search.md).
   screened_ = 0;
   run.q = best_q;
