@@ -68,6 +68,24 @@ Robot arm7() {
 }
 }  // namespace
 
+namespace {
+/// Each scenario solved from seed with the counter on: no allocation, and its path ran.
+void solve_without_allocation(const std::shared_ptr<const Robot>& m, const std::vector<test::SearchScenario>& scenarios,
+                              const Eigen::VectorXd& seed, SolveResult& result) {
+  for (const test::SearchScenario& scenario : scenarios) {
+    INFO(scenario.name);
+    Solver s(m, scenario.options);
+    {
+      CountAllocations guard;
+      s.solve(scenario.task, seed, result);
+    }
+    CHECK(allocations == 0);
+    if (scenario.must_succeed) CHECK(result.success);
+    CHECK(scenario.ran(result));
+  }
+}
+}  // namespace
+
 TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   auto m = std::make_shared<const Robot>(arm7());
   const int n = m->dof();
@@ -115,17 +133,7 @@ TEST_CASE("hot paths make no heap allocation (global operator new counted)") {
   CHECK(allocations == 0);
   // Every SEARCH step, partial tasks, annealing restarts and objective refinement: no allocation
   // either, and each of those paths did run (model steps taken, restarts, an objective value).
-  for (const test::SearchScenario& scenario : test::search_scenarios(*m, target)) {
-    INFO(scenario.name);
-    Solver s(m, scenario.options);
-    {
-      CountAllocations guard;
-      s.solve(scenario.task, seed, result);
-    }
-    CHECK(allocations == 0);
-    if (scenario.must_succeed) CHECK(result.success);
-    CHECK(scenario.ran(result));
-  }
+  solve_without_allocation(m, test::search_scenarios(*m, target), seed, result);
   {
     // The counter itself works: a std::vector allocates.
     CountAllocations guard;
@@ -144,17 +152,7 @@ TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked 
   SolveResult result;
   result.q.resize(7);
   result.step.resize(7);
-  for (const test::SearchScenario& scenario : test::collision_scenarios(target)) {
-    INFO(scenario.name);
-    Solver s(m, scenario.options);
-    {
-      CountAllocations guard;
-      s.solve(scenario.task, seed, result);
-    }
-    CHECK(allocations == 0);
-    if (scenario.must_succeed) CHECK(result.success);
-    CHECK(scenario.ran(result));
-  }
+  solve_without_allocation(m, test::collision_scenarios(target), seed, result);
 }
 
 TEST_CASE("Robot::distance and in_collision make no heap allocation once the workspace exists") {

@@ -37,25 +37,40 @@ double error_by_fk(const Robot& m, const detail::ErrorTarget& o, const Eigen::Ve
   return detail::point_error(o, m.fk(q)).error;
 }
 
+/// A random point q, a target reached at another random point qt, and the goal by trial % 3
+/// (pose, position, pointing with fixed axes).
+struct ModelCase {
+  Eigen::VectorXd q, qt;
+  detail::ErrorTarget target;
+};
+
+ModelCase model_case(const Robot& m, int trial, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  const int n = m.dof();
+  ModelCase mc{Eigen::VectorXd(n), Eigen::VectorXd(n), {}};
+  for (int i = 0; i < n; ++i) {
+    mc.q[i] = u(rng);
+    mc.qt[i] = u(rng);
+  }
+  mc.target = detail::ErrorTarget{m.fk(mc.qt), ErrorFunction::Squared, 0.3};
+  mc.target.goal = static_cast<detail::Goal>(trial % 3);
+  mc.target.axis = Vector3(0.2, 0.5, -0.8).normalized();
+  mc.target.direction = Vector3(-0.3, 0.1, 0.9).normalized();
+  return mc;
+}
+
 }  // namespace
 
 TEST_CASE("model slopes and Hessian equal central differences of full-FK error values") {
   std::mt19937_64 rng(11);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (const int n : {6, 7, 9}) {
     for (const bool prismatic : {false, true}) {
       const Robot m = arm(prismatic, n);
       detail::SearchWorkspace ws(m);
       for (int trial = 0; trial < 5; ++trial) {
-        Eigen::VectorXd q(n), qt(n);
-        for (int i = 0; i < n; ++i) {
-          q[i] = u(rng);
-          qt[i] = u(rng);
-        }
-        detail::ErrorTarget o{m.fk(qt), ErrorFunction::Squared, 0.3};
-        o.goal = static_cast<detail::Goal>(trial % 3);  // pose, position, pointing
-        o.axis = Vector3(0.2, 0.5, -0.8).normalized();
-        o.direction = Vector3(-0.3, 0.1, 0.9).normalized();
+        const ModelCase mc = model_case(m, trial, rng);
+        const Eigen::VectorXd& q = mc.q;
+        const detail::ErrorTarget& o = mc.target;
         Eigen::VectorXd g(n);
         Eigen::MatrixXd H(n, n);
         const double E = detail::error_hessian(m, o, q, ws, g, H);
@@ -107,21 +122,15 @@ TEST_CASE("Gauss-Newton model: the exact slopes, and 2 Jv^T Jv + c^2 Jw^T Jw fro
   // (Robot::jacobian, built column by column from the link frames). At a solution the residual
   // terms vanish, so the Gauss-Newton model equals the exact Hessian there.
   std::mt19937_64 rng(12);
-  std::uniform_real_distribution<double> u(-1.5, 1.5);
   for (const int n : {6, 7, 9}) {
     for (const bool prismatic : {false, true}) {
       const Robot m = arm(prismatic, n);
       detail::SearchWorkspace ws(m);
       for (int trial = 0; trial < 6; ++trial) {
-        Eigen::VectorXd q(n), qt(n);
-        for (int i = 0; i < n; ++i) {
-          q[i] = u(rng);
-          qt[i] = u(rng);
-        }
-        detail::ErrorTarget o{m.fk(qt), ErrorFunction::Squared, 0.3};
-        o.goal = static_cast<detail::Goal>(trial % 3);  // pose, position, pointing
-        o.axis = Vector3(0.2, 0.5, -0.8).normalized();
-        o.direction = Vector3(-0.3, 0.1, 0.9).normalized();
+        const ModelCase mc = model_case(m, trial, rng);
+        const Eigen::VectorXd& q = mc.q;
+        const Eigen::VectorXd& qt = mc.qt;
+        const detail::ErrorTarget& o = mc.target;
         Eigen::VectorXd g(n), g_exact(n);
         Eigen::MatrixXd H(n, n), H_exact(n, n);
         const double E = detail::error_gauss_newton(m, o, q, ws, g, H);

@@ -110,16 +110,14 @@ TEST_CASE("the direct-search solve loop allocates nothing, for every pattern and
   }
 }
 
-TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate nothing either") {
-  auto m = std::make_shared<const Robot>(panda_like());
-  Eigen::VectorXd q_true(7);
-  q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
-  const Transform target = m->fk(q_true);
+namespace {
+/// Each scenario solved from the mid-point under the check: nothing allocated, and its path ran.
+void check_scenarios(const std::shared_ptr<const Robot>& m, const std::vector<test::SearchScenario>& scenarios) {
   const Eigen::VectorXd seed = m->mid_configuration();
   SolveResult result;
-  result.q.resize(7);
-  result.step.resize(7);
-  for (const test::SearchScenario& scenario : test::search_scenarios(*m, target)) {
+  result.q.resize(m->dof());
+  result.step.resize(m->dof());
+  for (const test::SearchScenario& scenario : scenarios) {
     INFO(scenario.name);
     Solver solver(m, scenario.options);
     CHECK(forbidden_allocation_message([&] { solver.solve(scenario.task, seed, result); }) == "");
@@ -127,23 +125,20 @@ TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate no
     CHECK(scenario.ran(result));  // the path ran under the check
   }
 }
+}  // namespace
+
+TEST_CASE("the SEARCH steps, partial tasks, annealing and objectives allocate nothing either") {
+  auto m = std::make_shared<const Robot>(panda_like());
+  Eigen::VectorXd q_true(7);
+  q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
+  check_scenarios(m, test::search_scenarios(*m, m->fk(q_true)));
+}
 
 TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked target) allocates nothing") {
   auto m = std::make_shared<const Robot>(test::collision_arm(panda_like()));
   Eigen::VectorXd q_true(7);
   q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
-  const Transform target = m->fk(q_true);
-  const Eigen::VectorXd seed = m->mid_configuration();
-  SolveResult result;
-  result.q.resize(7);
-  result.step.resize(7);
-  for (const test::SearchScenario& scenario : test::collision_scenarios(target)) {
-    INFO(scenario.name);
-    Solver solver(m, scenario.options);
-    CHECK(forbidden_allocation_message([&] { solver.solve(scenario.task, seed, result); }) == "");
-    if (scenario.must_succeed) CHECK(result.success);
-    CHECK(scenario.ran(result));  // the path ran under the check
-  }
+  check_scenarios(m, test::collision_scenarios(m->fk(q_true)));
 }
 
 TEST_CASE("Robot::distance and in_collision (self and scene, any cap) allocate nothing") {
