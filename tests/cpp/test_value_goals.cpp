@@ -89,6 +89,15 @@ TEST_CASE("options of the value-only goals are checked") {
 }
 
 namespace {
+/// arm7 with its shoulder offset 5 cm: joints 1-3 no longer meet in one point.
+std::shared_ptr<const Robot> offset_arm7() {
+  const double h = M_PI / 2;
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0.05, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
+                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.107, 0}};
+  return std::make_shared<const Robot>(
+      Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8)));
+}
+
 /// Whether b is a's image under (q1 + pi, -q2, q3 + pi) (mod 2 pi on joints 1 and 3, to 1e-9).
 bool shoulder_image(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const auto half_turn = [](double d) { return std::abs(std::remainder(d - M_PI, 2.0 * M_PI)) < 1e-9; };
@@ -127,11 +136,7 @@ TEST_CASE("a user's objective is screened at the exact branch images of each sol
   // evaluates f there without a search. Control: the shoulder offset 5 cm, the map is no longer
   // exact and no such pair is evaluated (the trials' projections land elsewhere).
   const auto robot = arm7();
-  const double h = M_PI / 2;
-  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0.05, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
-                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.107, 0}};
-  const auto offset = std::make_shared<const Robot>(
-      Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8)));
+  const auto offset = offset_arm7();
   Eigen::VectorXd q(7);
   q << 0.7, 0.4, -0.5, -1.6, 0.3, 1.2, 0.2;
   bool meet = false, meet_offset = false;
@@ -139,4 +144,34 @@ TEST_CASE("a user's objective is screened at the exact branch images of each sol
   CHECK(meet);
   CHECK(shoulder_pairs(offset, offset->fk(q), meet_offset) == 0);
   CHECK(meet_offset);
+}
+
+TEST_CASE("a violated constraint is met at an exact branch image of the start's end point, without a search") {
+  // g(q) = -s q2 (s the sign of q2 at the free solution): the free solution violates it and its
+  // shoulder image (q1 + pi, -q2, q3 + pi) meets it, so the first start ends there: no restart,
+  // the result the exact image. Control: with the shoulder offset 5 cm the map is not exact, and
+  // the result is no image (found by moves along the task's set or by restarts instead).
+  const auto offset = offset_arm7();
+  Eigen::VectorXd q(7);
+  q << 0.7, 0.4, -0.5, -1.6, 0.3, 1.2, 0.2;
+  for (const bool exact : {true, false}) {
+    INFO("exact shoulder map: " << exact);
+    const auto robot = exact ? arm7() : offset;
+    const Transform target = robot->fk(q);
+    SolverOptions o;
+    o.tolerance = 1e-7;
+    o.max_time = INFINITY;
+    o.max_evaluations = 400000;
+    // From the solution itself (its shoulder image is within the limits: q1 - pi + 2 pi, -q2, q3 + pi).
+    const SolveResult free = Solver(robot, o).solve(target, q);
+    REQUIRE(free.success);
+    const double s = free.q[1] > 0 ? 1.0 : -1.0;
+    o.constraints = {[s](const Eigen::Ref<const Eigen::VectorXd>& x) { return -s * x[1] - 1e-3; }};
+    const SolveResult r = Solver(robot, o).solve(target, q);
+    REQUIRE(r.success);
+    CHECK(-s * r.q[1] - 1e-3 >= 0.0);
+    CHECK(Task::pose(target).satisfied(robot->fk(r.q), 1e-7));
+    CHECK(shoulder_image(free.q, r.q) == exact);
+    if (exact) CHECK(r.restarts == 0);
+  }
 }

@@ -69,81 +69,17 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
       top_q_(robot.dof(), kRefined),
       start_q_(robot.dof()),
       image_(robot.dof()),
-      screened_q_(robot.dof()) {
-  if (objective_ == Objective::Function) find_flips(robot);
-}
-
-void ObjectiveRefinement::find_flips(const Robot& robot) {
-  // The exact solution maps solve_all finds by testing all 4^n sign-and-shift maps (solve_all.py,
-  // "Branch structure"), restricted to the n - 2 triple flips: on a spherical shoulder, elbow or
-  // wrist (three consecutive axes through one point) (q_j + pi, -q_{j+1}, q_{j+2} + pi) leaves the
-  // pose unchanged, so every solution has images on the other branches without a search. Each
-  // candidate is tested on three fixed configurations (revolute joints uniform in [-pi, pi]), to
-  // 1e-9 in R and p; on the iiwa the shoulder, elbow and wrist flips pass (7 images per solution).
-  const int n = robot.dof();
-  std::mt19937_64 rng(20261218);
-  Eigen::MatrixXd q(n, 3);
-  for (int c = 0; c < 3; ++c) {
-    for (int i = 0; i < n; ++i) {
-      const double lo = robot.lower()[i], hi = robot.upper()[i];
-      q(i, c) = robot.links()[static_cast<std::size_t>(i)].type == JointType::Revolute ? M_PI * (2.0 * uniform01(rng) - 1.0)
-                : std::isfinite(lo) && std::isfinite(hi)                                   ? 0.5 * (lo + hi)
-                                                                                            : 0.0;
-    }
-  }
-  for (int j = 0; j + 2 < n && flip_count_ < kMaxFlips; ++j) {
-    bool revolute = true;
-    for (int i = j; i < j + 3; ++i) revolute = revolute && robot.links()[static_cast<std::size_t>(i)].type == JointType::Revolute;
-    if (!revolute) continue;
-    bool exact = true;
-    for (int c = 0; c < 3 && exact; ++c) {
-      Eigen::VectorXd m = q.col(c);
-      m[j] += M_PI;
-      m[j + 1] = -m[j + 1];
-      m[j + 2] += M_PI;
-      const Transform a = robot.fk(q.col(c)), b = robot.fk(m);
-      exact = (a.R - b.R).cwiseAbs().maxCoeff() < 1e-9 && (a.p - b.p).cwiseAbs().maxCoeff() < 1e-9;
-    }
-    if (exact) flips_[flip_count_++] = j;
-  }
-}
-
-bool ObjectiveRefinement::flipped(const SearchRun& run, const Eigen::VectorXd& q, unsigned mask) {
-  image_ = q;
-  for (int b = 0; b < flip_count_; ++b) {
-    if ((mask & (1u << b)) == 0) continue;
-    const int j = flips_[b];
-    image_[j] += M_PI;
-    image_[j + 1] = -image_[j + 1];
-    image_[j + 2] += M_PI;
-  }
-  // Each joint back within its limits: wrapped when continuous, else the twin q + 2 pi k nearest
-  // above the lower limit (none within them: no image).
-  const Robot& robot = run.robot;
-  for (int i = 0; i < robot.dof(); ++i) {
-    if (image_[i] == q[i]) continue;
-    if (run.ws.continuous[static_cast<std::size_t>(i)]) {
-      image_[i] = wrap_angle(image_[i]);
-      continue;
-    }
-    const double lo = robot.lower()[i], hi = robot.upper()[i];
-    double v = image_[i];
-    if (std::isfinite(lo)) v = lo + std::fmod(std::fmod(v - lo, 2.0 * M_PI) + 2.0 * M_PI, 2.0 * M_PI);
-    if (!(v >= lo && v <= hi)) return false;
-    image_[i] = v;
-  }
-  return true;
-}
+      screened_q_(robot.dof()),
+      flips_(robot, objective_ == Objective::Function) {}
 
 void ObjectiveRefinement::keep_with_images(SearchRun& run, ValueGoals& goals,
                                            const Eigen::Ref<const Eigen::VectorXd>& seed) {
   run.begin_start();  // uncapped while the budget is checked (a restoration may have capped the last start)
   screened_q_ = run.q;
   keep_screened(screened_q_, cost(run.robot, screened_q_, seed));
-  const unsigned images = 1u << flip_count_;
-  for (unsigned mask = 1; mask < images; ++mask) {
+  for (unsigned mask = 1; mask < flips_.images(); ++mask) {
     if (run.budget_spent()) break;
-    if (!flipped(run, screened_q_, mask)) continue;
+    if (!flips_.image(run.robot, run.ws.continuous, screened_q_, mask, image_)) continue;
     run.e = evaluate(run.robot, run.error_target, image_, run.ws);  // exact to round-off: checked all the same
     if (!run.converged(run.e, image_) || (goals.active() && goals.violation(image_) > 0.0)) continue;
     keep_screened(image_, cost(run.robot, image_, seed));

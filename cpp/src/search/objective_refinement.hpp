@@ -8,6 +8,7 @@
 #include <Eigen/QR>
 #include <random>
 
+#include "search/branch_flips.hpp"
 #include "search/search_run.hpp"
 #include "search/value_goals.hpp"
 #include "directik/robot.hpp"
@@ -64,11 +65,6 @@ class ObjectiveRefinement {
   /// Function: keeps run.q and its images under the exact branch flips (flips_), each that lies
   /// within the limits, meets the task and (with value-only goals) is feasible. Leaves run.q as it was.
   void keep_with_images(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed);
-  /// Image of q under the flips of the bits of mask into image_; false when it leaves the limits.
-  bool flipped(const SearchRun& run, const Eigen::VectorXd& q, unsigned mask);
-  /// Function: the first joints j of the triple flips (q_j + pi, -q_{j+1}, q_{j+2} + pi) that leave
-  /// the forward kinematics unchanged (tested once, in the constructor), at most kMaxFlips.
-  void find_flips(const Robot& robot);
   /// Start k of the screen into run.q, within the limits (see the .cpp).
   void screen_start(SearchRun& run, int k, const Eigen::Ref<const Eigen::VectorXd>& seed, std::mt19937_64& rng) const;
   /// Trial t of a round with move length h into run.q (see refine in the .cpp).
@@ -94,10 +90,8 @@ class ObjectiveRefinement {
   double top_cost_[kRefined] = {};
   int screened_ = 0;
   Eigen::VectorXd start_q_;  ///< the configuration being refined
-  static constexpr int kMaxFlips = 4;
-  int flips_[kMaxFlips] = {};
-  int flip_count_ = 0;
   Eigen::VectorXd image_, screened_q_;  ///< a flipped image; the screened solution being imaged
+  BranchFlips flips_;  ///< Function: the exact branch flips (found in the constructor)
   /// Distance: step_ = the projection of W (seed - q) onto the tangent space at q (null_ filled there).
   void projected_seed_step(const SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed, const Eigen::VectorXd& q);
   int null_count_ = 0;  ///< usable columns of null_ (from null_first_)

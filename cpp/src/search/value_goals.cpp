@@ -46,7 +46,9 @@ ValueGoals::ValueGoals(const Robot& robot, const SolverOptions& options)
       clearance_(options.clearance),
       constraints_(options.constraints),
       best_q_(robot.dof()),
-      placed_q_(robot.dof()) {
+      placed_q_(robot.dof()),
+      flips_(robot, has_constraints_),
+      image_(robot.dof()) {
   if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot);
 }
 
@@ -59,7 +61,9 @@ ValueGoals::ValueGoals(const ValueGoals& other)
       clearance_(other.clearance_),
       constraints_(other.constraints_),
       best_q_(other.best_q_.size()),
-      placed_q_(other.placed_q_.size()) {  // placed_ false: the new workspace holds no frames
+      placed_q_(other.placed_q_.size()),  // placed_ false: the new workspace holds no frames
+      flips_(other.flips_),
+      image_(other.image_.size()) {
   if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot_);
 }
 
@@ -104,6 +108,25 @@ double ValueGoals::violation(const Eigen::Ref<const Eigen::VectorXd>& q) {
     }
   }
   return v;
+}
+
+bool ValueGoals::feasible_image(SearchRun& run) {
+  // Constraints only: an exact flip keeps every link frame beyond the spherical joint it turns
+  // (frames j + 2 on), and a link's shapes about its own axis, so on such arms a collision is
+  // mostly the same at every image (measured: the collision protocol's iiwa, 3.8x -> 4.1x the free
+  // solve with the images tried for collisions too).
+  if (!has_constraints_) return false;
+  const bool collides = last_collides_;
+  for (unsigned mask = 1; mask < flips_.images(); ++mask) {
+    if (!flips_.image(run.robot, run.ws.continuous, run.q, mask, image_)) continue;
+    const PointError e = evaluate(run.robot, run.error_target, image_, run.ws);  // exact to round-off: checked
+    if (!run.converged(e, image_) || violation(image_) > 0.0) continue;
+    run.q = image_;
+    run.e = e;
+    return true;
+  }
+  last_collides_ = collides;  // what the start's own end point violated
+  return false;
 }
 
 double ValueGoals::restore(SearchRun& run, double violation) {

@@ -12,6 +12,7 @@
 #include <memory>
 #include <random>
 
+#include "search/branch_flips.hpp"
 #include "search/search_run.hpp"
 #include "directik/collision.hpp"
 #include "directik/robot.hpp"
@@ -56,6 +57,13 @@ class ValueGoals {
   /// (0: feasible). Runs only when the task leaves the robot freedom (more joints than constrained
   /// task components); otherwise returns `violation` at once.
   double restore(SearchRun& run, double violation);
+  /// With constraints: replaces the task-satisfying, infeasible run.q (and run.e) by its first
+  /// image under the robot's exact branch flips (BranchFlips) that is within the limits, meets the
+  /// task (checked by FK) and is feasible; false when none is (run.q unchanged), and at once
+  /// without constraints (the images keep the outer links where they are). No search: one forward pass and
+  /// one evaluation of the goals per image, at most 2^flips - 1 images (7 on a 7-joint arm with a
+  /// spherical shoulder, elbow and wrist).
+  bool feasible_image(SearchRun& run);
 
  private:
   const Robot& robot_;
@@ -70,6 +78,8 @@ class ValueGoals {
   /// whether there was one: clearance_at() there reuses them.
   Eigen::VectorXd placed_q_;
   bool placed_ = false;
+  BranchFlips flips_;      ///< the exact branch flips (found when constraints are set)
+  Eigen::VectorXd image_;  ///< feasible_image(): the image being tried
 };
 
 /// Constrained task components (6 for a pose, fewer with free or slack components; 3 for a
