@@ -72,7 +72,9 @@ struct Residuals {
 };
 
 /// g from the pass: the flange's motion dp_i = z_i x (p - o_i) (z_i for a prismatic joint) into
-/// ws.motion, r x z_i into ws.lever, and M z_i (Pose) or dx_i = z_i x x (Pointing) into ws.turned.
+/// ws.motion and dx_i = z_i x x (Pointing) into ws.turned; for the exact Hessian also r x z_i
+/// into ws.lever and M z_i (Pose) into ws.turned (the Gauss-Newton model reads neither).
+template <bool GaussNewton>
 void model_slopes(const Robot& robot, const ErrorTarget& target, const Transform& T, const Residuals& res,
                   SearchWorkspace& ws, Eigen::VectorXd& g) {
   const double weight = target.weight();
@@ -81,12 +83,12 @@ void model_slopes(const Robot& robot, const ErrorTarget& target, const Transform
     const Vector3& z = ws.axis[ui];
     const bool revolute = robot.links()[ui].type == JointType::Revolute;
     ws.motion[ui] = revolute ? Vector3(z.cross(T.p - ws.motion[ui])) : z;
-    ws.lever[ui] = res.r.cross(z);  // r . (z_i x u) = (r x z_i) . u
+    if (!GaussNewton) ws.lever[ui] = res.r.cross(z);  // r . (z_i x u) = (r x z_i) . u
     g[i] = 2.0 * res.r.dot(ws.motion[ui]);
     if (!revolute) continue;
     if (target.goal == Goal::Pose) {
       g[i] -= 2.0 * weight * z.dot(res.v);
-      ws.turned[ui].noalias() = res.M * z;
+      if (!GaussNewton) ws.turned[ui].noalias() = res.M * z;
     } else if (target.goal == Goal::Pointing) {
       ws.turned[ui] = z.cross(res.x);
       g[i] += 4.0 * weight * res.e.dot(ws.turned[ui]);
@@ -124,7 +126,7 @@ double model_at(const Robot& robot, const ErrorTarget& error_target, const Eigen
                 Eigen::VectorXd& g, Eigen::MatrixXd& H) {
   const Transform T = joint_frames(robot, q, ws);
   const Residuals res(error_target, T);
-  model_slopes(robot, error_target, T, res, ws, g);
+  model_slopes<GaussNewton>(robot, error_target, T, res, ws, g);
   const auto& links = robot.links();
   for (int j = 0; j < ws.n; ++j) {
     const auto uj = static_cast<std::size_t>(j);

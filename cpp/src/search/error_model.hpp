@@ -1,7 +1,8 @@
 #pragma once
 /// @file search/error_model.hpp
-/// A quadratic model of the squared error E(q) = |p - p_D|^2 + (c^2 / 2) |R - R_D|_F^2: its
-/// slopes g and its exact Hessian H (docs/search.md, "The curvature model").
+/// Quadratic models of the squared error E(q) = |p - p_D|^2 + (c^2 / 2) |R - R_D|_F^2: its
+/// slopes g with the exact Hessian or its Gauss-Newton part (docs/search.md, "SEARCH: the model
+/// step").
 ///
 /// error_slopes: along one joint E is k0 + kc cos(theta) + ks sin(theta) (JointErrorTerms), so
 /// one prefix/suffix pass gives every joint's value, slope g_i = dE/dq_i and curvature H_ii

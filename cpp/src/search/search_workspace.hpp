@@ -41,13 +41,10 @@ struct SearchWorkspace {
         gradient(n),
         model_diag(n),
         slopes_plus(n),
-        slopes_minus(n),
         model_step(n),
         previous_gradient(n),
         secant_point(n),
         gradient_change(n),
-        cos_q(n),
-        sin_q(n),
         held(n),
         hessian(n, n),
         damped(n, n) {
@@ -60,15 +57,15 @@ struct SearchWorkspace {
   std::vector<Transform> before;         ///< before[i]: world pose just before joint i's motion
   std::vector<Transform> after;          ///< after[i]: chain after joint i's motion, tool included
   std::vector<Transform> stack;          ///< tree explorations: before[i] along the current branch
-  /// Curvature model (error_hessian): per joint, the axis z_i and the flange's motion along it
-  /// (z_i x (p - o_i), or z_i for a prismatic joint), and two cross products with the residual.
+  /// The SEARCH step's model pass (error_gauss_newton, error_hessian): per joint, the axis z_i and
+  /// the flange's motion along it (z_i x (p - o_i), or z_i for a prismatic joint); for the exact
+  /// Hessian also r x z_i and M z_i (Pose); for a pointing goal dx_i = z_i x x.
   std::vector<Vector3> axis, motion, lever, turned;
   std::vector<JointErrorTerms> terms;    ///< per-joint closed-form terms
   std::vector<char> continuous;          ///< joint i wraps (no finite limits)
   Eigen::VectorXd trial, best, base, previous, direction, step, scale, line;
   /// Curvature model (search/error_model.hpp): slopes, curvatures, the step and its system.
-  Eigen::VectorXd gradient, model_diag, slopes_plus, slopes_minus, model_step, previous_gradient, secant_point,
-      gradient_change, cos_q, sin_q;
+  Eigen::VectorXd gradient, model_diag, slopes_plus, model_step, previous_gradient, secant_point, gradient_change;
   Eigen::VectorXd held;  ///< SEARCH step: 1 for a joint held at a limit by its slope, else 0
   Eigen::MatrixXd hessian;
   Eigen::MatrixXd damped;  ///< SEARCH step: the damped system, then its Cholesky factor L (lower triangle)
