@@ -3,8 +3,8 @@
 /// Internal: the exact triple flips of a chain. On three consecutive revolute axes through one
 /// point (a spherical shoulder, elbow or wrist) (q_j + pi, -q_{j+1}, q_{j+2} + pi) leaves the
 /// forward kinematics unchanged, so every solution has images on the other branches that need no
-/// search (solve_all.py, "Branch structure", finds the general sign-and-shift maps). Used by the
-/// user objective's screen and by the value-only goals. Not part of the API.
+/// search (solve_all.py, "Branch structure", finds the general sign-and-shift maps). Found once per
+/// Solver by ValueGoals, used by its constraints and by the user objective's screen. Not part of the API.
 
 #include <Eigen/Core>
 #include <vector>
@@ -21,7 +21,6 @@ class BranchFlips {
   /// `find` (the callers that use no image skip the cost).
   BranchFlips(const Robot& robot, bool find);
 
-  int count() const { return count_; }
   /// Masks 1 .. images() - 1 select the non-empty combinations of the flips.
   unsigned images() const { return 1u << count_; }
   /// The image of q under the flips of the bits of mask into out, each joint back within its

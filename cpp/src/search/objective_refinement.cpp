@@ -69,17 +69,17 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
       top_q_(robot.dof(), kRefined),
       start_q_(robot.dof()),
       image_(robot.dof()),
-      screened_q_(robot.dof()),
-      flips_(robot, objective_ == Objective::Function) {}
+      screened_q_(robot.dof()) {}
 
 void ObjectiveRefinement::keep_with_images(SearchRun& run, ValueGoals& goals,
                                            const Eigen::Ref<const Eigen::VectorXd>& seed) {
   run.begin_start();  // uncapped while the budget is checked (a restoration may have capped the last start)
   screened_q_ = run.q;
   keep_screened(screened_q_, cost(run.robot, screened_q_, seed));
-  for (unsigned mask = 1; mask < flips_.images(); ++mask) {
+  const BranchFlips& flips = goals.flips();
+  for (unsigned mask = 1; mask < flips.images(); ++mask) {
     if (run.budget_spent()) break;
-    if (!flips_.image(run.robot, run.ws.continuous, screened_q_, mask, image_)) continue;
+    if (!flips.image(run.robot, run.ws.continuous, screened_q_, mask, image_)) continue;
     run.e = evaluate(run.robot, run.error_target, image_, run.ws);  // exact to round-off: checked all the same
     if (!run.converged(run.e, image_) || (goals.active() && goals.violation(image_) > 0.0)) continue;
     keep_screened(image_, cost(run.robot, image_, seed));

@@ -8,7 +8,6 @@
 #include <Eigen/QR>
 #include <random>
 
-#include "search/branch_flips.hpp"
 #include "search/search_run.hpp"
 #include "search/value_goals.hpp"
 #include "directik/robot.hpp"
@@ -62,7 +61,7 @@ class ObjectiveRefinement {
                         Eigen::VectorXd& best_q, std::mt19937_64& rng);
   /// Keeps q (cost c) among the kRefined lowest distinct screened configurations.
   void keep_screened(const Eigen::VectorXd& q, double c);
-  /// Function: keeps run.q and its images under the exact branch flips (flips_), each that lies
+  /// Function: keeps run.q and its images under the exact branch flips (goals.flips()), each that lies
   /// within the limits, meets the task and (with value-only goals) is feasible. Leaves run.q as it was.
   void keep_with_images(SearchRun& run, ValueGoals& goals, const Eigen::Ref<const Eigen::VectorXd>& seed);
   /// Start k of the screen into run.q, within the limits (see the .cpp).
@@ -91,7 +90,6 @@ class ObjectiveRefinement {
   int screened_ = 0;
   Eigen::VectorXd start_q_;  ///< the configuration being refined
   Eigen::VectorXd image_, screened_q_;  ///< a flipped image; the screened solution being imaged
-  BranchFlips flips_;  ///< Function: the exact branch flips (found in the constructor)
   /// Distance: step_ = the projection of W (seed - q) onto the tangent space at q (null_ filled there).
   void projected_seed_step(const SearchRun& run, const Eigen::Ref<const Eigen::VectorXd>& seed, const Eigen::VectorXd& q);
   int null_count_ = 0;  ///< usable columns of null_ (from null_first_)

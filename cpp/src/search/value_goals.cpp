@@ -47,7 +47,7 @@ ValueGoals::ValueGoals(const Robot& robot, const SolverOptions& options)
       constraints_(options.constraints),
       best_q_(robot.dof()),
       placed_q_(robot.dof()),
-      flips_(robot, has_constraints_),
+      flips_(robot, has_constraints_ || options.objective == Objective::Function),
       image_(robot.dof()) {
   if (collisions_) collision_ws_ = std::make_unique<CollisionWorkspace>(robot);
 }

@@ -64,6 +64,9 @@ class ValueGoals {
   /// one evaluation of the goals per image, at most 2^flips - 1 images (7 on a 7-joint arm with a
   /// spherical shoulder, elbow and wrist).
   bool feasible_image(SearchRun& run);
+  /// The robot's exact branch flips, found once when constraints or a user objective are set
+  /// (none otherwise); the objective's screen images its solutions with them too.
+  const BranchFlips& flips() const { return flips_; }
 
  private:
   const Robot& robot_;
@@ -78,7 +81,7 @@ class ValueGoals {
   /// whether there was one: clearance_at() there reuses them.
   Eigen::VectorXd placed_q_;
   bool placed_ = false;
-  BranchFlips flips_;      ///< the exact branch flips (found when constraints are set)
+  BranchFlips flips_;      ///< the exact branch flips (flips())
   Eigen::VectorXd image_;  ///< feasible_image(): the image being tried
 };
 
