@@ -691,6 +691,26 @@ def test_solve_fast_path_tells_option_sets_apart():
         b = directik.Solver(robot, **opts).solve(T)
         np.testing.assert_array_equal(a.q, b.q)
         assert a.evaluations == b.evaluations
+    # The path itself: equal options again skip the keyed cache (the last call's Solver); a changed
+    # value goes through it (the control).
+    from directik import solver as solver_module
+
+    keyed = []
+    original = solver_module._cached_solver
+
+    def counting(robot, options):
+        keyed.append(dict(options))
+        return original(robot, options)
+
+    T = puma.fk(puma.mid_configuration() + 0.3)
+    solver_module._cached_solver = counting
+    try:
+        directik.solve(puma, T, tolerance=1e-6, max_time=math.inf, max_evaluations=5000)
+        directik.solve(puma, T, tolerance=1e-6, max_time=math.inf, max_evaluations=5000)
+        directik.solve(puma, T, tolerance=1e-7, max_time=math.inf, max_evaluations=5000)
+    finally:
+        solver_module._cached_solver = original
+    assert [k["tolerance"] for k in keyed] == [1e-6, 1e-7]
 
 
 def test_solve_with_unhashable_options_still_solves():
