@@ -81,7 +81,7 @@ void solve_interruptibly(Solver& solver, const Task& task, const Eigen::VectorXd
 }
 
 /// The option names: the fields SolverOptions binds (its properties), read once (dir() of the
-/// class cost about 12 us per SolverOptions(**options), most of its cost).
+/// class was most of SolverOptions(): 19.8 -> 0.7 us).
 const std::vector<std::string>& option_names(const py::handle& cls) {
   PYBIND11_CONSTINIT static py::gil_safe_call_once_and_store<std::vector<std::string>> storage;
   return storage

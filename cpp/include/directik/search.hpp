@@ -15,8 +15,10 @@
 ///   evaluate derivatives of the scalar error (slopes and a Hessian model: the Gauss-Newton
 ///   part, the exact Hessian, or BFGS) and solve an n x n system by Cholesky. That is outside the source's definition of direct search (a
 ///   method that does not explicitly evaluate derivatives).
-/// No mode forms or inverts the 6 x n Jacobian; Objective::Manipulability computes it to score
-/// candidates, never to step.
+/// The pose search forms no 6 x n Jacobian and inverts or factorises none. After a solution is
+/// found, Objective::Manipulability computes the Jacobian to score candidates, and
+/// Objective::Distance and Objective::Function compute it and factorise its task rows (a
+/// column-pivoted QR) for a tangent basis of the task-satisfying set, along which they move.
 
 #include <Eigen/Core>
 #include <atomic>

@@ -21,7 +21,8 @@
 #include "directik/error.hpp"
 
 /// Throws InvalidArgument(message) unless ok; the message is built only then (formatting the
-/// numbers of every check eagerly cost a few microseconds per Solver).
+/// numbers of every check eagerly was most of a Solver's construction: Solver(robot, options) from
+/// Python 10.9 -> 4.7 us on the UR5).
 #define DIRECTIK_REQUIRE(ok, message)              \
   do {                                             \
     if (!(ok)) throw ::directik::InvalidArgument(message); \
@@ -180,7 +181,7 @@ struct Solver::Impl {
   double length;                ///< characteristic length (m)
   std::mt19937_64 rng;
   /// The generator as seeded by rng_seed, copied into rng at each solve: a copy of its state
-  /// costs about a tenth of reseeding (0.66 us, 5% of a median solve).
+  /// costs about a tenth of reseeding (71 against 599 ns; a median solve is about 9 us).
   std::mt19937_64 seeded;
   detail::StartStrategy starts;
   detail::ObjectiveRefinement refinement;
