@@ -77,7 +77,7 @@ void solve_without_allocation(const std::shared_ptr<const Robot>& m, const std::
     Solver s(m, scenario.options);
     {
       CountAllocations guard;
-      s.solve(scenario.task, seed, result);
+      s.solve(scenario.task, scenario.seed.size() > 0 ? scenario.seed : seed, result);
     }
     CHECK(allocations == 0);
     if (scenario.must_succeed) CHECK(result.success);
@@ -153,6 +153,9 @@ TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked 
   result.q.resize(7);
   result.step.resize(7);
   solve_without_allocation(m, test::collision_scenarios(target), seed, result);
+  Eigen::VectorXd q_image(7);  // joints 1 and 3 far enough from 0 that the shoulder image is within +-2.5
+  q_image << 0.7, 0.4, -0.9, -1.6, 0.3, 1.2, 0.2;
+  solve_without_allocation(m, test::constraint_image_scenarios(*m, q_image), seed, result);
 }
 
 TEST_CASE("Robot::distance and in_collision make no heap allocation once the workspace exists") {

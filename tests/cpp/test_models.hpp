@@ -2,6 +2,7 @@
 // Models and solve scenarios shared by the C++ tests.
 
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -39,7 +40,8 @@ struct SearchScenario {
   SolverOptions options;
   Task task;
   bool must_succeed;
-  bool (*ran)(const SolveResult&);
+  std::function<bool(const SolveResult&)> ran;  ///< the path ran (checked after the guard)
+  Eigen::VectorXd seed = Eigen::VectorXd();  ///< the scenario's own seed; empty: the caller's
 };
 
 /// Every SEARCH step on every task kind, annealing restarts, and every objective (with both
@@ -143,6 +145,24 @@ inline std::vector<SearchScenario> collision_scenarios(const Transform& target) 
   out.push_back({"blocked target", blocked, Task::pose(target), false,
                  [](const SolveResult& r) { return r.status == Status::InCollision && r.restarts > 0; }});
   return out;
+}
+
+/// From a solution q of fk(q) (the seed) whose shoulder image (q1 + pi, -q2, q3 + pi; exact on
+/// arms whose joints 1-3 meet in one point) lies within the limits: a constraint that q breaks
+/// and the image meets, so the start ends at the image with no restart (ValueGoals::feasible_image).
+inline std::vector<SearchScenario> constraint_image_scenarios(const Robot& robot, const Eigen::VectorXd& q) {
+  SolverOptions o;
+  o.max_time = INFINITY;
+  o.max_evaluations = 100000;
+  const double s = q[1] > 0 ? 1.0 : -1.0;
+  o.constraints = {[s](const Eigen::Ref<const Eigen::VectorXd>& x) { return -s * x[1] - 1e-3; }};
+  const Eigen::VectorXd first = q;
+  return {{"constraint met at a branch image", o, Task::pose(robot.fk(q)), true,
+           [first](const SolveResult& r) {
+             return r.restarts == 0 && std::abs(r.q[1] + first[1]) < 1e-9 &&
+                    ((r.q.tail(4) - first.tail(4)).array().abs() < 1e-9).all();
+           },
+           q}};
 }
 
 }  // namespace directik::test

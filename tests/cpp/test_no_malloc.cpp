@@ -120,7 +120,8 @@ void check_scenarios(const std::shared_ptr<const Robot>& m, const std::vector<te
   for (const test::SearchScenario& scenario : scenarios) {
     INFO(scenario.name);
     Solver solver(m, scenario.options);
-    CHECK(forbidden_allocation_message([&] { solver.solve(scenario.task, seed, result); }) == "");
+    const Eigen::VectorXd& start = scenario.seed.size() > 0 ? scenario.seed : seed;
+    CHECK(forbidden_allocation_message([&] { solver.solve(scenario.task, start, result); }) == "");
     if (scenario.must_succeed) CHECK(result.success);
     CHECK(scenario.ran(result));  // the path ran under the check
   }
@@ -139,6 +140,9 @@ TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked 
   Eigen::VectorXd q_true(7);
   q_true << 0.3, -0.5, 0.4, -1.8, 0.2, 1.2, -0.6;
   check_scenarios(m, test::collision_scenarios(m->fk(q_true)));
+  Eigen::VectorXd q_image(7);  // joints 1 and 3 far enough from 0 that the shoulder image is within the limits
+  q_image << 0.7, 0.4, -0.9, -1.6, 0.3, 1.2, -0.6;
+  check_scenarios(m, test::constraint_image_scenarios(*m, q_image));
 }
 
 TEST_CASE("Robot::distance and in_collision (self and scene, any cap) allocate nothing") {
