@@ -36,11 +36,23 @@ candidates on arms of up to 7 joints, each tested on three random configurations
 and applied to every new class, whose images join the set (verified) without a search. Flips
 that are *not* exact (q_j -> -q_j, q_j + π, q_j + π on two joints, the wrist-like
 (q_j + π, -q_{j+1}, q_{j+2} + π), the mirror-like (q_j + π, π - q_{j+1})) are calibrated once per
-robot too: each applied to the solution q0 of fk(q0) for six fixed random q0 and solved from
-there; those that reach a solution outside q0's orbit on at least half of them (at most two, the
-best first) give the flip starts. On the UR5 (no exact map) they find the elbow and wrist
-partners that random starts reach rarely; a single-joint flip of joint 1 never helps (the
-exact-coordinate sweep moves joint 1 back to its best value first).
+robot too, from the solutions of fk(q0) for six fixed random q0. With a count bound (a 6R
+arm) every class of each such target is found first (an exhaustive search, 240 starts), each
+candidate applied to every class and solved from there, and the flips chosen greedily (at most
+four): each the one whose addition lets the loop's *flip closure* (a class found queues its
+flips; its map images are found with it) reach the most classes, from each class in turn, the
+fewest evaluations breaking ties; none that adds nothing. On the UR5 (no exact map) the
+previous choice, the flips that reach another class most often on their own, let the closure
+find all 8 classes of 2% of the calibration's targets; this one, (q3 + π, π - q4), (q2 + π,
+q6 + π), (q2 + π, q5 + π) and -q3, lets it find them on most (docs/benchmarks.md). Without a
+count bound (a redundant arm, whose solutions form a self-motion) the flips kept are those
+whose start from q0 reaches a solution outside q0's orbit on at least half of the six, the two
+best.
+
+Each start's SEARCH step joins from its second iteration (``search_switch=0``, not the
+solver's 0.3): from a flip start, which lies near a solution but outside the region where
+sweeps alone cut the error fast, that takes fewer evaluations (median 65 -> 49 on the UR5's flip
+starts) and finds the same classes.
 
 **Stopping** (``stop="estimate"``, the default), checked before each start, with a stated basis:
 
@@ -104,6 +116,8 @@ _MAX_TWINS = 4096  # 2π placements per class found, the nearest ones (see _Join
 _VALUE_GOALS = ("scene", "self_collision", "clearance", "constraints")
 _MAP_TOL = 1e-9  # a candidate map leaves the FK unchanged to this (m and rotation-matrix units)
 _MAX_MAP_DOF = 7  # 4^n candidate maps are tested on arms of up to this many joints
+# The starts of the flip calibration, as solve_all runs them by default.
+_CALIBRATION_OPTIONS = make_options(max_restarts=0, max_iterations=500, max_time=math.inf, search_switch=0.0)
 _STOP_RULES = ("estimate", "exhaust")
 
 
@@ -340,7 +354,7 @@ class _Structure:
         j = _Joints(self.free)
         self.start_lo = np.where(j.continuous, -math.pi, j.lo)
         self.start_hi = np.where(j.continuous, math.pi, j.hi)
-        flips = _branch_flips(self.free, maps, self.start_lo, self.start_hi)
+        flips = _branch_flips(self.free, maps, self.start_lo, self.start_hi, self.bound)
         self.flip_signs = np.array([s for s, _ in flips]).reshape(-1, n)
         self.flip_shifts = np.array([a for _, a in flips]).reshape(-1, n)
 
@@ -434,33 +448,113 @@ def _flip_candidates(revolute: list) -> list[tuple[np.ndarray, np.ndarray]]:
     return out
 
 
-def _branch_flips(free: _core.Robot, maps: list, lo: np.ndarray, hi: np.ndarray,
-                  configurations: int = 6, keep: int = 2) -> list[tuple[np.ndarray, np.ndarray]]:
-    """The branch flips worth a start (module docstring), found once per robot: each candidate
-    (`_flip_candidates`) applied to the solution q0 of fk(q0) for `configurations` fixed random
-    q0, solved from there (solve_all's default options); kept when the solve reaches a solution
-    outside q0's orbit (q0 and its map images) on at least half of them, the `keep` best. None on
-    arms of more than _MAX_MAP_DOF joints."""
+def _branch_flips(free: _core.Robot, maps: list, lo: np.ndarray, hi: np.ndarray, bound: Optional[int],
+                  configurations: int = 12, keep: int = 4) -> list[tuple[np.ndarray, np.ndarray]]:
+    """The branch flips worth a start (module docstring), found once per robot from the
+    solutions of fk(q0) for `configurations` fixed random q0. With a count bound (a 6R arm):
+    the calibration tables (`_flip_tables`), and the flips chosen greedily, at most `keep`, each
+    the one whose addition lets the loop's flip closure reach the most classes (`_closure`),
+    fewest evaluations breaking ties; none that adds nothing. Without one: the candidates whose
+    start from q0 reaches another orbit (`_flips_reaching_another_orbit`). None on arms of more
+    than _MAX_MAP_DOF joints."""
     n = free.dof
     revolute = [t == JointType.Revolute for t in free.joint_types]
     if n > _MAX_MAP_DOF or not any(revolute):
         return []
     rev = np.array(revolute)
-    solver = _core.Solver(free, make_options(max_restarts=0, max_iterations=500, max_time=math.inf))
+    solver = _core.Solver(free, _CALIBRATION_OPTIONS)
     rng = np.random.default_rng(20261219)
     Q0 = lo + (hi - lo) * rng.random((configurations, n))
     candidates = _flip_candidates(revolute)
+    if bound is None:
+        return _flips_reaching_another_orbit(free, solver, maps, candidates, Q0, rev, lo, hi)
+    tables = _flip_tables(free, solver, maps, candidates, Q0, rev, lo, hi, bound)
+    chosen: list[int] = []
+    best = _closure(tables, chosen)[0]
+    while len(chosen) < keep:
+        scores = {i: _closure(tables, chosen + [i]) for i in range(len(candidates)) if i not in chosen}
+        i = max(scores, key=lambda i: (scores[i][0], -scores[i][2]))
+        if scores[i][0] <= best + 1e-12:
+            break
+        chosen.append(i)
+        best = scores[i][0]
+    return [candidates[i] for i in chosen]
+
+
+def _flip_tables(free: _core.Robot, solver: _core.Solver, maps: list, candidates: list, Q0: np.ndarray,
+                 rev: np.ndarray, lo: np.ndarray, hi: np.ndarray, bound: int) -> list:
+    """Per target fk(q0), q0 in `Q0`: (members, reached, cost). Its classes come from an
+    exhaustive search (40 starts per joint); members[c] lists the classes in class c's orbit
+    (c and its map images); reached[i][c] is the class that a solve from candidate flip i applied
+    to class c reaches (-1: none), cost[i][c] that solve's evaluations."""
+    n = free.dof
+    signs = np.array([s for s, _ in maps]).reshape(-1, n)
+    shifts = np.array([a for _, a in maps]).reshape(-1, n)
+    none = np.zeros((0, n))
+    flip_signs = np.array([s for s, _ in candidates]).reshape(-1, n)
+    flip_shifts = np.array([a for _, a in candidates]).reshape(-1, n)
+    tables = []
+    for q0 in Q0:
+        T = np.asarray(free.fk(q0))
+        found = _core.solve_all_classes(free, free, _CALIBRATION_OPTIONS, T, q0, 1e-3, 40 * n, 0, False, bound,
+                                        math.inf, 0, max(8, 2 * n), 1e-12, signs, shifts, none, none, lo, hi, 0)
+        classes, orbit = np.asarray(found["classes"]).reshape(-1, n), np.asarray(found["orbit"])
+        starts = np.clip(_wrap_where(flip_signs[:, None, :] * classes[None] + flip_shifts[:, None, :], rev), lo, hi)
+        ends = np.empty_like(starts)
+        cost = np.zeros(starts.shape[:2])
+        for i, c in np.ndindex(*cost.shape):
+            r = solver.solve(T, starts[i, c])
+            ends[i, c] = r.q if r.success else np.nan
+            cost[i, c] = r.evaluations
+        reached = np.full(cost.shape, -1)
+        if len(classes):
+            d = np.max(np.abs(_wrap_where(ends[:, :, None, :] - classes[None, None], rev)), axis=3)  # (flip, from, to)
+            reached = np.where(np.min(d, axis=2) <= 1e-3, np.argmin(d, axis=2), -1)
+        members = [np.flatnonzero(orbit == o).tolist() for o in orbit]
+        tables.append((members, reached.tolist(), cost.tolist()))
+    return tables
+
+
+def _closure(tables: list, flips: list[int]) -> tuple[float, float, float]:
+    """The flip closure of `flips` (indices of candidates) as solve_all_classes runs it: a class
+    found queues its flips in turn, its map images are found with it. Started from each class of
+    each target of `tables` (`_flip_tables`) in turn: the mean fraction of the target's classes
+    it reaches, the fraction of closures that reach them all, and the mean evaluations spent."""
+    reach, spent = [], []
+    for members, reached, cost in tables:
+        for first in range(len(members)):
+            found = set(members[first])
+            queue, evaluations = [first], 0.0
+            while queue and len(found) < len(members):
+                c = queue.pop(0)
+                for i in flips:
+                    evaluations += cost[i][c]
+                    j = reached[i][c]
+                    if j >= 0 and j not in found:
+                        found.update(members[j])
+                        queue.append(j)
+            reach.append(len(found) / len(members))
+            spent.append(evaluations)
+    if not reach:
+        return 0.0, 0.0, 0.0
+    return sum(reach) / len(reach), sum(r == 1.0 for r in reach) / len(reach), sum(spent) / len(spent)
+
+
+def _flips_reaching_another_orbit(free: _core.Robot, solver: _core.Solver, maps: list, candidates: list,
+                                  Q0: np.ndarray, rev: np.ndarray, lo: np.ndarray, hi: np.ndarray,
+                                  keep: int = 2) -> list:
+    """The candidates whose start from q0 reaches a solution outside q0's orbit on at least half
+    of the `Q0`, the `keep` best (`_branch_flips` without a count bound)."""
     scores = np.zeros(len(candidates))
     for q0 in Q0:
         T = np.asarray(free.fk(q0))
         orbit = np.array([q0] + [s * q0 + a for s, a in maps])
         for i, (s, a) in enumerate(candidates):
-            start = np.clip(_wrap_where(s * q0 + a, rev), lo, hi)
-            r = solver.solve(T, start)
+            r = solver.solve(T, np.clip(_wrap_where(s * q0 + a, rev), lo, hi))
             q = np.asarray(r.q, dtype=float)
             if r.success and not np.any(np.all(np.abs(_wrap_where(orbit - q, rev)) <= 1e-3, axis=1)):
                 scores[i] += 1
-    order = [i for i in np.argsort(-scores, kind="stable") if scores[i] >= 0.5 * configurations][:keep]
+    order = [i for i in np.argsort(-scores, kind="stable") if scores[i] >= 0.5 * len(Q0)][:keep]
     return [candidates[i] for i in order]
 
 
@@ -534,7 +628,8 @@ def solve_all(
         ``"exhaust"``: only by ``max_starts``, ``patience`` or ``max_time``.
     **options
         `SolverOptions` fields for each local solve (tolerance, pattern, ...). Here
-        ``max_restarts`` defaults to 0 and ``max_iterations`` (the budget of each start) to 500;
+        ``max_restarts`` defaults to 0, ``max_iterations`` (the budget of each start) to 500 and
+        ``search_switch`` to 0 (the SEARCH step from a start's second iteration: Notes);
         ``rng_seed`` (default 0) seeds the starts generator; ``max_time`` is the total above
         (a local solve has no time budget of its own). ``scene``, ``self_collision``,
         ``clearance`` and ``constraints`` select among the solutions found: only those clear
@@ -564,8 +659,8 @@ def solve_all(
     Deterministic for given inputs and ``rng_seed`` unless the call is cut off by
     ``max_time``, when it returns the solutions found so far, which depend on the machine's
     speed and load. The first call for a robot also finds its structure (about 4^n forward
-    kinematics for the solution maps and some 200 short solves to calibrate the flip starts,
-    tens of ms on 6 joints; cached while the robot lives), which ``max_time`` does not count.
+    kinematics for the solution maps and some 3,000 short solves to calibrate the flip starts,
+    about 0.1 s on 6 joints; cached while the robot lives), which ``max_time`` does not count.
     Near a singular configuration the solutions form a continuum (e.g. q4 + q6 fixed
     at q5 = 0 on a spherical wrist); the result then holds several points of it, each a
     true solution, no two within `separation` of each other. On a redundant arm (7 joints
@@ -587,6 +682,7 @@ def solve_all(
     goal_options = _solver_options(goals) if goals else None  # checks their types
     options.setdefault("max_restarts", 0)
     options.setdefault("max_iterations", 500)
+    options.setdefault("search_switch", 0.0)  # a start's SEARCH step from its second iteration (Notes)
     # No time budget per start: the deadline is checked between starts (module docstring).
     options["max_time"] = math.inf
     solver_options = _solver_options(options)  # also rejects unknown options up front

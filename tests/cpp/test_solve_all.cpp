@@ -30,14 +30,17 @@ bool holds(const Eigen::MatrixXd& rows, const Eigen::VectorXd& q, double tol) {
   return false;
 }
 
-std::shared_ptr<const directik::Robot> free_puma() {
-  const double h = M_PI / 2, inf = std::numeric_limits<double>::infinity();
+/// The PUMA 560 (as test::puma()) with the same limit on every joint.
+std::shared_ptr<const directik::Robot> puma_within(double limit) {
+  const double h = M_PI / 2;
   std::vector<directik::DHRow> rows = {{0, 0, 0.67183, 0, JointType::Revolute},      {0, h, 0, 0, JointType::Revolute},
                                        {0.4318, 0, 0.15005, 0, JointType::Revolute}, {0.0203, -h, 0.4318, 0, JointType::Revolute},
                                        {0, h, 0, 0, JointType::Revolute},            {0, -h, 0, 0, JointType::Revolute}};
   return std::make_shared<const directik::Robot>(
-      directik::Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -inf), Eigen::VectorXd::Constant(6, inf)));
+      directik::Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(6, -limit), Eigen::VectorXd::Constant(6, limit)));
 }
+
+std::shared_ptr<const directik::Robot> free_puma() { return puma_within(std::numeric_limits<double>::infinity()); }
 
 directik::SolveAllSettings puma_settings() {
   directik::SolveAllSettings s;
@@ -95,4 +98,34 @@ TEST_CASE("solve_all_classes finds the PUMA's 8 classes and stops at the count b
     if (i > 0) CHECK((rows.row(i) - seed.transpose()).norm() >= (rows.row(i - 1) - seed.transpose()).norm());  // sorted
   }
   CHECK(holds(rows, q0, 1e-6));
+}
+
+TEST_CASE("place_classes: every placement of a solution class, none of a class off the target") {
+  // The PUMA with two turns of every joint: each class modulo 2π has up to 2^6 placements. A
+  // placement's FK is checked through its class (whole turns change it by rounding only); the
+  // negative controls are classes that are not solutions, whose placements must all be dropped.
+  const auto robot = puma_within(2 * M_PI);
+  const Eigen::VectorXd q0 = (Eigen::VectorXd(6) << 0.4, -0.7, 0.9, 0.5, 1.1, -0.6).finished();
+  const directik::Transform T = robot->fk(q0);
+  const double tol = 1e-6;
+  Eigen::MatrixXd rows;
+  REQUIRE(directik::place_classes(*robot, q0.transpose(), T, tol, Eigen::VectorXd::Zero(6), 4096, rows));
+  CHECK(rows.rows() == 64);  // every joint in (-2π, 2π) has q and q ∓ 2π
+  for (long i = 0; i < rows.rows(); ++i) {
+    const Eigen::VectorXd q = rows.row(i).transpose();
+    CHECK(robot->within_limits(q, 0.0));
+    CHECK((robot->fk(q).p - T.p).cwiseAbs().maxCoeff() < tol);
+    CHECK(same_mod_2pi(q, q0, 1e-12));
+  }
+  Eigen::VectorXd off = q0;
+  off[1] += 1e-4;  // ~1e-4 m off the target
+  REQUIRE(directik::place_classes(*robot, off.transpose(), T, tol, Eigen::VectorXd::Zero(6), 4096, rows));
+  CHECK(rows.rows() == 0);
+  Eigen::VectorXd near = q0;
+  near[5] += 0.7 * tol;  // within the tolerance but not within half of it: each placement checked
+  REQUIRE(directik::place_classes(*robot, near.transpose(), T, tol, Eigen::VectorXd::Zero(6), 4096, rows));
+  CHECK(rows.rows() == 64);
+  const Eigen::VectorXd bad = Eigen::VectorXd::Constant(6, std::numeric_limits<double>::quiet_NaN());
+  REQUIRE(directik::place_classes(*robot, bad.transpose(), T, tol, Eigen::VectorXd::Zero(6), 4096, rows));
+  CHECK(rows.rows() == 0);
 }

@@ -34,17 +34,19 @@ double into_box(double v, double lo, double hi, bool revolute) {
   return std::min(std::max(v, lo), hi);
 }
 
-/// Every component of the pose error below tol: position (m) and the rotation vector of
+/// The largest component of the pose error: position (m) and the rotation vector of
 /// R_target^T R (rad), as directik.protocol.pose_error computes it.
-bool pose_within(const Transform& target, const Transform& T, double tol) {
-  if ((T.p - target.p).cwiseAbs().maxCoeff() >= tol) return false;
+double largest_pose_error(const Transform& target, const Transform& T) {
   const Matrix3 R = target.R.transpose() * T.R;
   const Vector3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));
   const double s = 0.5 * w.norm();
   const double c = 0.5 * (R.trace() - 1.0);
   const double scale = s > 1e-12 ? 0.5 * std::atan2(s, c) / s : 0.5;
-  return (w * scale).cwiseAbs().maxCoeff() < tol;
+  return std::max((T.p - target.p).cwiseAbs().maxCoeff(), (w * scale).cwiseAbs().maxCoeff());
 }
+
+/// Every component of the pose error below tol (NaN is not).
+bool pose_within(const Transform& target, const Transform& T, double tol) { return largest_pose_error(target, T) < tol; }
 
 /// Deterministic uniform doubles in [0, 1) and bounded integers from mt19937_64 (whose output
 /// the standard fixes), not from the library's distributions (whose algorithms it does not).
@@ -277,8 +279,9 @@ void check_settings(const Robot& robot, const Robot& free, const SolveAllSetting
 namespace {
 
 /// The turns of each joint for class q: first[j] (the lowest k) and count[j]; false when a
-/// limited joint has no turn within its limits.
+/// limited joint has no turn within its limits, or q is not finite.
 bool turns(const Robot& robot, const Eigen::VectorXd& q, Eigen::VectorXd& first, Eigen::VectorXi& count) {
+  if (!q.allFinite()) return false;
   for (int j = 0; j < robot.dof(); ++j) {
     first[j] = 0.0;
     count[j] = 1;
@@ -305,40 +308,51 @@ bool placeable(const Robot& robot) {
 
 namespace {
 
-/// Appends every placement of class q (turns first, count) that is within the limits and the tolerance.
+/// Appends every placement of class q (turns first, count) that is within the limits and the
+/// tolerance to rows [k, ...) of `out` (sized for them), advancing k. A placement differs from q by
+/// whole turns, so its FK equals q's to rounding (a few ulps of 2πk): when q itself is within half
+/// the tolerance, that check stands for its placements; otherwise, and for a placement that the
+/// limits clamped (by rounding), each is checked.
 void append_placements(const Robot& robot, const Eigen::VectorXd& q, const Eigen::VectorXd& first,
                        const Eigen::VectorXi& count, const Transform& target, double tolerance,
-                       std::vector<Eigen::VectorXd>& out) {
+                       Eigen::MatrixXd& out, long& k) {
   const int n = robot.dof();
+  const bool class_checks = q.allFinite() && largest_pose_error(target, robot.fk(q)) < 0.5 * tolerance;
   Eigen::VectorXi at = Eigen::VectorXi::Zero(n);
   for (long m = count.prod(); m > 0; --m) {
-    Eigen::VectorXd row(n);
-    for (int j = 0; j < n; ++j)
-      row[j] = std::min(std::max(q[j] + kTwoPi * (first[j] + at[j]), robot.lower()[j]), robot.upper()[j]);
-    if (row.allFinite() && robot.within_limits(row, 0.0) && pose_within(target, robot.fk(row), tolerance)) out.push_back(row);
+    bool clamped = false;
+    for (int j = 0; j < n; ++j) {
+      const double v = q[j] + kTwoPi * (first[j] + at[j]);
+      out(k, j) = std::min(std::max(v, robot.lower()[j]), robot.upper()[j]);
+      clamped = clamped || out(k, j) != v;
+    }
+    const auto row = out.row(k).transpose();
+    const bool checked = class_checks && !clamped;
+    if (row.allFinite() && robot.within_limits(row, 0.0) && (checked || pose_within(target, robot.fk(row), tolerance))) ++k;
     for (int j = n - 1; j >= 0 && ++at[j] == count[j]; --j) at[j] = 0;  // the last joint varies fastest
   }
 }
 
-/// `out` as rows sorted by the distance to seed (continuous joints wrapped), ties in order.
-void sorted_rows(const Robot& robot, const std::vector<Eigen::VectorXd>& out, const Eigen::Ref<const Eigen::VectorXd>& seed,
+/// Rows [0, k) of `out` sorted by the distance to seed (continuous joints wrapped), ties in order.
+void sorted_rows(const Robot& robot, const Eigen::MatrixXd& out, long k, const Eigen::Ref<const Eigen::VectorXd>& seed,
                  Eigen::MatrixXd& rows) {
   const int n = robot.dof();
-  std::vector<double> dist(out.size());
-  for (std::size_t i = 0; i < out.size(); ++i) {
+  std::vector<double> dist(static_cast<std::size_t>(k));
+  for (long i = 0; i < k; ++i) {
     double sum = 0.0;
     for (int j = 0; j < n; ++j) {
-      const double d = out[i][j] - seed[j];
+      const double d = out(i, j) - seed[j];
       const double w = robot.is_continuous(j) ? wrap(d) : d;
       sum += w * w;
     }
-    dist[i] = std::sqrt(sum);
+    dist[static_cast<std::size_t>(i)] = std::sqrt(sum);
   }
-  std::vector<std::size_t> order(out.size());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return dist[a] < dist[b]; });
-  rows.resize(static_cast<long>(out.size()), n);
-  for (std::size_t i = 0; i < order.size(); ++i) rows.row(static_cast<long>(i)) = out[order[i]].transpose();
+  std::vector<long> order(static_cast<std::size_t>(k));
+  std::iota(order.begin(), order.end(), 0L);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](long a, long b) { return dist[static_cast<std::size_t>(a)] < dist[static_cast<std::size_t>(b)]; });
+  rows.resize(k, n);
+  for (long i = 0; i < k; ++i) rows.row(i) = out.row(order[static_cast<std::size_t>(i)]);
 }
 
 }  // namespace
@@ -351,14 +365,21 @@ bool place_classes(const Robot& robot, const Eigen::Ref<const Eigen::MatrixXd>& 
   if (!placeable(robot)) return false;
   Eigen::VectorXd first(n), q(n);
   Eigen::VectorXi count(n);
-  std::vector<Eigen::VectorXd> out;
+  double total = 0.0;  // placements of every class, sized before any is made
   for (long c = 0; c < classes.rows(); ++c) {
     q = classes.row(c).transpose();
     if (!turns(robot, q, first, count)) continue;
-    if (count.cast<double>().prod() > static_cast<double>(max_twins)) return false;
-    append_placements(robot, q, first, count, target, tolerance, out);
+    const double placements = count.cast<double>().prod();
+    if (placements > static_cast<double>(max_twins)) return false;
+    total += placements;
   }
-  sorted_rows(robot, out, seed, rows);
+  Eigen::MatrixXd out(static_cast<long>(total), n);
+  long k = 0;
+  for (long c = 0; c < classes.rows(); ++c) {
+    q = classes.row(c).transpose();
+    if (turns(robot, q, first, count)) append_placements(robot, q, first, count, target, tolerance, out, k);
+  }
+  sorted_rows(robot, out, k, seed, rows);
   return true;
 }
 
@@ -378,6 +399,10 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   Solver solver(free, options);
   SolverOptions polish_options = options;
   polish_options.tolerance = settings.polish_tolerance;
+  // From a solution to the search tolerance the sweeps alone converge linearly: the SEARCH step from
+  // the second iteration on halves the polish's evaluations and fails to reach the polish tolerance
+  // less often (median 36 -> 29 evaluations, 20% -> 6% short on the UR5's flip results).
+  polish_options.search_switch = 0.0;
   Solver polisher(free, polish_options);
   SolveResult polished;
   polished.q.resize(robot->dof());
