@@ -197,7 +197,7 @@ def main(argv=None) -> int:
     print("|---|---|---|---|---|---|---|---|---|")
     for name in args.robots.split(","):
         run_scene(name, args.count, args.budget, rng, args.repeats)
-    if not args.no_self:
+    if not args.no_self and args.self_count > 0:
         run_self(args.self_count, args.budget, rng)
     return 0
 

@@ -36,18 +36,17 @@ candidates on arms of up to 7 joints, each tested on three random configurations
 and applied to every new class, whose images join the set (verified) without a search. Flips
 that are *not* exact (q_j -> -q_j, q_j + π, q_j + π on two joints, the wrist-like
 (q_j + π, -q_{j+1}, q_{j+2} + π), the mirror-like (q_j + π, π - q_{j+1})) are calibrated once per
-robot too, from the solutions of fk(q0) for six fixed random q0. With a count bound (a 6R
-arm) every class of each such target is found first (an exhaustive search, 240 starts), each
-candidate applied to every class and solved from there, and the flips chosen greedily (at most
-four): each the one whose addition lets the loop's *flip closure* (a class found queues its
+robot too, from the solutions of fk(q0) for 12 fixed random q0. With a count bound (a 6R arm)
+every class of each such target is found first (an exhaustive search, 40 starts per joint),
+each candidate applied to every class and solved from there, and the flips chosen greedily (at
+most four): each the one whose addition lets the loop's *flip closure* (a class found queues its
 flips; its map images are found with it) reach the most classes, from each class in turn, the
-fewest evaluations breaking ties; none that adds nothing. On the UR5 (no exact map) the
-previous choice, the flips that reach another class most often on their own, let the closure
-find all 8 classes of 2% of the calibration's targets; this one, (q3 + π, π - q4), (q2 + π,
-q6 + π), (q2 + π, q5 + π) and -q3, lets it find them on most (docs/benchmarks.md). Without a
-count bound (a redundant arm, whose solutions form a self-motion) the flips kept are those
-whose start from q0 reaches a solution outside q0's orbit on at least half of the six, the two
-best.
+fewest evaluations breaking ties; none that adds nothing. On the UR5 (no exact map) the chosen
+(q3 + π, π - q4), (q2 + π, q6 + π), (q5 + π, q6 + π), (q2 + π, q3 + π) let the closure alone
+find every class on 92.6% of held-out targets; the flips that reach another class most often on
+their own (the previous rule) did on 5.6% (`benchmarks/flip_closure.py`). Without a count bound
+(a redundant arm, whose solutions form a self-motion) the flips kept are those whose start from
+q0 reaches a solution outside q0's orbit on at least half of the first six q0, the two best.
 
 Each start's SEARCH step joins from its second iteration (``search_switch=0``, not the
 solver's 0.3): from a flip start, which lies near a solution but outside the region where
@@ -467,7 +466,7 @@ def _branch_flips(free: _core.Robot, maps: list, lo: np.ndarray, hi: np.ndarray,
     Q0 = lo + (hi - lo) * rng.random((configurations, n))
     candidates = _flip_candidates(revolute)
     if bound is None:
-        return _flips_reaching_another_orbit(free, solver, maps, candidates, Q0, rev, lo, hi)
+        return _flips_reaching_another_orbit(free, solver, maps, candidates, Q0[:6], rev, lo, hi)
     tables = _flip_tables(free, solver, maps, candidates, Q0, rev, lo, hi, bound)
     chosen: list[int] = []
     best = _closure(tables, chosen)[0]

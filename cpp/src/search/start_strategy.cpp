@@ -32,9 +32,8 @@ Status combined_status(Status best_status, Status last_status) {
 
 Status StartStrategy::feasible_end(SearchRun& run, ValueGoals& goals, double& violation) {
   violation = goals.violation(run.q);
-  // The end point's exact branch images first (no search), then moves along the task's set.
+  // The end point's exact branch images (constraints only; no search); else the next start runs.
   if (violation > 0.0 && goals.feasible_image(run)) violation = 0.0;
-  if (violation > 0.0) violation = goals.restore(run, violation);
   return violation > 0.0 ? goals.infeasible_status() : Status::Converged;
 }
 

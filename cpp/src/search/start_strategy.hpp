@@ -46,7 +46,7 @@ class StartStrategy {
   StartsOutcome run(SearchRun& run, ValueGoals& goals, std::mt19937_64& rng, Eigen::VectorXd& best_q,
                     Eigen::VectorXd& best_step);
   /// For a start that met the task at run.q: Converged when it also meets the goals, after
-  /// ValueGoals::restore if it did not at first; else the kind of violation. `violation` receives
+  /// ValueGoals::feasible_image if it did not at first; else the kind of violation. `violation` receives
   /// what is left (0 when feasible).
   static Status feasible_end(SearchRun& run, ValueGoals& goals, double& violation);
 

@@ -6,36 +6,13 @@
 #include <limits>
 
 #include "search/exploration.hpp"
-#include "search/local_search.hpp"
 #include "robot/collision_access.hpp"
 
 namespace directik::detail {
 
 namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
-/// restore(): the move length at which it gives up (rad or m), and the projections it may spend
-/// per joint. Feasibility needs no precision, and a restart costs about as much as a few
-/// projections: on the scene protocol (benchmarks/collision_protocol.py, 150 targets on the iiwa
-/// and the Panda) 12 per joint gave 3.5x the free solve's median, 2 per joint 1.9-2.0x, 1 per joint
-/// 1.8x (all 100% solved), none at all 1.4-1.9x with 98.3% solved on the Panda.
-constexpr double kSmallestMove = 1e-2;
-constexpr int kProjectionsPerJoint = 1;
 }  // namespace
-
-
-int task_dimension(const Task& task) {
-  switch (task.kind()) {
-    case Task::Kind::Position:
-      return 3;
-    case Task::Kind::Pointing:
-      return 5;
-    case Task::Kind::Pose:
-      break;
-  }
-  int constrained = 0;
-  for (int k = 0; k < 6; ++k) constrained += task.bounds()[k] == 0.0 ? 1 : 0;
-  return constrained;
-}
 
 ValueGoals::ValueGoals(const Robot& robot, const SolverOptions& options)
     : robot_(robot),
@@ -45,7 +22,6 @@ ValueGoals::ValueGoals(const Robot& robot, const SolverOptions& options)
       has_constraints_(!options.constraints.empty()),
       clearance_(options.clearance),
       constraints_(options.constraints),
-      best_q_(robot.dof()),
       placed_q_(robot.dof()),
       flips_(robot, has_constraints_ || options.objective == Objective::Function),
       image_(robot.dof()) {
@@ -60,7 +36,6 @@ ValueGoals::ValueGoals(const ValueGoals& other)
       has_constraints_(other.has_constraints_),
       clearance_(other.clearance_),
       constraints_(other.constraints_),
-      best_q_(other.best_q_.size()),
       placed_q_(other.placed_q_.size()),  // placed_ false: the new workspace holds no frames
       flips_(other.flips_),
       image_(other.image_.size()) {
@@ -127,41 +102,6 @@ bool ValueGoals::feasible_image(SearchRun& run) {
   }
   last_collides_ = collides;  // what the start's own end point violated
   return false;
-}
-
-double ValueGoals::restore(SearchRun& run, double violation) {
-  const int n = run.robot.dof();
-  if (n <= task_dimension(run.task)) return violation;  // isolated solutions: nothing to move along
-  best_q_ = run.q;
-  double best = violation;
-  int projections = 0;
-  for (double h = 0.25; h >= kSmallestMove && best > 0.0 && projections < kProjectionsPerJoint * n;) {
-    bool improved = false;
-    for (int t = 0; t < 2 * n && !improved; ++t, ++projections) {
-      run.begin_start();  // uncapped while the budget is checked
-      if (run.budget_spent()) {
-        run.q = best_q_;
-        return best;
-      }
-      run.q = best_q_;
-      const int i = t / 2;
-      run.q[i] = trial_coordinate(run.robot, run.ws, i, best_q_[i] + (t % 2 == 0 ? h : -h));
-      run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
-      run.begin_start(20);  // a short projection back onto the task
-      if (local_search(run) != Status::Converged) continue;
-      const double v = this->violation(run.q);
-      if (v < best) {
-        best = v;
-        best_q_ = run.q;
-        improved = true;  // the same joint and sign are tried again first (t restarts at 0)
-      }
-    }
-    h = improved ? std::min(2.0 * h, 0.5) : 0.5 * h;
-  }
-  run.q = best_q_;
-  run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
-  if (best > 0.0) this->violation(run.q);  // infeasible_status() of the configuration kept
-  return best;
 }
 
 }  // namespace directik::detail

@@ -4,9 +4,9 @@
 /// by their values"): the collision clearance (Robot::distance against SolverOptions::scene and,
 /// with self_collision, among the robot's own links) and the user's constraints g(q) >= 0. They
 /// act on configurations that already meet the task (the pose part has closed forms; these have
-/// none): a feasible one ends the start, an infeasible one is moved along the task-satisfying set
-/// by restore() and, failing that, ends the start as an impasse so that the next start runs. Not
-/// part of the API.
+/// none): a feasible one ends the start; an infeasible one is replaced by a feasible exact branch
+/// image (constraints only) or ends the start as an impasse, so that the next start runs. Not part
+/// of the API.
 
 #include <Eigen/Core>
 #include <memory>
@@ -49,14 +49,6 @@ class ValueGoals {
   /// The smallest g_k(q); +inf without constraints.
   double constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
-  /// Moves the task-satisfying run.q (violation `violation` > 0) along the task-satisfying set to
-  /// a feasible configuration if it can: value-only coordinate moves of length h (from 0.25,
-  /// doubled up to 0.5 after a move that lowers the violation, halved after a round without one,
-  /// down to 1e-2; at most n moves: a restart costs about as much as a few), each projected back onto the task by a short local search
-  /// and kept when it meets the task and lowers the violation. Returns the violation left at run.q
-  /// (0: feasible). Runs only when the task leaves the robot freedom (more joints than constrained
-  /// task components); otherwise returns `violation` at once.
-  double restore(SearchRun& run, double violation);
   /// With constraints: replaces the task-satisfying, infeasible run.q (and run.e) by its first
   /// image under the robot's exact branch flips (BranchFlips) that is within the limits, meets the
   /// task (checked by FK) and is feasible; false when none is (run.q unchanged), and at once
@@ -76,7 +68,6 @@ class ValueGoals {
   std::vector<ValueFunction> constraints_;  ///< a copy of the options' (a Solver may move)
   std::unique_ptr<CollisionWorkspace> collision_ws_;
   bool last_collides_ = false;
-  Eigen::VectorXd best_q_;  ///< restore(): the best configuration so far
   /// The configuration of the last distance query (its frames are still in collision_ws_), and
   /// whether there was one: clearance_at() there reuses them.
   Eigen::VectorXd placed_q_;
@@ -84,10 +75,5 @@ class ValueGoals {
   BranchFlips flips_;      ///< the exact branch flips (flips())
   Eigen::VectorXd image_;  ///< feasible_image(): the image being tried
 };
-
-/// Constrained task components (6 for a pose, fewer with free or slack components; 3 for a
-/// position, 5 for a pointing task): a robot with no more joints than this has isolated
-/// solutions, along which no move stays on the task.
-int task_dimension(const Task& task);
 
 }  // namespace directik::detail
