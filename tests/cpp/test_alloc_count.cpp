@@ -156,6 +156,14 @@ TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked 
   Eigen::VectorXd q_image(7);  // joints 1 and 3 far enough from 0 that the shoulder image is within +-2.5
   q_image << 0.7, 0.4, -0.9, -1.6, 0.3, 1.2, 0.2;
   solve_without_allocation(m, test::constraint_image_scenarios(*m, q_image), seed, result);
+  // A 6-joint arm: its solutions are isolated, so the blocked target's restarts are drawn away from
+  // the infeasible end points (StartStrategy::after_infeasible).
+  auto six = std::make_shared<const Robot>(test::collision_arm(*test::puma()));
+  const Eigen::VectorXd q6 = (Eigen::VectorXd(6) << 0.4, -0.7, 0.9, 0.5, 1.1, -0.6).finished();
+  SolveResult result6;
+  result6.q.resize(6);
+  result6.step.resize(6);
+  solve_without_allocation(six, test::collision_scenarios(six->fk(q6)), six->mid_configuration(), result6);
 }
 
 TEST_CASE("Robot::distance and in_collision make no heap allocation once the workspace exists") {

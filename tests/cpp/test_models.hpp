@@ -78,7 +78,8 @@ inline std::vector<SearchScenario> search_scenarios(const Robot& robot, const Tr
                      [](const SolveResult& r) { return std::isfinite(r.objective_value); }});
     }
   }
-  // Value-only goals: a constraint that the first solution may break (restoration, restarts), an
+  // Value-only goals: a constraint that the first solution may break (restarts: away from the
+  // infeasible end points on a 6-joint arm), an
   // unsatisfiable one (every start ends infeasible), and a user's objective from further starts.
   SolverOptions constrained;
   constrained.constraints = {[](const Eigen::Ref<const Eigen::VectorXd>& q) { return q[0] - 0.25; }};
@@ -124,7 +125,8 @@ inline Scene collision_scene() {
 /// Collision-aware solves of a collision_arm for `target`: a scene 10 m away (never active: the
 /// capped check per start, then SolveResult::clearance from that query's frames), the same with
 /// the Distance objective (the clearance computed anew at the refined point), and a sphere on the
-/// target's flange position (every solution collides: restoration, restarts, InCollision).
+/// target's flange position (every solution collides: restarts, away from the infeasible end points
+/// on a 6-joint arm, then InCollision).
 inline std::vector<SearchScenario> collision_scenarios(const Transform& target) {
   std::vector<SearchScenario> out;
   SolverOptions far;

@@ -143,6 +143,10 @@ TEST_CASE("the collision-aware solve (a far scene, with an objective, a blocked 
   Eigen::VectorXd q_image(7);  // joints 1 and 3 far enough from 0 that the shoulder image is within the limits
   q_image << 0.7, 0.4, -0.9, -1.6, 0.3, 1.2, -0.6;
   check_scenarios(m, test::constraint_image_scenarios(*m, q_image));
+  // A 6-joint arm: the blocked target's restarts are drawn away from the infeasible end points.
+  auto six = std::make_shared<const Robot>(test::collision_arm(*test::puma()));
+  const Eigen::VectorXd q6 = (Eigen::VectorXd(6) << 0.4, -0.7, 0.9, 0.5, 1.1, -0.6).finished();
+  check_scenarios(six, test::collision_scenarios(six->fk(q6)));
 }
 
 TEST_CASE("Robot::distance and in_collision (self and scene, any cap) allocate nothing") {

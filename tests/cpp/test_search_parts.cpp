@@ -186,3 +186,51 @@ TEST_CASE("objective costs equal their definitions") {
   }
   CHECK(centering.cost(*robot, q, seed) == doctest::Approx(mean).epsilon(1e-12));
 }
+
+TEST_CASE("start strategy: after an infeasible end point, the farthest of four uniform candidates") {
+  // The rule recomputed here: each candidate drawn as uniform_start draws it from a copy of the
+  // generator, its distance to the remembered end point in units of each joint's sampling
+  // interval (at most one turn), revolute joints wrapped; the farthest taken. The control: the
+  // farthest is often not the first candidate, and the starts lie farther from the end point on
+  // average than plain uniform starts from the same generator.
+  auto robot = puma();
+  const int n = robot->dof();
+  detail::SearchWorkspace ws(*robot);
+  SolverOptions o;
+  const Eigen::VectorXd end = (Eigen::VectorXd(n) << 0.4, -0.7, 0.9, 0.5, 1.1, -0.6).finished();
+  auto distance = [&](const Eigen::VectorXd& a) {
+    double d2 = 0.0;
+    for (int i = 0; i < n; ++i) {
+      const auto [lo, hi] = robot->sample_interval(i);
+      const double d = std::remainder(a[i] - end[i], 2 * M_PI) / std::min(hi - lo, 2 * M_PI);
+      d2 += d * d;
+    }
+    return std::sqrt(d2);
+  };
+  std::mt19937_64 rng(7);
+  int not_first = 0;
+  double diverse = 0.0, uniform = 0.0;
+  constexpr int kTrials = 200;
+  for (int t = 0; t < kTrials; ++t) {
+    detail::StartStrategy s(o, n);
+    s.after_infeasible(end);
+    std::mt19937_64 copy = rng;
+    Eigen::VectorXd q = end;
+    s.next_start(*robot, ws, 1, 0.0, q, rng);
+    Eigen::VectorXd best(n), c(n);
+    double farthest = -1.0;
+    for (int k = 0; k < detail::StartStrategy::kCandidates; ++k) {
+      detail::uniform_start(*robot, c, copy);
+      if (k == 0) uniform += distance(c);
+      if (distance(c) > farthest) {
+        farthest = distance(c);
+        best = c;
+        not_first += k > 0 ? 1 : 0;
+      }
+    }
+    CHECK(q == best);
+    diverse += distance(q);
+  }
+  CHECK(not_first > kTrials / 2);
+  CHECK(diverse > 1.1 * uniform);  // 1.2x with this seed
+}

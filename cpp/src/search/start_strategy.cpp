@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "search/exploration.hpp"
 #include "search/local_search.hpp"
@@ -15,6 +16,23 @@ namespace {
 /// configuration that meets the task but not the value-only goals.
 bool ended_at_impasse(Status s) {
   return s == Status::LocalMinimum || s == Status::Stalled || reached_infeasible(s);
+}
+
+/// Constrained task components (6 for a pose, fewer with free or slack components; 3 for a
+/// position, 5 for a pointing task): a robot with no more joints than this has isolated
+/// solutions, each in a basin of its own.
+int task_dimension(const Task& task) {
+  switch (task.kind()) {
+    case Task::Kind::Position:
+      return 3;
+    case Task::Kind::Pointing:
+      return 5;
+    case Task::Kind::Pose:
+      break;
+  }
+  int constrained = 0;
+  for (int k = 0; k < 6; ++k) constrained += task.bounds()[k] == 0.0 ? 1 : 0;
+  return constrained;
 }
 
 /// Which end point is better: a feasible converged one (rank 0), then a converged one that
@@ -38,13 +56,20 @@ Status StartStrategy::feasible_end(SearchRun& run, ValueGoals& goals, double& vi
 }
 
 StartStrategy::StartStrategy(const SolverOptions& options, int n)
-    : strategy_(options.strategy), step_(options.annealing_step), cooling_(options.annealing_cooling), current_q_(n) {}
+    : strategy_(options.strategy),
+      step_(options.annealing_step),
+      cooling_(options.annealing_cooling),
+      current_q_(n),
+      infeasible_(n, kRemembered),
+      candidate_(n) {}
 
 StartsOutcome StartStrategy::run(SearchRun& run, ValueGoals& goals, std::mt19937_64& rng, Eigen::VectorXd& best_q,
                                  Eigen::VectorXd& best_step) {
   StartsOutcome out;
   bool have_best = false;
   Status status = Status::LocalMinimum;
+  infeasible_count_ = 0;
+  isolated_ = run.robot.dof() <= task_dimension(run.task);
   for (;;) {
     run.e = evaluate(run.robot, run.error_target, run.q, run.ws);
     run.ws.step.setZero();
@@ -70,6 +95,8 @@ StartsOutcome StartStrategy::run(SearchRun& run, ValueGoals& goals, std::mt19937
       break;
     }
     ++out.restarts;
+    after_infeasible_ = false;
+    if (isolated_ && reached_infeasible(status)) after_infeasible(run.q);
     next_start(run.robot, run.ws, out.restarts, run.e.error, run.q, rng);
   }
   out.status = combined_status(out.best_status, status);
@@ -82,7 +109,43 @@ void StartStrategy::next_start(const Robot& robot, const SearchWorkspace& ws, in
     anneal(robot, ws, restart, error, q, rng);
     return;
   }
+  if (after_infeasible_) {
+    diverse_start(robot, q, rng);
+    return;
+  }
   uniform_start(robot, q, rng);
+}
+
+void StartStrategy::after_infeasible(const Eigen::VectorXd& q) {
+  infeasible_.col(infeasible_count_ % kRemembered) = q;
+  ++infeasible_count_;
+  after_infeasible_ = true;
+}
+
+void StartStrategy::diverse_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng) {
+  constexpr double kPi = 3.14159265358979323846;
+  const int remembered = std::min(infeasible_count_, kRemembered);
+  double farthest = -1.0;
+  for (int c = 0; c < kCandidates; ++c) {
+    uniform_start(robot, candidate_, rng);
+    double nearest = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < remembered; ++k) {
+      double d2 = 0.0;
+      for (int i = 0; i < robot.dof(); ++i) {
+        const auto [lo, hi] = robot.sample_interval(i);
+        double d = candidate_[i] - infeasible_(i, k);
+        if (robot.links()[static_cast<std::size_t>(i)].type == JointType::Revolute) d = std::remainder(d, 2.0 * kPi);
+        const double range = hi - lo;
+        d = std::isfinite(range) && range > 0.0 ? d / std::min(range, 2.0 * kPi) : 0.0;
+        d2 += d * d;
+      }
+      nearest = std::min(nearest, d2);
+    }
+    if (nearest > farthest) {
+      farthest = nearest;
+      q = candidate_;
+    }
+  }
 }
 
 void uniform_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng) {

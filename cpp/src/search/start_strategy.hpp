@@ -55,16 +55,35 @@ class StartStrategy {
   /// the end points (Annealing).
   void next_start(const Robot& robot, const SearchWorkspace& ws, int restart, double error, Eigen::VectorXd& q,
                   std::mt19937_64& rng);
+  /// The start that just ended at q met the task only infeasibly, on a task whose solutions are
+  /// isolated: q is remembered (the last kRemembered of the solve), and the next Restarts start
+  /// is drawn away from the remembered points (diverse_start). run() calls it.
+  void after_infeasible(const Eigen::VectorXd& q);
+
+  static constexpr int kCandidates = 4;
+  static constexpr int kRemembered = 8;
 
  private:
   void anneal(const Robot& robot, const SearchWorkspace& ws, int restart, double error, Eigen::VectorXd& q,
               std::mt19937_64& rng);
+  /// After a start that met the task only infeasibly, on a task whose solutions are isolated
+  /// (no more joints than constrained task components): of kCandidates uniform points, the one
+  /// farthest (joint space, each joint in units of its sampling interval or of one turn, revolute
+  /// joints wrapped) from the infeasible end points of this solve, so that the next start tends
+  /// to lie in another branch's basin. On a redundant task the feasible solutions lie on the same
+  /// self-motion as the infeasible one, often near it, and the next start stays uniform.
+  void diverse_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng);
 
   Strategy strategy_;
   double step_, cooling_;
   // Annealing: the current end point, its error, and the temperature.
   Eigen::VectorXd current_q_;
   double current_error_ = 0.0, temperature_ = 0.0, temperature0_ = 1.0;
+  // Restarts after infeasible end points: those end points (the last kRemembered), a candidate.
+  Eigen::MatrixXd infeasible_;
+  int infeasible_count_ = 0;
+  bool isolated_ = false, after_infeasible_ = false;
+  Eigen::VectorXd candidate_;
 };
 
 }  // namespace directik::detail
