@@ -195,7 +195,7 @@ void bind_collision(py::module_& m) {
                  }));
   def_common(half_space);
 
-  m.def("shape_distance", &signed_distance, py::arg("a"), py::arg("b"),
+  m.def("shape_distance", static_cast<double (*)(const Shape&, const Shape&) noexcept>(&signed_distance), py::arg("a"), py::arg("b"),
         "Signed distance between two shapes (m): the gap when apart, minus the penetration depth (the\n"
         "shortest translation that separates them) when they overlap, 0 when touching.\n\n"
         "Closed forms for sphere / capsule pairs, half-space against any shape, sphere-box and\n"

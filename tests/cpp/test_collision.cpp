@@ -125,6 +125,30 @@ TEST_CASE("the bounding sphere encloses the shape and bounds the distance from b
   CHECK(Scene().distance(c) == std::numeric_limits<double>::infinity());
 }
 
+TEST_CASE("a ball's signed distance equals that of the Sphere it describes, for every shape kind") {
+  // signed_distance(BoundingSphere, Shape) skips building a Sphere; the reference is the
+  // Sphere-shape pair, apart, touching and overlapping (centre outside and inside the shape).
+  const Transform T = at(0.3, -0.2, 0.5) * Transform::rot_z(0.7) * Transform::rot_x(-0.4);
+  const std::vector<Shape> shapes = {Sphere(Vector3(0.1, 0.2, 0.9), 0.3),
+                                     Capsule(Vector3(-0.5, 0, 0.2), Vector3(0.4, 0.3, 0.6), 0.15),
+                                     Cylinder(T, 0.25, 0.4),
+                                     Box(at(0.2, 0.6, 0.1) * Transform::rot_x(0.5), Vector3(0.3, 0.2, 0.4)),
+                                     HalfSpace(Vector3(0.2, 0.1, 1.0), -0.3)};
+  const std::vector<Vector3> centres = {Vector3(2.0, -1.0, 1.5), Vector3(0.2, 0.3, 0.4), Vector3(0.25, 0.55, 0.15),
+                                        Vector3(-0.1, 0.1, 0.3)};
+  int overlapping = 0;
+  for (const Shape& shape : shapes) {
+    for (const Vector3& c : centres) {
+      for (double r : {0.0, 0.05, 0.4}) {
+        const double ref = signed_distance(Shape(Sphere(c, r)), shape);
+        CHECK(signed_distance(BoundingSphere{c, r}, shape) == doctest::Approx(ref).epsilon(1e-12).scale(1.0));
+        overlapping += ref < 0.0 ? 1 : 0;
+      }
+    }
+  }
+  CHECK(overlapping > 5);  // the overlapping cases are exercised too
+}
+
 TEST_CASE("bad shapes are refused, naming the field and the value") {
   CHECK(message_of([] { Sphere(Vector3(0, 0, 0), -0.1); }) == "Sphere radius: expected a finite value >= 0, got -0.1");
   CHECK(message_of([] { Sphere(Vector3(0, NAN, 0), 0.1); }).find("Sphere center") == 0);

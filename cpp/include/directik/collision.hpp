@@ -170,6 +170,12 @@ BoundingSphere bounding_sphere(const Shape& shape) noexcept;
 /// (-infinity when either is unbounded).
 double distance_lower_bound(const BoundingSphere& a, const BoundingSphere& b) noexcept;
 
+/// The signed distance of the ball `ball` (a finite centre and radius >= 0, not checked) to
+/// `shape`: signed_distance(Sphere(ball.center, ball.radius), shape) without building the
+/// Sphere (the distance of a ball is its centre's signed distance minus its radius), hence a lower
+/// bound on the distance of anything inside the ball. Allocation-free, never throws.
+double signed_distance(const BoundingSphere& ball, const Shape& shape) noexcept;
+
 /// A bounded shape that contains every point (hence their convex hull: a mesh given by its
 /// vertices): the smallest by volume of three candidates, a sphere about the centre of the
 /// points' box, the box along the points' principal axes, and the capsule along the major axis.
@@ -213,7 +219,8 @@ struct CollisionWorkspace {
   std::vector<BoundingSphere> body_bounds;    ///< one sphere per body enclosing its shapes, world frame
   std::vector<unsigned char> fresh;           ///< shapes[k] holds the current pose of shape k
   /// Candidates (lower bound, index) sorted before exact distances, nearest first, so that the
-  /// running minimum prunes the rest early: one entry per self pair, then per shape pair.
+  /// running minimum prunes the rest early: one entry per self pair or per body (pair_order),
+  /// and per shape pair or shape (shape_order).
   std::vector<std::pair<double, int>> pair_order, shape_order;
 };
 

@@ -608,6 +608,27 @@ BoundingSphere bounding_sphere(const Shape& shape) noexcept {
       shape);
 }
 
+double signed_distance(const BoundingSphere& ball, const Shape& shape) noexcept {
+  const Vector3& c = ball.center;
+  const double r = ball.radius;
+  return std::visit(
+      [&](const auto& s) -> double {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, Sphere>) {
+          return (c - s.center()).norm() - r - s.radius();
+        } else if constexpr (std::is_same_v<S, Capsule>) {
+          return std::sqrt(point_segment_sq(c, s.a(), s.b())) - r - s.radius();
+        } else if constexpr (std::is_same_v<S, Cylinder>) {
+          return point_cylinder(s.pose().R.transpose() * (c - s.pose().p), s.radius(), s.half_length()) - r;
+        } else if constexpr (std::is_same_v<S, Box>) {
+          return point_box(s.pose().R.transpose() * (c - s.pose().p), s.half_extents()) - r;
+        } else {
+          return s.normal().dot(c) - r - s.offset();
+        }
+      },
+      shape);
+}
+
 double distance_lower_bound(const BoundingSphere& a, const BoundingSphere& b) noexcept {
   if (a.radius == kInf || b.radius == kInf) return -kInf;
   return (a.center - b.center).norm() - a.radius - b.radius;

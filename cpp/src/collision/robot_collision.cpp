@@ -176,9 +176,7 @@ void sort_candidates(std::vector<std::pair<double, int>>& c, std::size_t n) {
 /// the sphere itself (closed form for every obstacle kind; signed distance is monotone under
 /// inclusion, for the gap and the depth alike). Tighter than a sphere-sphere bound for a large box
 /// or a half-space, whose bounding sphere is loose or unbounded.
-double sphere_bound(const BoundingSphere& s, const Shape& o) {
-  return signed_distance(Shape(Sphere(s.center, s.radius)), o);
-}
+double sphere_bound(const BoundingSphere& s, const Shape& o) { return signed_distance(s, o); }
 
 /// min(best, distance of body b's shapes to obstacle o), nearest first, skipping what the spheres
 /// rule out; a robot sphere's bound is its exact distance.
@@ -274,7 +272,8 @@ CollisionWorkspace::CollisionWorkspace(const Robot& robot)
     most = std::max(most, g[i].size());
     for (std::size_t j = i + 1; j < g.size(); ++j) most = std::max(most, g[i].size() * g[j].size());
   }
-  pair_order.assign(robot.self_collision_pairs().size(), {0.0, 0});
+  // One entry per self pair (self_distance) or per body (scene_distance, which runs first).
+  pair_order.assign(std::max(robot.self_collision_pairs().size(), body_bounds.size()), {0.0, 0});
   shape_order.assign(most, {0.0, 0});
 }
 
@@ -317,7 +316,8 @@ namespace {
 
 void check_workspace(const detail::CollisionData& d, const CollisionWorkspace& ws, std::size_t links) {
   if (ws.frames.size() != links + 2 || ws.shapes.size() != d.shapes.size() ||
-      ws.body_bounds.size() != d.body_bounds.size() || ws.pair_order.size() < d.pairs.size() ||
+      ws.body_bounds.size() != d.body_bounds.size() ||
+      ws.pair_order.size() < std::max(d.pairs.size(), d.body_bounds.size()) ||
       ws.shape_order.size() < d.max_candidates) {
     throw InvalidArgument("collision workspace: expected one built for this robot's geometry (" +
                           std::to_string(d.shapes.size()) + " shapes on " + std::to_string(d.body_bounds.size()) +
@@ -326,11 +326,20 @@ void check_workspace(const detail::CollisionData& d, const CollisionWorkspace& w
   }
 }
 
-/// min(best, the distance of every robot shape to every obstacle).
+/// min(best, the distance of every robot shape to every obstacle): per obstacle, the bodies
+/// nearest first by their bounding spheres (pair_order holds one entry per body here), so that
+/// the running minimum rules out the rest early.
 double scene_distance(const detail::CollisionData& d, CollisionWorkspace& ws, const Scene& scene, double best) {
-  for (std::size_t b = 0; b + 1 < d.first.size(); ++b) {
-    if (d.first[b] == d.first[b + 1]) continue;
-    for (std::size_t o = 0; o < scene.size(); ++o) best = body_obstacle(d, ws, scene, b, o, best);
+  for (std::size_t o = 0; o < scene.size(); ++o) {
+    std::size_t n = 0;
+    for (std::size_t b = 0; b + 1 < d.first.size(); ++b) {
+      if (d.first[b] == d.first[b + 1]) continue;
+      const double lb = distance_lower_bound(ws.body_bounds[b], scene.bounds(o));
+      if (lb < best) ws.pair_order[n++] = {lb, static_cast<int>(b)};
+    }
+    sort_candidates(ws.pair_order, n);
+    for (std::size_t c = 0; c < n && ws.pair_order[c].first < best; ++c)
+      best = body_obstacle(d, ws, scene, static_cast<std::size_t>(ws.pair_order[c].second), o, best);
   }
   return best;
 }
