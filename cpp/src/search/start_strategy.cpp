@@ -134,7 +134,7 @@ void StartStrategy::diverse_start(const Robot& robot, Eigen::VectorXd& q, std::m
       for (int i = 0; i < robot.dof(); ++i) {
         const auto [lo, hi] = robot.sample_interval(i);
         double d = candidate_[i] - infeasible_(i, k);
-        if (robot.links()[static_cast<std::size_t>(i)].type == JointType::Revolute) d = std::remainder(d, 2.0 * kPi);
+        if (robot.coordinate_type(i) == JointType::Revolute) d = std::remainder(d, 2.0 * kPi);
         const double range = hi - lo;
         d = std::isfinite(range) && range > 0.0 ? d / std::min(range, 2.0 * kPi) : 0.0;
         d2 += d * d;
