@@ -13,7 +13,9 @@ s) must return a q that meets the task (pose error components below 1e-5) and is
 from the sphere. Both are checked here, from q: the pose by FK, and the clearance by a numpy
 point-to-segment distance. Reported: solved %, the median and p99 time of `Solver.solve` (each
 Solver built before the clock starts, the free one too, so the times compare the searches, not
-the construction), and the ratio of the median to the free solve's median on the same targets. A second run puts the same sphere 10 m
+the construction), the ratio of the median to the free solve's median on the same targets, and
+the evaluations of each target's first scene solve (median / mean / p99: counts, the same on any
+machine). A second run puts the same sphere 10 m
 away ("far"), so it is never active; its median against the free solve's is the cost of an
 inactive scene. Per target the three solves (free, scene, far) run back to back `--repeats`
 times (default 6; a fresh Solver each time), the order rotated each time so that each kind runs
@@ -116,7 +118,7 @@ def timed_solve(robot, T, budget, kw):
 def run_scene(name, count, budget, rng, repeats=6):
     robot = capsule_robot(name)
     cases = scene_cases(robot, count, rng)
-    t_free, t_scene, t_far, paired, ok = [], [], [], [], 0
+    t_free, t_scene, t_far, paired, ok, evaluations = [], [], [], [], 0, []
     for T, center, radius in cases:
         scene = directik.Scene([directik.Sphere(center, radius)])
         far = directik.Scene([directik.Sphere(center + np.array([10.0, 0, 0]), radius)])
@@ -132,6 +134,7 @@ def run_scene(name, count, budget, rng, repeats=6):
                 if label == "scene" and rep == 0:
                     clear = sphere_clearance(robot, r.q, center, radius)
                     ok += pose_ok(robot, T, r.q) and clear >= CLEARANCE - 1e-9 and dt <= budget
+                    evaluations.append(r.evaluations)
         t_free.append(float(np.median(times["free"])))
         t_far.append(float(np.median(times["far"])))
         t_scene.append(float(np.median(times["scene"])))
@@ -139,7 +142,8 @@ def run_scene(name, count, budget, rng, repeats=6):
     us = lambda t: 1e6 * np.asarray(t)
     m_free, m_scene, m_far = (float(np.median(us(t))) for t in (t_free, t_scene, t_far))
     print(f"| {name} (scene) | {len(cases)} | {100.0 * ok / max(1, len(cases)):.1f}% | {m_free:.0f} | {m_scene:.0f} | "
-          f"{np.percentile(us(t_scene), 99):.0f} | {m_scene / m_free:.2f}x | {m_far:.0f} | {np.median(paired):.3f}x |")
+          f"{np.percentile(us(t_scene), 99):.0f} | {m_scene / m_free:.2f}x | {m_far:.0f} | {np.median(paired):.3f}x | "
+          f"{np.median(evaluations):.0f} / {np.mean(evaluations):.0f} / {np.percentile(evaluations, 99):.0f} |")
 
 
 def panda_collision_robot():
@@ -193,8 +197,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     rng = np.random.default_rng(7)
     print("| robot | targets | solved clear | free median µs | scene median µs | scene p99 µs | scene / free | "
-          "far median µs | far / free |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "far median µs | far / free | scene evaluations median / mean / p99 |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name in args.robots.split(","):
         run_scene(name, args.count, args.budget, rng, args.repeats)
     if not args.no_self and args.self_count > 0:

@@ -187,7 +187,7 @@ TEST_CASE("objective costs equal their definitions") {
   CHECK(centering.cost(*robot, q, seed) == doctest::Approx(mean).epsilon(1e-12));
 }
 
-TEST_CASE("start strategy: after an infeasible end point, the farthest of four uniform candidates") {
+TEST_CASE("start strategy: after an infeasible end point, the farthest of kCandidates uniform candidates") {
   // The rule recomputed here: each candidate drawn as uniform_start draws it from a copy of the
   // generator, its distance to the remembered end point in units of each joint's sampling
   // interval (at most one turn), revolute joints wrapped; the farthest taken. The control: the

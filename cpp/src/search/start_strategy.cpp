@@ -61,7 +61,9 @@ StartStrategy::StartStrategy(const SolverOptions& options, int n)
       cooling_(options.annealing_cooling),
       current_q_(n),
       infeasible_(n, kRemembered),
-      candidate_(n) {}
+      candidate_(n),
+      unit_(n),
+      wraps_(n) {}
 
 StartsOutcome StartStrategy::run(SearchRun& run, ValueGoals& goals, std::mt19937_64& rng, Eigen::VectorXd& best_q,
                                  Eigen::VectorXd& best_step) {
@@ -123,7 +125,14 @@ void StartStrategy::after_infeasible(const Eigen::VectorXd& q) {
 }
 
 void StartStrategy::diverse_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng) {
-  constexpr double kPi = 3.14159265358979323846;
+  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  const int n = robot.dof();
+  for (int i = 0; i < n; ++i) {  // per joint: 1 / its unit (0: ignored), and whether it wraps
+    const auto [lo, hi] = robot.sample_interval(i);
+    const double range = hi - lo;
+    unit_[i] = std::isfinite(range) && range > 0.0 ? 1.0 / std::min(range, kTwoPi) : 0.0;
+    wraps_[i] = robot.coordinate_type(i) == JointType::Revolute ? 1.0 : 0.0;
+  }
   const int remembered = std::min(infeasible_count_, kRemembered);
   double farthest = -1.0;
   for (int c = 0; c < kCandidates; ++c) {
@@ -131,12 +140,10 @@ void StartStrategy::diverse_start(const Robot& robot, Eigen::VectorXd& q, std::m
     double nearest = std::numeric_limits<double>::infinity();
     for (int k = 0; k < remembered; ++k) {
       double d2 = 0.0;
-      for (int i = 0; i < robot.dof(); ++i) {
-        const auto [lo, hi] = robot.sample_interval(i);
+      for (int i = 0; i < n; ++i) {
         double d = candidate_[i] - infeasible_(i, k);
-        if (robot.coordinate_type(i) == JointType::Revolute) d = std::remainder(d, 2.0 * kPi);
-        const double range = hi - lo;
-        d = std::isfinite(range) && range > 0.0 ? d / std::min(range, 2.0 * kPi) : 0.0;
+        if (wraps_[i] != 0.0) d -= kTwoPi * std::floor(d / kTwoPi + 0.5);  // into [-π, π)
+        d *= unit_[i];
         d2 += d * d;
       }
       nearest = std::min(nearest, d2);

@@ -60,7 +60,7 @@ class StartStrategy {
   /// is drawn away from the remembered points (diverse_start). run() calls it.
   void after_infeasible(const Eigen::VectorXd& q);
 
-  static constexpr int kCandidates = 4;
+  static constexpr int kCandidates = 16;
   static constexpr int kRemembered = 8;
 
  private:
@@ -83,7 +83,7 @@ class StartStrategy {
   Eigen::MatrixXd infeasible_;
   int infeasible_count_ = 0;
   bool isolated_ = false, after_infeasible_ = false;
-  Eigen::VectorXd candidate_;
+  Eigen::VectorXd candidate_, unit_, wraps_;
 };
 
 }  // namespace directik::detail
