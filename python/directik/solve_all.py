@@ -50,8 +50,8 @@ q0 reaches a solution outside q0's orbit on at least half of the first six q0, t
 
 Each start's SEARCH step joins from its second iteration (``search_switch=0``, not the
 solver's 0.3): from a flip start, which lies near a solution but outside the region where
-sweeps alone cut the error fast, that takes fewer evaluations (median 65 -> 49 on the UR5's flip
-starts) and finds the same classes.
+sweeps alone cut the error fast, that takes fewer evaluations (median 65-69 -> 50 on the UR5's
+flip starts, `benchmarks/solve_all_starts.py`) and finds the same classes.
 
 **Stopping** (``stop="estimate"``, the default), checked before each start, with a stated basis:
 

@@ -400,8 +400,8 @@ SolveAllClasses solve_all_classes(const std::shared_ptr<const Robot>& robot, con
   SolverOptions polish_options = options;
   polish_options.tolerance = settings.polish_tolerance;
   // From a solution to the search tolerance the sweeps alone converge linearly: the SEARCH step from
-  // the second iteration on halves the polish's evaluations and fails to reach the polish tolerance
-  // less often (median 36 -> 29 evaluations, 20% -> 6% short on the UR5's flip results).
+  // the second iteration on takes fewer evaluations (UR5 flip results polished to 1e-9: median 28-29
+  // -> 22; benchmarks/solve_all_starts.py).
   polish_options.search_switch = 0.0;
   Solver polisher(free, polish_options);
   SolveResult polished;
