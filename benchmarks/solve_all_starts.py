@@ -11,7 +11,8 @@ solve_all_completeness.py's EAIK table (its seed too). The loop runs with solve_
 `count` configurations q uniform over one turn, each of the structure's flips applied to q and
 solved on the free robot (tolerance 1e-6); each successful result is then polished to 1e-9 (the
 polish solve_all runs for a new class at the default tolerance). Prints the median evaluations
-of both and the fraction of polishes that stop short of 1e-9.
+of both and the fraction of polishes that stop short of 1e-9; first, the wall time of building
+the robot's structure (solution maps, flip calibration: once per robot, outside max_time).
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ import importlib
 import math
 import pathlib
 import sys
+import time
 
 import numpy as np
 
@@ -78,8 +80,10 @@ def main(argv: list[str]) -> int:
     args = parser.parse_args(argv)
     for name in args.arms.split(","):
         robot = irb140() if name == "irb140" else directik.robots.load(name)
-        st = sa._structure(robot)
-        print(f"{name}: {len(st.flip_signs)} flips, count bound {st.bound}")
+        t0 = time.perf_counter()
+        st = sa._structure(robot)  # a fresh robot: built here, once
+        built = time.perf_counter() - t0
+        print(f"{name}: {len(st.flip_signs)} flips, count bound {st.bound}, structure built in {built:.3f} s")
         for k, starts in sorted(loop_starts(robot, st, args.count).items()):
             print(f"  {k} classes: {len(starts)} targets, starts median {np.median(starts):.0f}, max {max(starts)}")
         for switch in (0.3, 0.0):

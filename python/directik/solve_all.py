@@ -658,8 +658,9 @@ def solve_all(
     Deterministic for given inputs and ``rng_seed`` unless the call is cut off by
     ``max_time``, when it returns the solutions found so far, which depend on the machine's
     speed and load. The first call for a robot also finds its structure (about 4^n forward
-    kinematics for the solution maps and some 3,000 short solves to calibrate the flip starts,
-    about 0.1 s on 6 joints; cached while the robot lives), which ``max_time`` does not count.
+    kinematics for the solution maps and about 6,000 short solves to calibrate the flip starts,
+    0.1-0.2 s on 6 joints, `benchmarks/solve_all_starts.py`; cached while the robot lives), which
+    ``max_time`` does not count.
     Near a singular configuration the solutions form a continuum (e.g. q4 + q6 fixed
     at q5 = 0 on a spherical wrist); the result then holds several points of it, each a
     true solution, no two within `separation` of each other. On a redundant arm (7 joints

@@ -138,7 +138,7 @@ TEST_CASE("start strategy: restarts draw within the limits; annealing stays near
   detail::SearchWorkspace ws(*robot);
   std::mt19937_64 rng(1);
   SolverOptions o;
-  detail::StartStrategy restarts(o, n);
+  detail::StartStrategy restarts(o, *robot);
   Eigen::VectorXd q = robot->mid_configuration();
   for (int k = 1; k <= 20; ++k) {
     restarts.next_start(*robot, ws, k, 1.0, q, rng);
@@ -146,7 +146,7 @@ TEST_CASE("start strategy: restarts draw within the limits; annealing stays near
   }
   o.strategy = Strategy::Annealing;
   o.annealing_step = 0.05;
-  detail::StartStrategy anneal(o, n);
+  detail::StartStrategy anneal(o, *robot);
   const Eigen::VectorXd end = robot->mid_configuration();
   q = end;
   anneal.next_start(*robot, ws, 1, 1.0, q, rng);
@@ -212,7 +212,7 @@ TEST_CASE("start strategy: after an infeasible end point, the farthest of kCandi
   double diverse = 0.0, uniform = 0.0;
   constexpr int kTrials = 200;
   for (int t = 0; t < kTrials; ++t) {
-    detail::StartStrategy s(o, n);
+    detail::StartStrategy s(o, *robot);
     s.after_infeasible(end);
     std::mt19937_64 copy = rng;
     Eigen::VectorXd q = end;

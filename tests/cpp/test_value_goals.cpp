@@ -13,9 +13,11 @@
 using namespace directik;
 
 namespace {
-std::shared_ptr<const Robot> arm7() {
+/// A Panda-like 7-joint arm; shoulder_offset > 0 moves joint 2's axis off joint 1's (joints 1-3
+/// then no longer meet in one point).
+std::shared_ptr<const Robot> arm7(double shoulder_offset = 0.0) {
   const double h = M_PI / 2;
-  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
+  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {shoulder_offset, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
                              {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.107, 0}};
   return std::make_shared<const Robot>(
       Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8)));
@@ -89,15 +91,6 @@ TEST_CASE("options of the value-only goals are checked") {
 }
 
 namespace {
-/// arm7 with its shoulder offset 5 cm: joints 1-3 no longer meet in one point.
-std::shared_ptr<const Robot> offset_arm7() {
-  const double h = M_PI / 2;
-  std::vector<DHRow> rows = {{0, 0, 0.333, 0},  {0.05, -h, 0, 0}, {0, h, 0.316, 0},       {0.0825, h, 0, 0},
-                             {-0.0825, -h, 0.384, 0}, {0, h, 0, 0}, {0.088, h, 0.107, 0}};
-  return std::make_shared<const Robot>(
-      Robot::from_modified_dh(rows, Eigen::VectorXd::Constant(7, -2.8), Eigen::VectorXd::Constant(7, 2.8)));
-}
-
 /// Whether b is a's image under (q1 + pi, -q2, q3 + pi) (mod 2 pi on joints 1 and 3, to 1e-9).
 bool shoulder_image(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
   const auto half_turn = [](double d) { return std::abs(std::remainder(d - M_PI, 2.0 * M_PI)) < 1e-9; };
@@ -136,7 +129,7 @@ TEST_CASE("a user's objective is screened at the exact branch images of each sol
   // evaluates f there without a search. Control: the shoulder offset 5 cm, the map is no longer
   // exact and no such pair is evaluated (the trials' projections land elsewhere).
   const auto robot = arm7();
-  const auto offset = offset_arm7();
+  const auto offset = arm7(0.05);
   Eigen::VectorXd q(7);
   q << 0.7, 0.4, -0.5, -1.6, 0.3, 1.2, 0.2;
   bool meet = false, meet_offset = false;
@@ -151,7 +144,7 @@ TEST_CASE("a violated constraint is met at an exact branch image of the start's 
   // shoulder image (q1 + pi, -q2, q3 + pi) meets it, so the first start ends there: no restart,
   // the result the exact image. Control: with the shoulder offset 5 cm the map is not exact, and
   // the result is no image (found by moves along the task's set or by restarts instead).
-  const auto offset = offset_arm7();
+  const auto offset = arm7(0.05);
   Eigen::VectorXd q(7);
   q << 0.7, 0.4, -0.5, -1.6, 0.3, 1.2, 0.2;
   for (const bool exact : {true, false}) {

@@ -317,7 +317,7 @@ void append_placements(const Robot& robot, const Eigen::VectorXd& q, const Eigen
                        const Eigen::VectorXi& count, const Transform& target, double tolerance,
                        Eigen::MatrixXd& out, long& k) {
   const int n = robot.dof();
-  const bool class_checks = q.allFinite() && largest_pose_error(target, robot.fk(q)) < 0.5 * tolerance;
+  const bool class_checks = largest_pose_error(target, robot.fk(q)) < 0.5 * tolerance;  // q finite: turns()
   Eigen::VectorXi at = Eigen::VectorXi::Zero(n);
   for (long m = count.prod(); m > 0; --m) {
     bool clamped = false;

@@ -73,7 +73,6 @@ ObjectiveRefinement::ObjectiveRefinement(const Robot& robot, const SolverOptions
 
 void ObjectiveRefinement::keep_with_images(SearchRun& run, ValueGoals& goals,
                                            const Eigen::Ref<const Eigen::VectorXd>& seed) {
-  run.begin_start();  // uncapped while the budget is checked (a restoration may have capped the last start)
   screened_q_ = run.q;
   keep_screened(screened_q_, cost(run.robot, screened_q_, seed));
   const BranchFlips& flips = goals.flips();

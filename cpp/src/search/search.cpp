@@ -170,7 +170,7 @@ struct Solver::Impl {
         history(static_cast<std::size_t>(o.stall_iterations), 0.0),
         length(characteristic_length(robot)),
         seeded(o.rng_seed),
-        starts(o, robot.dof()),
+        starts(o, robot),
         refinement(robot, o),
         goals(robot, o),
         seed_links(robot.dof()) {}

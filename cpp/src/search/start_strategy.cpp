@@ -55,15 +55,22 @@ Status StartStrategy::feasible_end(SearchRun& run, ValueGoals& goals, double& vi
   return violation > 0.0 ? goals.infeasible_status() : Status::Converged;
 }
 
-StartStrategy::StartStrategy(const SolverOptions& options, int n)
+StartStrategy::StartStrategy(const SolverOptions& options, const Robot& robot)
     : strategy_(options.strategy),
       step_(options.annealing_step),
       cooling_(options.annealing_cooling),
-      current_q_(n),
-      infeasible_(n, kRemembered),
-      candidate_(n),
-      unit_(n),
-      wraps_(n) {}
+      current_q_(robot.dof()),
+      infeasible_(robot.dof(), kRemembered),
+      candidate_(robot.dof()),
+      unit_(robot.dof()),
+      wraps_(robot.dof()) {
+  for (int i = 0; i < robot.dof(); ++i) {
+    const auto [lo, hi] = robot.sample_interval(i);
+    const double range = hi - lo;
+    unit_[i] = std::isfinite(range) && range > 0.0 ? 1.0 / std::min(range, 2.0 * M_PI) : 0.0;
+    wraps_[i] = robot.coordinate_type(i) == JointType::Revolute ? 1.0 : 0.0;
+  }
+}
 
 StartsOutcome StartStrategy::run(SearchRun& run, ValueGoals& goals, std::mt19937_64& rng, Eigen::VectorXd& best_q,
                                  Eigen::VectorXd& best_step) {
@@ -125,14 +132,8 @@ void StartStrategy::after_infeasible(const Eigen::VectorXd& q) {
 }
 
 void StartStrategy::diverse_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng) {
-  constexpr double kTwoPi = 2.0 * 3.14159265358979323846;
+  constexpr double kTwoPi = 2.0 * M_PI;
   const int n = robot.dof();
-  for (int i = 0; i < n; ++i) {  // per joint: 1 / its unit (0: ignored), and whether it wraps
-    const auto [lo, hi] = robot.sample_interval(i);
-    const double range = hi - lo;
-    unit_[i] = std::isfinite(range) && range > 0.0 ? 1.0 / std::min(range, kTwoPi) : 0.0;
-    wraps_[i] = robot.coordinate_type(i) == JointType::Revolute ? 1.0 : 0.0;
-  }
   const int remembered = std::min(infeasible_count_, kRemembered);
   double farthest = -1.0;
   for (int c = 0; c < kCandidates; ++c) {

@@ -36,8 +36,8 @@ void uniform_start(const Robot& robot, Eigen::VectorXd& q, std::mt19937_64& rng)
 
 class StartStrategy {
  public:
-  /// Buffers for a robot of n joints, allocated here.
-  StartStrategy(const SolverOptions& options, int n);
+  /// Buffers for `robot`'s joints, allocated here, and the per-joint units of diverse_start.
+  StartStrategy(const SolverOptions& options, const Robot& robot);
 
   /// Local searches from run.q, then from new starts while a start ends at a local minimum or
   /// stalls (or meets the task only violating the value-only goals, when goals.active()), the
@@ -83,7 +83,9 @@ class StartStrategy {
   Eigen::MatrixXd infeasible_;
   int infeasible_count_ = 0;
   bool isolated_ = false, after_infeasible_ = false;
-  Eigen::VectorXd candidate_, unit_, wraps_;
+  Eigen::VectorXd candidate_;
+  Eigen::VectorXd unit_;   ///< diverse_start: 1 / (the joint's sampling interval, at most one turn); 0: ignored
+  Eigen::VectorXd wraps_;  ///< diverse_start: 1 for a revolute coordinate (its differences wrap)
 };
 
 }  // namespace directik::detail
