@@ -214,10 +214,12 @@ struct CollisionWorkspace {
   explicit CollisionWorkspace(const Robot& robot);
 
   std::vector<Transform> frames;              ///< link_frames(q): links().size() + 2 entries
-  std::vector<Shape> shapes;                  ///< the robot's shapes in the world frame (where fresh)
-  std::vector<BoundingSphere> bounds;         ///< their bounding spheres, world frame
+  std::vector<Shape> shapes;                  ///< the robot's shapes in the world frame (where fresh says so)
+  std::vector<BoundingSphere> bounds;         ///< their bounding spheres, world frame (where fresh says so)
   std::vector<BoundingSphere> body_bounds;    ///< one sphere per body enclosing its shapes, world frame
-  std::vector<unsigned char> fresh;           ///< shapes[k] holds the current pose of shape k
+  /// Per shape, what this query has placed: 0 nothing, 1 bounds[k], 2 bounds[k] and shapes[k]
+  /// (a body its own sphere rules out never places its shapes' spheres)
+  std::vector<unsigned char> fresh;
   /// Candidates (lower bound, index) sorted before exact distances, nearest first, so that the
   /// running minimum prunes the rest early: one entry per self pair or per body (pair_order),
   /// and per shape pair or shape (shape_order).

@@ -139,27 +139,39 @@ BoundingSphere moved(const BoundingSphere& s, const Transform& T) {
   return out;
 }
 
-/// Robot shape k in the world frame, transformed on first use in this query.
+/// Shape k's state in ws.fresh during a query (place_bounds resets every shape to kStale).
+constexpr unsigned char kStale = 0, kBoundPlaced = 1, kShapePlaced = 2;
+
+/// The world-frame bounding spheres of body b's shapes, placed on first use in this query: a body
+/// its own sphere rules out never touches them.
+void place_shape_bounds(const detail::CollisionData& d, CollisionWorkspace& ws, std::size_t b) {
+  const Transform& T = ws.frames[b];
+  for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
+    const auto sk = static_cast<std::size_t>(k);
+    if (ws.fresh[sk] != kStale) continue;
+    ws.bounds[sk] = moved(d.bounds[sk], T);
+    ws.fresh[sk] = kBoundPlaced;
+  }
+}
+
+/// Robot shape k in the world frame, transformed on first use in this query (its bound is placed:
+/// it was a candidate).
 const Shape& world_shape(const detail::CollisionData& d, CollisionWorkspace& ws, std::size_t k) {
-  if (!ws.fresh[k]) {
+  if (ws.fresh[k] != kShapePlaced) {
     ws.shapes[k] = transformed(ws.frames[static_cast<std::size_t>(d.owner[k])], d.shapes[k]);
-    ws.fresh[k] = 1;
+    ws.fresh[k] = kShapePlaced;
   }
   return ws.shapes[k];
 }
 
-/// The body and shape spheres in the world frame, every shape marked stale.
+/// The body spheres in the world frame, every shape marked stale (its sphere and pose are placed
+/// on demand).
 void place_bounds(const detail::CollisionData& d, CollisionWorkspace& ws) {
   const std::size_t count = d.body_bounds.size();
   for (std::size_t b = 0; b < count; ++b) {
-    if (d.first[b] == d.first[b + 1]) continue;
-    const Transform& T = ws.frames[b];
-    ws.body_bounds[b] = moved(d.body_bounds[b], T);
-    for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
-      ws.bounds[static_cast<std::size_t>(k)] = moved(d.bounds[static_cast<std::size_t>(k)], T);
-      ws.fresh[static_cast<std::size_t>(k)] = 0;
-    }
+    if (d.first[b] != d.first[b + 1]) ws.body_bounds[b] = moved(d.body_bounds[b], ws.frames[b]);
   }
+  std::fill(ws.fresh.begin(), ws.fresh.end(), kStale);
 }
 
 /// Sorts the first n candidates by lower bound (insertion sort: a few dozen entries).
@@ -185,6 +197,7 @@ double body_obstacle(const detail::CollisionData& d, CollisionWorkspace& ws, con
   const Shape& obstacle = scene[o];
   if (distance_lower_bound(ws.body_bounds[b], scene.bounds(o)) >= best) return best;
   if (sphere_bound(ws.body_bounds[b], obstacle) >= best) return best;
+  place_shape_bounds(d, ws, b);
   std::size_t n = 0;
   for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
     const auto sk = static_cast<std::size_t>(k);
@@ -209,6 +222,8 @@ double body_obstacle(const detail::CollisionData& d, CollisionWorkspace& ws, con
 double body_body(const detail::CollisionData& d, CollisionWorkspace& ws, int i, int j, double best) {
   const auto bi = static_cast<std::size_t>(i), bj = static_cast<std::size_t>(j);
   const int nj = d.first[bj + 1] - d.first[bj];
+  place_shape_bounds(d, ws, bi);
+  place_shape_bounds(d, ws, bj);
   std::size_t n = 0;
   for (int k = d.first[bi]; k < d.first[bi + 1]; ++k) {
     const auto sk = static_cast<std::size_t>(k);

@@ -334,8 +334,12 @@ void Solver::solve(const Task& task, const Eigen::Ref<const Eigen::VectorXd>& se
     result.objective_value = im.refinement.value(im.refinement.refine(run, im.goals, search_seed, im.best_q, im.rng));
   }
   report_value_goals(im.best_q, result);
-  // Converged was decided by the same per-component test (SearchRun::converged), on this q.
-  const PoseError pe = task.errors(robot.fk(im.best_q));
+  // Converged was decided by the same per-component test (SearchRun::converged), on this q. With
+  // collisions checked, the clearance query has just placed the link frames at this q: its last
+  // frame is fk(q), so the inactive scene's cost is the query alone.
+  Transform pose;
+  if (!im.goals.placed_pose(im.best_q, pose)) pose = robot.fk(im.best_q);
+  const PoseError pe = task.errors(pose);
   if (coupled) {
     coordinates_from_links(*robot_, im.best_q, im.best_step, result.q, result.step);
   } else {

@@ -49,7 +49,7 @@ Status combined_status(Status best_status, Status last_status) {
 }
 
 Status StartStrategy::feasible_end(SearchRun& run, ValueGoals& goals, double& violation) {
-  violation = goals.violation(run.q);
+  violation = goals.violation(run.q, ValueGoals::Distance::Full);  // usually the result: its clearance
   // The end point's exact branch images (constraints only; no search); else the next start runs.
   if (violation > 0.0 && goals.feasible_image(run)) violation = 0.0;
   return violation > 0.0 ? goals.infeasible_status() : Status::Converged;

@@ -46,12 +46,27 @@ ValueGoals::~ValueGoals() = default;
 
 double ValueGoals::clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q) {
   if (!collisions_) return kInf;
-  if (placed_ && q == placed_q_) return CollisionAccess::placed_distance(robot_, scene_.get(), self_collision_, *collision_ws_);
-  placed_ = false;
-  const double d = robot_.distance(q, scene_.get(), self_collision_, *collision_ws_);
+  if (placed_ && q == placed_q_) {
+    return placed_full_ ? placed_distance_
+                        : CollisionAccess::placed_distance(robot_, scene_.get(), self_collision_, *collision_ws_);
+  }
+  return placed_query(q, kInf);
+}
+
+double ValueGoals::placed_query(const Eigen::Ref<const Eigen::VectorXd>& q, double cap) {
+  placed_ = false;  // set again once the query returns (it may throw)
+  const double d = robot_.distance(q, scene_.get(), self_collision_, *collision_ws_, cap);
   placed_ = true;
+  placed_full_ = cap == kInf;
+  placed_distance_ = d;
   placed_q_ = q;
   return d;
+}
+
+bool ValueGoals::placed_pose(const Eigen::Ref<const Eigen::VectorXd>& q, Transform& pose) const {
+  if (!collisions_ || !placed_ || q != placed_q_) return false;
+  pose = collision_ws_->frames.back();  // link_frames: the last entry is the flange with the tool
+  return true;
 }
 
 double ValueGoals::constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const {
@@ -60,16 +75,13 @@ double ValueGoals::constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) con
   return smallest;
 }
 
-double ValueGoals::violation(const Eigen::Ref<const Eigen::VectorXd>& q) {
+double ValueGoals::violation(const Eigen::Ref<const Eigen::VectorXd>& q, Distance distance) {
   double v = 0.0;
   last_collides_ = false;
   if (collisions_) {
-    // Exact below the clearance only: above it the value is not needed, and the pairs whose
-    // bounding spheres are farther apart than the clearance are never measured.
-    placed_ = false;  // set again once the query returns (it may throw)
-    const double d = robot_.distance(q, scene_.get(), self_collision_, *collision_ws_, clearance_);
-    placed_ = true;
-    placed_q_ = q;
+    // Capped: exact below the clearance only, where the value is needed; the pairs whose bounding
+    // spheres are farther apart than the clearance are never measured.
+    const double d = placed_query(q, distance == Distance::Full ? kInf : clearance_);
     if (d < clearance_) {
       v += clearance_ - d;
       last_collides_ = true;

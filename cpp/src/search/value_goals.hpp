@@ -34,18 +34,29 @@ class ValueGoals {
   bool collisions() const { return collisions_; }
   bool has_constraints() const { return has_constraints_; }
 
+  /// How violation() measures the distance.
+  enum class Distance {
+    Capped,  ///< exact only below the clearance (Robot::distance's cap): a clear configuration
+             ///< costs the bounding-sphere tests of the pairs
+    Full,    ///< exact everywhere and kept for clearance_at(q): for a start's end point, which is
+             ///< usually the result (one query there instead of a capped and a full one)
+  };
   /// The violation at q: max(0, clearance - distance(q)) + sum_k max(0, -g_k(q)), in the goals'
-  /// own units (m for the clearance); 0 exactly when q is feasible. The distance is exact only
-  /// below the clearance (Robot::distance's cap: a clear configuration costs the bounding-sphere
-  /// tests of the pairs). Records which kind was violated (infeasible_status).
-  double violation(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// own units (m for the clearance); 0 exactly when q is feasible. Records which kind was
+  /// violated (infeasible_status).
+  double violation(const Eigen::Ref<const Eigen::VectorXd>& q, Distance distance = Distance::Capped);
   /// InCollision when the last violation() found the clearance violated, else ConstraintViolated.
   Status infeasible_status() const { return last_collides_ ? Status::InCollision : Status::ConstraintViolated; }
 
   /// Robot::distance(q) in full (no cap); +inf when collisions are not checked. At the q of the
-  /// last violation() (the search's last check, usually the result), only the distance phase
-  /// runs again: no checks, no forward kinematics.
+  /// last query (the search's last check, usually the result) nothing is recomputed after a
+  /// Distance::Full query, and only the distance phase runs again after a capped one: no checks,
+  /// no forward kinematics.
   double clearance_at(const Eigen::Ref<const Eigen::VectorXd>& q);
+  /// The flange pose at q (the robot's fk(q), tool included) from the frames of the last
+  /// distance query, when that query ran at q: after clearance_at(q) it always did. False (pose
+  /// unchanged) otherwise, and always without collisions.
+  bool placed_pose(const Eigen::Ref<const Eigen::VectorXd>& q, Transform& pose) const;
   /// The smallest g_k(q); +inf without constraints.
   double constraint_at(const Eigen::Ref<const Eigen::VectorXd>& q) const;
 
@@ -61,6 +72,9 @@ class ValueGoals {
   const BranchFlips& flips() const { return flips_; }
 
  private:
+  /// Robot::distance(q) with `cap`, recorded as the placed query (its frames stay in collision_ws_).
+  double placed_query(const Eigen::Ref<const Eigen::VectorXd>& q, double cap);
+
   const Robot& robot_;
   std::shared_ptr<const Scene> scene_;
   bool self_collision_ = false, collisions_ = false, has_constraints_ = false;
@@ -72,6 +86,8 @@ class ValueGoals {
   /// whether there was one: clearance_at() there reuses them.
   Eigen::VectorXd placed_q_;
   bool placed_ = false;
+  bool placed_full_ = false;  ///< the last query was Distance::Full: placed_distance_ is exact
+  double placed_distance_ = 0.0;
   BranchFlips flips_;      ///< the exact branch flips (flips())
   Eigen::VectorXd image_;  ///< feasible_image(): the image being tried
 };
