@@ -99,7 +99,9 @@ def test_the_clearance_of_a_far_scene_is_reported_exactly(ur5, ur5_cases):
     # The search checks the clearance capped at 2 cm (a value >= the cap above it); the reported
     # clearance is the exact distance: at the search's last checked point it reuses that query's
     # frames, elsewhere (an objective moved the result) it is computed anew. Checked against the
-    # numpy distance: about 10 m, where the capped value would read 0.02.
+    # numpy distance: about 10 m, where the capped value would read 0.02. The reported pose
+    # errors come from the same query's frames at the search's last checked point (Robot.fk
+    # elsewhere): they must equal the free solve's, whose search a far scene does not change.
     for T, center, radius, _ in ur5_cases[:6]:
         far = center + np.array([10.0, 0.0, 0.0])
         scene = directik.Scene([directik.Sphere(far, radius)])
@@ -110,6 +112,30 @@ def test_the_clearance_of_a_far_scene_is_reported_exactly(ur5, ur5_cases):
             assert expected > 9.0
             assert r.clearance == pytest.approx(expected, abs=1e-9)
             assert r.clearance == ur5.distance(r.q, scene=scene, self_collision=False)  # the same query, bit for bit
+            free = directik.solve(ur5, T, objective=objective, **BUDGET)
+            np.testing.assert_array_equal(r.q, free.q)
+            assert (r.position_error, r.orientation_error) == (free.position_error, free.orientation_error)
+            assert r.evaluations == free.evaluations
+
+
+def test_a_far_scene_reports_the_free_solves_pose_errors_on_an_arm_with_a_tool():
+    # The Panda's flange is 10.7 cm past its last joint frame: the pose read from the clearance
+    # query's frames must be the last one (flange with the tool), not the last link's. A far
+    # scene does not change the search, so q, counts and errors must be the free solve's, whose
+    # errors come from Robot.fk. (Without a tool the last two frames coincide, hence this robot.)
+    panda = capsule_robot("panda")
+    assert np.linalg.norm(panda.tool[:3, 3]) > 0.1
+    rng = np.random.default_rng(8)
+    scene = directik.Scene([directik.Sphere([10.0, 0.0, 0.0], 0.1)])
+    for _ in range(6):
+        T = panda.fk(rng.uniform(panda.lower, panda.upper))
+        for objective in ("first", "distance"):
+            r = directik.solve(panda, T, scene=scene, clearance=0.02, objective=objective, **BUDGET)
+            free = directik.solve(panda, T, objective=objective, **BUDGET)
+            assert r.success and r.clearance > 9.0
+            np.testing.assert_array_equal(r.q, free.q)
+            assert (r.position_error, r.orientation_error) == (free.position_error, free.orientation_error)
+            assert r.evaluations == free.evaluations
 
 
 def test_capsule_links_puts_one_capsule_on_each_link_and_refuses_a_bad_radius(ur5):
