@@ -9,8 +9,10 @@ without a scene (``free``) or with the protocol's sphere moved 10 m away (``far`
 
 `python3` must be the interpreter itself (not a pyenv shim) for valgrind to follow it. The
 "Collected" total of each run is the instructions of the 30 solves; their difference is what the
-scene costs, and `callgrind_annotate` splits it by function (Robot::link_frames, the capped
-query in ValueGoals::violation, the exact one behind SolveResult.clearance).
+scene costs, and `callgrind_annotate` splits it by function: Robot::distance at the start's end
+point (its Robot::link_frames and the exact distances; SolveResult.clearance and the reported pose
+reuse it), less the Robot::fk of the result that it saves. With `--cache-sim=yes` the same runs count
+the cache misses (`callgrind_annotate --inclusive=yes --sort=I1mr`).
 """
 
 from __future__ import annotations

@@ -4,8 +4,8 @@ a solve (pytest-benchmark; never pass/fail on timing).
     PYTHONPATH=build/dev/site python3 -m pytest benchmarks/test_bench_value_goals.py --benchmark-only
 
 Groups (the same 30 targets and a reused Solver in each benchmark of a group, so medians compare):
-- value-goals-<robot>: the free solve; a scene 10 m away (an inactive check: one capped distance per
-  start that meets the task); a Python constraint that always holds; the same constraint as a
+- value-goals-<robot>: the free solve; a scene 10 m away (an inactive check: one distance query per
+  start that meets the task, whose value and frames the result reuses); a Python constraint that always holds; the same constraint as a
   numpy-free lambda (the floor of a Python call: GIL, array, float); self-collision on the
   capsule robot of benchmarks/collision_protocol.py is left to that script (its capsules touch at
   co-located frames, so it measures a model, not the search).
