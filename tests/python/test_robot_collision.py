@@ -190,6 +190,22 @@ def test_meshes_that_cannot_be_used_are_reported_at_query_time(tmp_path):
         assert fixed.collision_problem == "" and fixed.distance([0.1]) == math.inf
 
 
+def test_a_mesh_filename_that_is_not_utf8_leaves_a_readable_problem(tmp_path):
+    # The problem quotes the filename; a byte that is not UTF-8 (found by scripts/fuzz.py) made
+    # collision_problem and the robot's pickle raise UnicodeDecodeError. It reads '?' instead.
+    text = _one_joint_urdf('<geometry><mesh filename="missing.\u00dfstl"/></geometry>')
+    (tmp_path / "r.urdf").write_bytes(text.encode("latin-1"))  # sharp s as the single byte DF
+    robot = directik.Robot.from_urdf(tmp_path / "r.urdf")
+    assert "missing.?stl" in robot.collision_problem
+    copy = pickle.loads(pickle.dumps(robot))
+    assert copy.collision_problem == robot.collision_problem
+    with pytest.raises(MissingDataError, match=r"missing\.\?stl"):
+        copy.distance([0.1])
+    # negative control: the same name saved as UTF-8 is quoted as it is
+    (tmp_path / "r.urdf").write_bytes(text.encode("utf-8"))
+    assert "missing.\u00dfstl" in directik.Robot.from_urdf(tmp_path / "r.urdf").collision_problem
+
+
 def test_package_urls_are_found_upwards(tmp_path):
     pkg = tmp_path / "share" / "my_robot"
     (pkg / "meshes").mkdir(parents=True)

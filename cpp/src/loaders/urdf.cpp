@@ -622,7 +622,8 @@ class GeometryBuilder {
     detail::read_link_collisions(link, T_body_link, context_, got);
     auto& shapes = shapes_.back();
     shapes.insert(shapes.end(), got.shapes.begin(), got.shapes.end());
-    if (problems_.back().empty()) problems_.back() = got.problem;
+    // A problem quotes the file (a mesh filename): its bytes must not make the string undecodable.
+    if (problems_.back().empty()) problems_.back() = detail::valid_utf8(got.problem);
     if (got.used_stl) stl_links_.push_back(quoted(name));
     link_body_[name] = static_cast<int>(names_.size()) - 1;
     if (depth > links_.size()) return;  // a cycle beside the chain
