@@ -80,8 +80,10 @@ def pose_ok(robot, T, q):
     return bool(np.all(np.abs(directik.protocol.pose_error(T, robot.fk(q))) < TOL)) and robot.within_limits(q)
 
 
-def scene_cases(robot, count, rng):
-    """Targets whose free solution hits an obstacle on its elbow/forearm while q_gen is clear."""
+def scene_cases(robot, count, rng, max_time=0.005):
+    """Targets whose free solution hits an obstacle on its elbow/forearm while q_gen is clear.
+    The free solves that choose them have `max_time` s each: math.inf makes the choice independent
+    of the machine's speed (under valgrind, 5 ms cuts some of them off)."""
     cases = []
     lo = np.where(np.isfinite(robot.lower), robot.lower, -np.pi)
     hi = np.where(np.isfinite(robot.upper), robot.upper, np.pi)
@@ -90,7 +92,7 @@ def scene_cases(robot, count, rng):
         tries += 1
         q_gen = rng.uniform(lo, hi)
         T = robot.fk(q_gen)
-        free = directik.solve(robot, T, tolerance=TOL, max_time=0.005)
+        free = directik.solve(robot, T, tolerance=TOL, max_time=max_time)
         if not free.success or np.max(np.abs(free.q - q_gen)) < 1e-3:
             continue
         # On the elbow or forearm of q_free (the segments between the first and the last), the

@@ -345,8 +345,7 @@ class _Structure:
         self.free = _free_robot(robot) if robot.dof <= 6 else robot
         maps = _solution_maps(self.free)
         n = robot.dof
-        self.map_signs = np.array([s for s, _ in maps]).reshape(-1, n)
-        self.map_shifts = np.array([a for _, a in maps]).reshape(-1, n)
+        self.map_signs, self.map_shifts = _stacked(maps, n)
         self.bound = _count_bound(robot)
         self.joints = _Joints(robot)
         # The starts' box: one turn of each revolute joint of `free`, the limits of the others.
@@ -354,8 +353,7 @@ class _Structure:
         self.start_lo = np.where(j.continuous, -math.pi, j.lo)
         self.start_hi = np.where(j.continuous, math.pi, j.hi)
         flips = _branch_flips(self.free, maps, self.start_lo, self.start_hi, self.bound)
-        self.flip_signs = np.array([s for s, _ in flips]).reshape(-1, n)
-        self.flip_shifts = np.array([a for _, a in flips]).reshape(-1, n)
+        self.flip_signs, self.flip_shifts = _stacked(flips, n)
 
 
 _structures: "weakref.WeakKeyDictionary[_core.Robot, _Structure]" = weakref.WeakKeyDictionary()
@@ -417,6 +415,11 @@ def _solution_maps(robot: _core.Robot) -> list[tuple[np.ndarray, np.ndarray]]:
     F = np.asarray(robot.fk(M)).reshape(len(combos), 3, 4, 4)
     good = np.max(np.abs(F - ref), axis=(1, 2, 3)) < _MAP_TOL
     return [(s[i].copy(), a[i].copy()) for i in np.flatnonzero(good)]
+
+
+def _stacked(maps: list[tuple[np.ndarray, np.ndarray]], n: int) -> tuple[np.ndarray, np.ndarray]:
+    """(signs, shifts) of the maps q -> signs * q + shifts, as two (len(maps), n) arrays."""
+    return np.array([s for s, _ in maps]).reshape(-1, n), np.array([a for _, a in maps]).reshape(-1, n)
 
 
 def _flip_candidates(revolute: list) -> list[tuple[np.ndarray, np.ndarray]]:
@@ -487,16 +490,17 @@ def _flip_tables(free: _core.Robot, solver: _core.Solver, maps: list, candidates
     (c and its map images); reached[i][c] is the class that a solve from candidate flip i applied
     to class c reaches (-1: none), cost[i][c] that solve's evaluations."""
     n = free.dof
-    signs = np.array([s for s, _ in maps]).reshape(-1, n)
-    shifts = np.array([a for _, a in maps]).reshape(-1, n)
+    signs, shifts = _stacked(maps, n)
     none = np.zeros((0, n))
-    flip_signs = np.array([s for s, _ in candidates]).reshape(-1, n)
-    flip_shifts = np.array([a for _, a in candidates]).reshape(-1, n)
+    flip_signs, flip_shifts = _stacked(candidates, n)
     tables = []
     for q0 in Q0:
         T = np.asarray(free.fk(q0))
-        found = _core.solve_all_classes(free, free, _CALIBRATION_OPTIONS, T, q0, 1e-3, 40 * n, 0, False, bound,
-                                        math.inf, 0, max(8, 2 * n), 1e-12, signs, shifts, none, none, lo, hi, 0)
+        # Every class: 40 starts per joint, no flip starts, no stopping rule but the count bound.
+        found = _core.solve_all_classes(
+            free, free, _CALIBRATION_OPTIONS, T, q0, separation=1e-3, max_starts=40 * n, patience=0, estimate=False,
+            count_bound=bound, max_time=math.inf, rng_seed=0, round_size=max(8, 2 * n), polish_tolerance=1e-12,
+            map_signs=signs, map_shifts=shifts, flip_signs=none, flip_shifts=none, start_lo=lo, start_hi=hi, max_twins=0)
         classes, orbit = np.asarray(found["classes"]).reshape(-1, n), np.asarray(found["orbit"])
         starts = np.clip(_wrap_where(flip_signs[:, None, :] * classes[None] + flip_shifts[:, None, :], rev), lo, hi)
         ends = np.empty_like(starts)

@@ -122,8 +122,8 @@ inline Scene collision_scene() {
                 HalfSpace(Vector3(0, 0, 1), -0.1)});
 }
 
-/// Collision-aware solves of a collision_arm for `target`: a scene 10 m away (never active: the
-/// capped check per start, then SolveResult::clearance from that query's frames), the same with
+/// Collision-aware solves of a collision_arm for `target`: a scene 10 m away (never active: one
+/// exact query at the start's end point, whose value and frames the result reuses), the same with
 /// the Distance objective (the clearance computed anew at the refined point), and a sphere on the
 /// target's flange position (every solution collides: restarts, away from the infeasible end points
 /// on a 6-joint arm, then InCollision).

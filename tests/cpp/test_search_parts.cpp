@@ -219,15 +219,17 @@ TEST_CASE("start strategy: after an infeasible end point, the farthest of kCandi
     s.next_start(*robot, ws, 1, 0.0, q, rng);
     Eigen::VectorXd best(n), c(n);
     double farthest = -1.0;
+    int best_k = 0;
     for (int k = 0; k < detail::StartStrategy::kCandidates; ++k) {
       detail::uniform_start(*robot, c, copy);
       if (k == 0) uniform += distance(c);
       if (distance(c) > farthest) {
         farthest = distance(c);
         best = c;
-        not_first += k > 0 ? 1 : 0;
+        best_k = k;
       }
     }
+    not_first += best_k > 0 ? 1 : 0;  // per trial: the farthest is not the first candidate
     CHECK(q == best);
     diverse += distance(q);
   }

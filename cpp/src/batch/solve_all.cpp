@@ -326,9 +326,9 @@ void append_placements(const Robot& robot, const Eigen::VectorXd& q, const Eigen
       out(k, j) = std::min(std::max(v, robot.lower()[j]), robot.upper()[j]);
       clamped = clamped || out(k, j) != v;
     }
-    const auto row = out.row(k).transpose();
-    const bool checked = class_checks && !clamped;
-    if (row.allFinite() && robot.within_limits(row, 0.0) && (checked || pose_within(target, robot.fk(row), tolerance))) ++k;
+    // The row is finite (q is, turns(), and so are its turns) and within the limits (clamped into
+    // them): only its pose needs a check.
+    if ((class_checks && !clamped) || pose_within(target, robot.fk(out.row(k).transpose()), tolerance)) ++k;
     for (int j = n - 1; j >= 0 && ++at[j] == count[j]; --j) at[j] = 0;  // the last joint varies fastest
   }
 }

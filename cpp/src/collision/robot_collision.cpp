@@ -184,24 +184,22 @@ void sort_candidates(std::vector<std::pair<double, int>>& c, std::size_t n) {
   }
 }
 
-/// A lower bound on the signed distance of anything inside sphere s to obstacle o: the distance of
-/// the sphere itself (closed form for every obstacle kind; signed distance is monotone under
-/// inclusion, for the gap and the depth alike). Tighter than a sphere-sphere bound for a large box
-/// or a half-space, whose bounding sphere is loose or unbounded.
-double sphere_bound(const BoundingSphere& s, const Shape& o) { return signed_distance(s, o); }
-
 /// min(best, distance of body b's shapes to obstacle o), nearest first, skipping what the spheres
-/// rule out; a robot sphere's bound is its exact distance.
+/// rule out. The caller (scene_distance) has found the body's sphere-sphere bound below best. Each
+/// sphere's own signed distance to the obstacle, signed_distance(BoundingSphere, Shape), bounds
+/// the distance of anything inside it (closed form for every obstacle kind; signed distance is
+/// monotone under inclusion, for the gap and the depth alike): tighter than the sphere-sphere
+/// bound for a large box or a half-space, whose bounding sphere is loose or unbounded, and exact
+/// for a robot sphere.
 double body_obstacle(const detail::CollisionData& d, CollisionWorkspace& ws, const Scene& scene, std::size_t b,
                      std::size_t o, double best) {
   const Shape& obstacle = scene[o];
-  if (distance_lower_bound(ws.body_bounds[b], scene.bounds(o)) >= best) return best;
-  if (sphere_bound(ws.body_bounds[b], obstacle) >= best) return best;
+  if (signed_distance(ws.body_bounds[b], obstacle) >= best) return best;
   place_shape_bounds(d, ws, b);
   std::size_t n = 0;
   for (int k = d.first[b]; k < d.first[b + 1]; ++k) {
     const auto sk = static_cast<std::size_t>(k);
-    const double lb = sphere_bound(ws.bounds[sk], obstacle);
+    const double lb = signed_distance(ws.bounds[sk], obstacle);
     if (lb >= best) continue;
     if (std::holds_alternative<Sphere>(d.shapes[sk])) {
       best = lb;  // the bound of a sphere is its distance

@@ -39,7 +39,9 @@ class ValueGoals {
     Capped,  ///< exact only below the clearance (Robot::distance's cap): a clear configuration
              ///< costs the bounding-sphere tests of the pairs
     Full,    ///< exact everywhere and kept for clearance_at(q): for a start's end point, which is
-             ///< usually the result (one query there instead of a capped and a full one)
+             ///< usually the result (one query there instead of a capped and a full one: 358
+             ///< instructions fewer a solve with a far scene, 623 with an active one; Panda,
+             ///< benchmarks/far_scene_counts.py far|scene)
   };
   /// The violation at q: max(0, clearance - distance(q)) + sum_k max(0, -g_k(q)), in the goals'
   /// own units (m for the clearance); 0 exactly when q is feasible. Records which kind was
